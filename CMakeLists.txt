@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(uabs VERSION 0.1.0 DESCRIPTION "Continual meta-RL for UABS trajectory design over SUMO traffic" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(UABS_WERROR "Treat compiler warnings as errors" ON)
+option(UABS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UABS_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+# --- Dependencies: Debian packages only (tools/install-deps.sh) -----------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+if(NOT DEFINED SUMO_DIR AND EXISTS /usr/share/sumo/cmake)
+  set(SUMO_DIR /usr/share/sumo/cmake)
+endif()
+find_package(SUMO REQUIRED)   # SUMO::libsumocpp (embedded), SUMO::libtracicpp (TraCI client)
+
+# --- Warnings, shared by every target of the project -----------------------------------
+add_library(uabs_warnings INTERFACE)
+target_compile_options(uabs_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${UABS_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+if(UABS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(UABS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

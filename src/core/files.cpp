@@ -1,0 +1,138 @@
+#include "uabs/core/files.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "uabs/core/error.hpp"
+
+namespace uabs {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string errnoText() { return std::strerror(errno); }
+
+void writeAll(int fd, std::string_view data, const fs::path& path) {
+  const char* p = data.data();
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(path.string() + ": write failed: " + errnoText());
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+void syncFolder(const fs::path& folder) {
+  const int dfd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace
+
+void writeFileAtomic(const fs::path& path, std::string_view content) {
+  const fs::path folder = path.parent_path();
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(tmp.string() + ": cannot create: " + errnoText());
+  try {
+    writeAll(fd, content, tmp);
+    if (::fsync(fd) != 0) throw IoError(tmp.string() + ": fsync failed: " + errnoText());
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = errnoText();
+    ::unlink(tmp.c_str());
+    throw IoError(path.string() + ": rename failed: " + why);
+  }
+  syncFolder(folder);
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string() + ": cannot open for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void makeDirectories(const fs::path& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
+}
+
+JsonlWriter::JsonlWriter(const fs::path& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(path.string() + ": cannot open for appending: " + errnoText());
+  // Cut a torn last line (only possible after a power loss or a full disk).
+  const off_t size = ::lseek(fd_, 0, SEEK_END);
+  if (size > 0) {
+    off_t pos = size;
+    char c = 0;
+    if (::pread(fd_, &c, 1, pos - 1) == 1 && c != '\n') {
+      while (pos > 0) {
+        if (::pread(fd_, &c, 1, pos - 1) != 1) break;
+        if (c == '\n') break;
+        --pos;
+      }
+      if (::ftruncate(fd_, pos) != 0) throw IoError(path.string() + ": cannot cut torn line: " + errnoText());
+    }
+  }
+}
+
+JsonlWriter::~JsonlWriter() { close(); }
+
+JsonlWriter::JsonlWriter(JsonlWriter&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) { other.fd_ = -1; }
+
+JsonlWriter& JsonlWriter::operator=(JsonlWriter&& other) noexcept {
+  if (this != &other) {
+    close();
+    fd_ = other.fd_;
+    path_ = std::move(other.path_);
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+void JsonlWriter::write(const nlohmann::ordered_json& line) { writeRaw(line.dump()); }
+void JsonlWriter::write(const nlohmann::json& line) { writeRaw(line.dump()); }
+
+void JsonlWriter::writeRaw(std::string_view line) {
+  if (fd_ < 0) throw IoError(path_.string() + ": write to a closed log");
+  std::string buf;
+  buf.reserve(line.size() + 1);
+  buf.append(line);
+  buf.push_back('\n');
+  writeAll(fd_, buf, path_);
+}
+
+void JsonlWriter::sync() {
+  if (fd_ >= 0) ::fsync(fd_);
+}
+
+void JsonlWriter::close() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+}  // namespace uabs

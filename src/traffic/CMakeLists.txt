@@ -1,0 +1,2 @@
+add_library(uabs_traffic STATIC scripted_traffic.cpp)
+target_link_libraries(uabs_traffic PUBLIC uabs_core PRIVATE uabs_warnings)
