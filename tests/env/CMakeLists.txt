@@ -1,0 +1,1 @@
+uabs_add_test(test_env SOURCES test_action.cpp test_encoder.cpp test_uabs_env.cpp LIBS uabs_env)
