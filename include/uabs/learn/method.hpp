@@ -1,0 +1,119 @@
+#pragma once
+/// \file method.hpp
+/// One interface for every method compared on a task stream, so that each sees the same
+/// tasks, seeds and traffic and they differ only in how task i's initialisation theta_i^0
+/// is chosen and what is kept afterwards:
+///   conventional  a fresh theta_i^0 for every task (the same distribution each time)
+///   transfer      theta_i^0 = theta*_{i-1}, the previous task's result
+///   comps         theta_i^0 meta-learned from stored experience (comps.hpp)
+///   hover, random, greedy   reference policies (actors.hpp), no learning
+/// Learners run N episodes of REINFORCE (eqs. (8)-(9)) from theta_i^0 on each task.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uabs/core/config_fields.hpp"
+#include "uabs/env/experience.hpp"
+#include "uabs/learn/comps.hpp"
+#include "uabs/learn/reinforce.hpp"
+#include "uabs/policy/mlp.hpp"
+
+namespace uabs::learn {
+
+enum class MethodKind { Conventional, Transfer, Comps, Hover, Random, Greedy };
+
+/// True for conventional, transfer and CoMPS.
+bool isLearner(MethodKind kind) noexcept;
+
+/// One finished episode, as a method reports it.
+struct EpisodeRecord {
+  int task = 0;
+  int episode = 0;
+  const env::Experience* experience = nullptr;
+  double discounted_return = 0.0;
+  env::EpisodeSeeds seeds;
+};
+
+class EpisodeSink {
+ public:
+  virtual ~EpisodeSink() = default;
+  virtual void onEpisode(const EpisodeRecord& record) = 0;
+};
+
+/// Everything a method needs to run task i.
+struct TaskRun {
+  int index = 0;                         ///< i
+  env::UabsEnv* env = nullptr;           ///< the task's environment (its traffic source)
+  const env::StateEncoder* encoder = nullptr;
+  int episodes = 50;                     ///< N
+  std::uint64_t seed = 0;                ///< the experiment seed
+  std::function<std::uint64_t(int)> traffic_seed;  ///< SUMO seed of episode n (same for every method)
+  EpisodeSink* sink = nullptr;           ///< optional
+  env::StepObserver* observer = nullptr; ///< optional (step logs, live view)
+  const std::atomic<bool>* stop = nullptr;  ///< checked after each episode
+  bool initial_rollout = false;          ///< also record the argmax trajectory of theta_i^0
+};
+
+/// What a method reports about a task.
+struct TaskOutcome {
+  std::vector<double> packets;       ///< per episode
+  std::vector<double> returns;       ///< discounted, per episode
+  std::vector<double> coverage;      ///< covered GUE-steps / active GUE-steps, per episode
+  int best_episode = 0;              ///< n* = argmax_n packets
+  bool aborted = false;              ///< stopped before N episodes (the task must be re-run)
+  std::vector<Vec2> initial_trajectory;  ///< argmax rollout of theta_i^0 (learners, if asked)
+  std::optional<Eigen::VectorXd> theta0; ///< theta_i^0 (learners)
+  std::optional<MetaUpdateStats> meta;   ///< CoMPS only
+  double seconds = 0.0;
+  double meanPackets() const;
+};
+
+/// The seeds of episode n of task i: the same for every method.
+env::EpisodeSeeds episodeSeeds(std::uint64_t seed, int task, int episode, std::uint64_t traffic_seed);
+
+class Method {
+ public:
+  virtual ~Method() = default;
+  virtual MethodKind kind() const = 0;
+  std::string name() const;
+  /// Runs task `run.index` for `run.episodes` episodes.
+  virtual TaskOutcome runTask(const TaskRun& run) = 0;
+  /// The initialisation the next task will start from (learners), for checkpoints and logs.
+  virtual std::optional<Eigen::VectorXd> nextInitialisation() const { return std::nullopt; }
+  /// Checkpoint: what the method keeps between tasks (not the experience store, which is
+  /// on disk already). Both must be crash-safe (atomic files).
+  virtual void saveState(const std::filesystem::path& /*folder*/) const {}
+  virtual void loadState(const std::filesystem::path& /*folder*/) {}
+};
+
+/// What a method is built from.
+struct MethodSetup {
+  MethodKind kind = MethodKind::Conventional;
+  int input_dim = 0;
+  policy::MlpConfig policy;
+  ReinforceConfig reinforce;
+  CompsConfig comps;
+  std::uint64_t seed = 0;
+  std::filesystem::path store_folder;  ///< CoMPS's experience store
+};
+
+std::unique_ptr<Method> makeMethod(const MethodSetup& setup);
+
+}  // namespace uabs::learn
+
+template <>
+struct uabs::config::EnumNames<uabs::learn::MethodKind> {
+  static constexpr std::array<std::pair<uabs::learn::MethodKind, const char*>, 6> values{{
+      {uabs::learn::MethodKind::Conventional, "conventional"},
+      {uabs::learn::MethodKind::Transfer, "transfer"},
+      {uabs::learn::MethodKind::Comps, "comps"},
+      {uabs::learn::MethodKind::Hover, "hover"},
+      {uabs::learn::MethodKind::Random, "random"},
+      {uabs::learn::MethodKind::Greedy, "greedy"},
+  }};
+};

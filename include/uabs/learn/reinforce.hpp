@@ -1,0 +1,53 @@
+#pragma once
+/// \file reinforce.hpp
+/// Conventional RL (Section III-A): REINFORCE with the gradient estimate
+///   eq. (8)  grad J = sum_t grad log pi_theta(a[t] | s[t]) G[t]
+/// computed at the end of each episode, and the update
+///   eq. (9)  theta <- theta + eta grad J.
+
+#include <Eigen/Core>
+
+#include "uabs/core/config_fields.hpp"
+#include "uabs/env/experience.hpp"
+#include "uabs/learn/optimizer.hpp"
+#include "uabs/policy/mlp.hpp"
+
+namespace uabs::learn {
+
+struct ReinforceConfig {
+  double learning_rate = 0.001;  ///< eta (Table I)
+  double discount = 0.8;         ///< gamma (Table I)
+  OptimizerConfig optimizer;
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("learning_rate", learning_rate, positive(), "eta (Table I): REINFORCE learning rate, eq. (9)");
+    v("discount", discount, {0.0, 1.0, false, true}, "gamma (Table I): discount factor in (0, 1]");
+    v("optimizer", optimizer, any(), "update rule for eq. (9)");
+  }
+};
+
+/// eq. (8) for one episode's experience.
+Eigen::VectorXd policyGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta,
+                               const env::Experience& e, double gamma);
+
+/// The REINFORCE learner of one task: one update (eq. (9)) per episode.
+class Reinforce {
+ public:
+  Reinforce(const policy::MlpPolicy& policy, ReinforceConfig config);
+
+  /// Starts a task (resets the optimizer's moments).
+  void beginTask();
+  /// eq. (9) with the gradient of eq. (8) from episode e.
+  void update(Eigen::VectorXd& theta, const env::Experience& e);
+
+  const ReinforceConfig& config() const noexcept { return config_; }
+
+ private:
+  const policy::MlpPolicy& policy_;
+  ReinforceConfig config_;
+  Optimizer optimizer_;
+};
+
+}  // namespace uabs::learn

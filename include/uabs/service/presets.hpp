@@ -1,0 +1,21 @@
+#pragma once
+/// \file presets.hpp
+/// Named configurations shipped with uabs (`uabs preset NAME` prints one):
+///   toy    Section IV-A, Table I toy column, toy radio values of docs/model.md
+/// Every value not named in a preset is the default of its config struct.
+
+#include <string>
+#include <vector>
+
+#include "uabs/core/config_fields.hpp"
+
+namespace uabs::service {
+
+/// The names of the presets.
+std::vector<std::string> presetNames();
+/// True if `name` is a preset.
+bool isPreset(const std::string& name);
+/// The preset as JSON (a partial configuration).
+config::Json presetJson(const std::string& name);
+
+}  // namespace uabs::service

@@ -1,0 +1,2 @@
+add_library(uabs_service STATIC experiment_config.cpp presets.cpp run_logs.cpp experiment.cpp summary.cpp)
+target_link_libraries(uabs_service PUBLIC uabs_learn Threads::Threads PRIVATE uabs_warnings)

@@ -1,0 +1,227 @@
+#include "uabs/service/experiment.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/core/progress.hpp"
+#include "uabs/service/run_logs.hpp"
+#include "uabs/service/summary.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+
+std::unique_ptr<env::TaskStream> makeTaskStream(const ExperimentConfig& config, const fs::path& /*work*/) {
+  switch (config.scenario.kind) {
+    case ScenarioKind::Toy:
+      return std::make_unique<env::ToyTaskStream>(config.scenario.toy, config.task, config.experiment.tasks);
+  }
+  throw Error("unknown scenario kind");
+}
+
+std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config) {
+  return env::makeEncoder(config.encoder);
+}
+
+fs::path pairFolder(const fs::path& out, learn::MethodKind method, std::uint64_t seed) {
+  return out / config::enumName(method) / ("seed_" + std::to_string(seed));
+}
+
+namespace {
+
+struct Pair {
+  learn::MethodKind method;
+  std::uint64_t seed;
+};
+
+/// Progress detail shared by the workers: "comps s3 task 12/50 ep 30/50 | ...".
+class ProgressSink final : public learn::EpisodeSink {
+ public:
+  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int tasks, int episodes)
+      : inner_(inner), progress_(progress), label_(std::move(label)), tasks_(tasks), episodes_(episodes) {}
+  void onEpisode(const learn::EpisodeRecord& r) override {
+    inner_.onEpisode(r);
+    if (progress_ == nullptr) return;
+    char detail[160];
+    std::snprintf(detail, sizeof detail, "%s task %d/%d episode %d/%d packets %.0f", label_.c_str(), r.task + 1, tasks_,
+                  r.episode + 1, episodes_, r.experience->packets());
+    progress_->advance(1, detail);
+  }
+
+ private:
+  learn::EpisodeSink& inner_;
+  Progress* progress_;
+  std::string label_;
+  int tasks_;
+  int episodes_;
+};
+
+/// Runs all K tasks of one (seed, method) pair into its folder.
+bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, const Pair& pair, const fs::path& folder,
+             Progress* progress, const std::atomic<bool>* stop) {
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
+  makeDirectories(folder);
+  const auto encoder = makeConfiguredEncoder(config);
+  learn::MethodSetup setup;
+  setup.kind = pair.method;
+  setup.input_dim = encoder->dim();
+  setup.policy = config.policy;
+  setup.reinforce = config.reinforce;
+  setup.comps = config.comps;
+  setup.seed = pair.seed;
+  setup.store_folder = folder / "store";
+  auto method = learn::makeMethod(setup);
+
+  const LineContext context{method->name(), pair.seed, {}};
+  EpisodeLog episodes(folder / "episodes.jsonl", context, config.log.trajectories, config.experiment.episodes);
+  JsonlWriter tasks(folder / "tasks.jsonl");
+  std::unique_ptr<StepLog> steps;
+  if (config.log.steps) steps = std::make_unique<StepLog>(folder / "steps.jsonl", context);
+  if (config.log.save_initialisations && learn::isLearner(pair.method)) makeDirectories(folder / "init");
+  const std::string label = method->name() + " s" + std::to_string(pair.seed);
+  ProgressSink sink(episodes, progress, label, stream.size(), config.experiment.episodes);
+
+  for (int i = 0; i < stream.size(); ++i) {
+    const env::TaskInstance task = stream.task(i);
+    const auto traffic = task.traffic->make();
+    env::UabsEnv env(task.params, *traffic);
+    episodes.beginTask(task);
+    if (steps) steps->beginTask(task);
+    learn::TaskRun run;
+    run.index = i;
+    run.env = &env;
+    run.encoder = encoder.get();
+    run.episodes = config.experiment.episodes;
+    run.seed = pair.seed;
+    run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
+    run.sink = &sink;
+    run.observer = steps.get();
+    run.stop = stop;
+    run.initial_rollout = config.log.initial_rollout && learn::isLearner(pair.method);
+    const learn::TaskOutcome outcome = method->runTask(run);
+    if (outcome.aborted) return false;
+    if (config.log.save_initialisations && outcome.theta0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "task_%04d.vec", i);
+      writeVectorFile(folder / "init" / name, *outcome.theta0);
+    }
+    tasks.write(taskLine(context, task, outcome));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
+  writeFileAtomic(folder / "done.json",
+                  config::Json{{"method", method->name()}, {"seed", pair.seed}, {"seconds", round3(seconds)}}.dump(2));
+  return true;
+}
+
+config::Json comparable(config::Json j) {
+  j["experiment"].erase("workers");
+  return j;
+}
+
+}  // namespace
+
+ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& out, const ExperimentOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  makeDirectories(out);
+  const config::Json resolved = resolvedJson(config);
+  const fs::path config_file = out / "config.json";
+  if (fs::exists(config_file)) {
+    const config::Json previous = config::loadJsonFile(config_file.string());
+    if (comparable(previous) != comparable(resolved))
+      throw ConfigError(config_file.string(), "",
+                        "this folder holds an experiment with a different configuration; choose another --out");
+  } else {
+    writeFileAtomic(config_file, resolved.dump(2) + "\n");
+  }
+  const auto stream = makeTaskStream(config, out);
+  {
+    config::Json tasks = config::Json::array();
+    for (int i = 0; i < stream->size(); ++i) {
+      const auto t = stream->task(i);
+      config::Json d = t.description;
+      d["index"] = i;
+      d["id"] = t.id;
+      d["fixed_traffic"] = t.fixed_traffic;
+      d["traffic_seed"] = t.traffic_seed;
+      tasks.push_back(d);
+    }
+    writeFileAtomic(out / "tasks.json", tasks.dump(2) + "\n");
+  }
+
+  std::vector<Pair> todo;
+  ExperimentResult result;
+  for (auto m : config.experiment.methods) {
+    for (auto s : config.experiment.seeds) {
+      ++result.pairs_total;
+      if (fs::exists(pairFolder(out, m, s) / "done.json"))
+        ++result.pairs_skipped;
+      else
+        todo.push_back({m, s});
+    }
+  }
+  // The slow learners first, so that the cores stay busy to the end.
+  std::stable_sort(todo.begin(), todo.end(), [](const Pair& a, const Pair& b) {
+    return learn::isLearner(a.method) && !learn::isLearner(b.method);
+  });
+
+  const std::uint64_t total = static_cast<std::uint64_t>(todo.size()) * static_cast<std::uint64_t>(stream->size()) *
+                              static_cast<std::uint64_t>(config.experiment.episodes);
+  std::unique_ptr<Progress> progress;
+  if (options.progress != nullptr) {
+    progress = std::make_unique<Progress>(config.name, total, *options.progress, options.progress_interval_s);
+    *options.progress << "[" << config.name << "] " << todo.size() << " (seed, method) pairs to run, "
+                      << result.pairs_skipped << " already done; " << stream->size() << " tasks x "
+                      << config.experiment.episodes << " episodes each; output " << out.string() << "\n";
+  }
+  int workers = config.experiment.workers > 0 ? config.experiment.workers
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  workers = std::max(1, std::min<int>(workers, static_cast<int>(todo.size())));
+
+  std::mutex mutex;
+  std::size_t next = 0;
+  std::exception_ptr failure;
+  bool stopped = false;
+  auto worker = [&]() {
+    for (;;) {
+      Pair pair{};
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next >= todo.size() || failure) return;
+        pair = todo[next++];
+      }
+      try {
+        const bool done = runPair(config, *stream, pair, pairFolder(out, pair.method, pair.seed), progress.get(), options.stop);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done)
+          ++result.pairs_run;
+        else
+          stopped = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      if (options.stop != nullptr && options.stop->load()) return;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int w = 0; w < workers; ++w) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.stopped = stopped || (options.stop != nullptr && options.stop->load());
+  if (progress) progress->finish();
+  if (!result.stopped) writeSummary(out);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace uabs::service
