@@ -1,0 +1,87 @@
+// probabilities() and sample() must not touch the heap: the environment loop calls them
+// once per step per UABS. Counts calls to malloc (which operator new and Eigen's
+// allocator both end in) by interposing glibc's malloc in this test binary.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+
+#include "policy/helpers.hpp"
+#include "uabs/core/rng.hpp"
+#include "uabs/policy/mlp.hpp"
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define UABS_COUNT_MALLOC 1
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+extern "C" void* __libc_malloc(std::size_t size) noexcept;
+extern "C" void* malloc(std::size_t size) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+#endif
+
+namespace uabs::policy {
+namespace {
+
+#ifdef UABS_COUNT_MALLOC
+class MallocCounter {
+ public:
+  MallocCounter() {
+    g_mallocs = 0;
+    g_counting = true;
+  }
+  ~MallocCounter() { g_counting = false; }
+  long count() const { return g_mallocs.load(); }
+};
+
+void* volatile g_sink = nullptr;
+
+TEST(PolicyMlpAlloc, CounterSeesEigenAllocations) {
+  // The probe itself: an Eigen vector and a new[] must both be counted.
+  MallocCounter counter;
+  Eigen::VectorXd v(1000);
+  v.setOnes();
+  g_sink = v.data();
+  EXPECT_GE(counter.count(), 1);
+  const long before = counter.count();
+  int* p = new int[100];
+  g_sink = p;
+  delete[] p;
+  EXPECT_GT(counter.count(), before);
+}
+
+TEST(PolicyMlpAlloc, SingleStatePassesDoNotAllocate) {
+  for (const std::vector<int>& hidden : {std::vector<int>{}, std::vector<int>{64, 64}}) {
+    const MlpPolicy pi(66, 9, MlpConfig{hidden, 0.5});
+    Rng rng(41);
+    const Eigen::VectorXd theta = pi.initialParameters(rng);
+    // States as contiguous columns: a strided row would make Eigen::Ref copy it (in the caller).
+    const Eigen::MatrixXd X = testing::randomInputs(rng, 66, 10);
+    Eigen::VectorXd probs(9);
+    Eigen::MatrixXd P(9, 10);
+    double sum = 0.0;
+    {
+      MallocCounter counter;
+      for (Eigen::Index t = 0; t < X.cols(); ++t) {
+        pi.probabilities(theta, X.col(t), probs);
+        sum += probs[0];
+        double prob = 0.0;
+        sum += pi.sample(theta, X.col(t), rng, &prob) + prob;
+        pi.probabilities(theta, X.col(t), P.col(t));
+      }
+      EXPECT_EQ(counter.count(), 0) << "hidden layers: " << hidden.size();
+    }
+    EXPECT_TRUE(std::isfinite(sum));
+  }
+}
+#else
+TEST(PolicyMlpAlloc, SingleStatePassesDoNotAllocate) { GTEST_SKIP() << "malloc counting needs glibc"; }
+#endif
+
+}  // namespace
+}  // namespace uabs::policy
