@@ -26,8 +26,8 @@ ToyTaskStream::ToyTaskStream(ToyConfig toy, TaskParams params, int tasks)
     : toy_(std::move(toy)),
       params_(std::move(params)),
       tasks_(tasks),
-      clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, true))),
-      counter_clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, false))) {}
+      clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, params_.area, true))),
+      counter_clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, params_.area, false))) {}
 
 TaskInstance ToyTaskStream::task(int i) const {
   TaskInstance t;

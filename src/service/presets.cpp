@@ -6,14 +6,15 @@ namespace uabs::service {
 
 namespace {
 
-// Section IV-A with Table I's toy column. Radio: Table I's SNR_th = 50 dB is unreachable
+// Section IV-A with Table I's toy column, on [-20, 20] x [0, 40] so that p_u[0] = [20, 0]
+// is the bottom-right corner (docs/model.md). Radio: Table I's SNR_th = 50 dB is unreachable
 // (docs/model.md); with P_tx = 0 dBm, noise -100 dBm, f_c = 30 GHz and the UABS 10 m up,
 // SNR_th = 16 dB gives an LoS coverage radius of 5.1 m.
 constexpr const char* kToy = R"json({
   "name": "toy",
-  "scenario": {"kind": "toy", "toy": {"side_m": 40, "vehicle_speed_mps": 1, "start_steps": [1, 2, 3]}},
+  "scenario": {"kind": "toy", "toy": {"vehicle_speed_mps": 1, "start_steps": [1, 2, 3]}},
   "task": {
-    "area": {"x_min": 0, "y_min": 0, "x_max": 40, "y_max": 40},
+    "area": {"x_min": -20, "y_min": 0, "x_max": 20, "y_max": 40},
     "horizon_steps": 60, "step_s": 1, "c_max": 10, "p_msg": 1,
     "uabs": {"start": [20, 0], "altitude_m": 10, "speed_mps": 1, "diagonal": "unit_speed"},
     "radio": {"environment": "urban", "los_mode": "draw", "carrier_ghz": 30, "tx_power_dbm": 0,

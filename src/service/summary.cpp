@@ -133,7 +133,7 @@ Json summarize(const fs::path& out, int skip) {
   if (table.contains("greedy")) {
     const double g = table["greedy"]["tasks_from_skip"]["mean"].get<double>();
     for (auto& [method, row] : table.items())
-      row["ratio_to_greedy"] = g > 0 ? r3(row["tasks_from_skip"]["mean"].get<double>() / g) : Json(nullptr);
+      row["ratio_to_greedy"] = g > 0 ? Json(r3(row["tasks_from_skip"]["mean"].get<double>() / g)) : Json(nullptr);
   }
   s["methods"] = table;
   Json paired = Json::object();

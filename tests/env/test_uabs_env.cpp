@@ -14,7 +14,7 @@ using namespace uabs::env;
 // LoS coverage radius is sqrt(11.23^2 - 10^2) = 5.11 m (docs/model.md).
 TaskParams toyParams() {
   TaskParams p;
-  p.area = {0.0, 0.0, 40.0, 40.0};
+  p.area = {-20.0, 0.0, 20.0, 40.0};
   p.horizon_steps = 60;
   p.c_max = 10;
   p.p_msg = 1.0;
@@ -43,17 +43,21 @@ class RandomActor : public Actor {
   }
 };
 
+std::vector<uabs::traffic::ScriptedVehicle> toyGues(bool clockwise) {
+  return toyVehicles(ToyConfig{}, toyParams().area, clockwise);
+}
+
 TEST(ScriptedToyTraffic, VehiclesStartAtTheirStepAndFollowThePerimeter) {
-  uabs::traffic::ScriptedTraffic traffic(toyVehicles(ToyConfig{}, true));
+  uabs::traffic::ScriptedTraffic traffic(toyGues(true));
   traffic.reset(0);
   EXPECT_TRUE(traffic.vehicles().empty());  // t = 0: nobody has started (t_g >= 1)
   traffic.step();
   ASSERT_EQ(traffic.vehicles().size(), 1u);
-  EXPECT_EQ(traffic.vehicles()[0].position, uabs::Vec2(40.0, 0.0));
+  EXPECT_EQ(traffic.vehicles()[0].position, uabs::Vec2(20.0, 0.0));  // the bottom-right corner
   for (int t = 2; t <= 45; ++t) traffic.step();
   ASSERT_EQ(traffic.vehicles().size(), 3u);
   // t = 45: GUE 1 has travelled 44 m clockwise: 40 m west, then 4 m north.
-  EXPECT_TRUE(traffic.vehicles()[0].position.isApprox(uabs::Vec2(0.0, 4.0)));
+  EXPECT_TRUE(traffic.vehicles()[0].position.isApprox(uabs::Vec2(-20.0, 4.0)));
   EXPECT_EQ(traffic.name(traffic.vehicles()[2].id), "gue3");
 }
 
@@ -68,24 +72,30 @@ TEST(ScriptedTraffic, VehicleLeavesAtTheEndOfItsPath) {
   EXPECT_EQ(active_steps, 4);  // t = 1..4 at s = 0, 1, 2, 3 m; gone at t = 5
 }
 
-TEST(UabsEnv, HoveringUnderTheClockwiseGuesCollectsTheHandCountedPackets) {
-  // GUE g is at x = 40 - (t - t_g) on the bottom edge; covered while |x - 20| <= 5.11,
-  // i.e. for 11 steps each: 33 packets.
-  uabs::traffic::ScriptedTraffic cw(toyVehicles(ToyConfig{}, true));
-  UabsEnv env(toyParams(), cw);
+double packetsOf(bool clockwise, int action) {
+  uabs::traffic::ScriptedTraffic traffic(toyGues(clockwise));
+  UabsEnv env(toyParams(), traffic);
   auto enc = makeEncoder(EncoderConfig{});
-  FixedActor hover(0);
-  const Experience e = runEpisode(env, *enc, hover, {1, 2, 3});
-  EXPECT_EQ(e.packets(), 33.0);
-  EXPECT_EQ(e.covered_steps, 33);
-  // Counter-clockwise, they drive up the east edge, at least 20 m away: nothing.
-  uabs::traffic::ScriptedTraffic ccw(toyVehicles(ToyConfig{}, false));
-  UabsEnv env2(toyParams(), ccw);
-  EXPECT_EQ(runEpisode(env2, *enc, hover, {1, 2, 3}).packets(), 0.0);
+  FixedActor actor(action);
+  return runEpisode(env, *enc, actor, {1, 2, 3}).packets();
+}
+
+TEST(UabsEnv, HandCountedPacketsOfFixedTrajectories) {
+  // Hovering at the start corner: GUE g is s = t - t_g metres away, covered for
+  // s = 0..5 (radius 5.11 m): 6 steps each, 18 packets, in either direction.
+  EXPECT_EQ(packetsOf(true, 0), 18.0);
+  EXPECT_EQ(packetsOf(false, 0), 18.0);
+  // Flying west at 1 m/s in the clockwise task: GUE g stays t_g metres behind until the
+  // UABS stops at the west edge (t = 40) and is then covered until it is 5 m up the west
+  // edge, t = 45 + t_g: 46 steps each, 138 packets.
+  EXPECT_EQ(packetsOf(true, static_cast<int>(Action::Left)), 138.0);
+  // Flying west in the counter-clockwise task (GUEs go north): GUE 1 is covered at
+  // t = 1..4 (distance sqrt(t^2 + (t-1)^2) <= 5), GUE 2 at t = 2..4, GUE 3 at t = 3..4.
+  EXPECT_EQ(packetsOf(false, static_cast<int>(Action::Left)), 9.0);
 }
 
 TEST(UabsEnv, ExperienceHasOneRowPerStepAndConsistentCounts) {
-  uabs::traffic::ScriptedTraffic cw(toyVehicles(ToyConfig{}, true));
+  uabs::traffic::ScriptedTraffic cw(toyGues(true));
   TaskParams p = toyParams();
   p.radio.los_mode = uabs::radio::LosMode::Draw;
   p.p_msg = 0.5;
@@ -111,7 +121,7 @@ TEST(UabsEnv, ExperienceHasOneRowPerStepAndConsistentCounts) {
 }
 
 TEST(UabsEnv, SameSeedsSameEpisode) {
-  uabs::traffic::ScriptedTraffic cw(toyVehicles(ToyConfig{}, true));
+  uabs::traffic::ScriptedTraffic cw(toyGues(true));
   TaskParams p = toyParams();
   p.radio.los_mode = uabs::radio::LosMode::Draw;
   p.p_msg = 0.5;
@@ -129,9 +139,9 @@ TEST(UabsEnv, SameSeedsSameEpisode) {
 }
 
 TEST(UabsEnv, RejectsAStartOutsideTheArea) {
-  uabs::traffic::ScriptedTraffic cw(toyVehicles(ToyConfig{}, true));
+  uabs::traffic::ScriptedTraffic cw(toyGues(true));
   TaskParams p = toyParams();
-  p.uabs.start = {50.0, 0.0};
+  p.uabs.start = {30.0, 0.0};
   EXPECT_THROW(UabsEnv(p, cw), uabs::Error);
 }
 
