@@ -55,8 +55,10 @@ struct MlpConfig {
 
 /// Softmax MLP policy. Holds only the architecture: theta is passed to every call.
 ///
-/// Not thread-safe: probabilities() and sample() write into mutable scratch buffers so
-/// that they never allocate. Use one instance per thread (instances are cheap to copy).
+/// Not thread-safe: every call writes into mutable scratch buffers, so that
+/// probabilities() and sample() never allocate, and batch calls, once a first call has
+/// sized the buffers, allocate only the vector they return (nothing for the out-parameter
+/// overloads). Use one instance per thread (copies are independent).
 ///
 /// Preconditions, checked (std::invalid_argument): theta.size() == numParameters(),
 /// inputs have inputDim() entries (columns of X), actions lie in [0, numActions()),
@@ -100,6 +102,10 @@ class MlpPolicy {
   /// grad_theta of F(theta) = sum_t w_t l_t.
   Eigen::VectorXd logProbGradient(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X,
                                   const std::vector<int>& actions, const Eigen::VectorXd& w) const;
+  /// The same into grad (resized to numParameters(); no allocation if already that size).
+  /// grad must not be theta.
+  void logProbGradient(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, const std::vector<int>& actions,
+                       const Eigen::VectorXd& w, Eigen::VectorXd& grad) const;
 
   /// Exact H v, H = sum_t [ alpha_t Hess(l_t) + beta_t grad(l_t) grad(l_t)^T ] (see the file
   /// comment). When alpha_grad_out is given, also writes grad of sum_t alpha_t l_t (the
@@ -108,23 +114,57 @@ class MlpPolicy {
                              const std::vector<int>& actions, const Eigen::VectorXd& alpha,
                              const Eigen::VectorXd& beta, const Eigen::VectorXd& v,
                              Eigen::VectorXd* alpha_grad_out = nullptr) const;
+  /// The same into hv (resized to numParameters(); no allocation if already that size).
+  /// hv and *alpha_grad_out must be distinct from each other and from theta and v.
+  void logProbHvp(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, const std::vector<int>& actions,
+                  const Eigen::VectorXd& alpha, const Eigen::VectorXd& beta, const Eigen::VectorXd& v,
+                  Eigen::VectorXd& hv, Eigen::VectorXd* alpha_grad_out = nullptr) const;
 
  private:
-  struct Batch;  // forward-pass intermediates of a batch (defined in mlp.cpp)
+  /// Batch buffers, reused across calls. Samples are columns: column j of an (n_k x C)
+  /// buffer is row t0 + j of X. A batch is processed in chunks of C <= chunkCapacity()
+  /// columns, so that Eigen's GEMM packing buffers (about n x C doubles) stay below its
+  /// stack-allocation limit: no heap traffic in the hot path (see mlp.cpp).
+  struct Workspace {
+    std::vector<Eigen::MatrixXd> h;   ///< h[k-1] = h_k (hidden k = 1..L-1)
+    std::vector<Eigen::MatrixXd> rh;  ///< rh[k-1] = R{h_k}
+    std::vector<Eigen::MatrixXd> d;   ///< d[k-1] = dG/da_k, G = sum_t w_t l_t (k = 1..L)
+    std::vector<Eigen::MatrixXd> q;   ///< q[k-1] = R{dG/da_k} + beta-term seed
+    Eigen::MatrixXd z;                ///< logits a_L, A x C
+    Eigen::MatrixXd p;                ///< softmax(z), A x C
+    Eigen::MatrixXd rz;               ///< R{z}
+    Eigen::VectorXd logp;             ///< l_t of the chunk
+  };
 
   int numLayers() const noexcept { return static_cast<int>(widths_.size()) - 1; }
   void checkTheta(const Eigen::VectorXd& theta) const;
   void checkBatch(const Eigen::MatrixXd& X, const std::vector<int>& actions) const;
   void checkWeights(const Eigen::MatrixXd& X, const Eigen::VectorXd& w, const char* name) const;
-  /// Forward pass over the rows of X: hidden outputs, softmax and log-probabilities.
+  /// Largest chunk of columns processed at once.
+  Eigen::Index chunkCapacity() const noexcept { return chunk_capacity_; }
+  /// Sizes the workspace for chunks of up to `columns` columns (grows only).
+  void reserve(Eigen::Index columns, bool second_order) const;
+  /// Forward pass over rows [t0, t0 + n) of X into the first n columns of ws_.
   void forward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, const std::vector<int>& actions,
-               Batch& batch) const;
+               Eigen::Index t0, Eigen::Index n) const;
+  /// Adds the backprop of the seed in ws_.d[L-1] (first n columns) to grad.
+  void backward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, Eigen::Index t0, Eigen::Index n,
+                Eigen::VectorXd& grad) const;
 
   MlpConfig config_;
   std::vector<int> widths_;                 ///< n_0 .. n_L
   std::vector<Eigen::Index> offsets_;       ///< offsets_[k-1] = weightOffset(k)
   Eigen::Index num_parameters_ = 0;
+  Eigen::Index chunk_capacity_ = 1;
   mutable std::vector<Eigen::VectorXd> scratch_;  ///< per-layer outputs of the single-state pass
+  mutable Workspace ws_;
 };
+
+namespace detail {
+/// tanh of n doubles in place, vectorised with Eigen's packet exp (Eigen 3.4 has no packet
+/// tanh for double): |x| >= 0.1: (1 - e) / (1 + e) with e = exp(-2|x|), sign restored;
+/// |x| < 0.1: the odd Taylor series to x^13. Relative error < 1e-15 (tested).
+void tanhInPlace(double* data, Eigen::Index n) noexcept;
+}  // namespace detail
 
 }  // namespace uabs::policy
