@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -46,7 +47,8 @@ inline std::vector<double> naiveLogProbs(const std::vector<int>& widths, const d
     std::vector<double> a(static_cast<std::size_t>(n_out), 0.0);
     for (int i = 0; i < n_out; ++i) {
       double sum = 0.0;
-      for (int j = 0; j < n_in; ++j) sum += theta[off + static_cast<std::size_t>(i + j * n_out)] * h[static_cast<std::size_t>(j)];
+      for (int j = 0; j < n_in; ++j)
+        sum += theta[off + static_cast<std::size_t>(i + j * n_out)] * h[static_cast<std::size_t>(j)];
       sum += theta[off + static_cast<std::size_t>(n_out * n_in + i)];
       a[static_cast<std::size_t>(i)] = k < L ? std::tanh(sum) : sum;
     }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -98,7 +100,8 @@ TEST(PolicyMlp, SampleFrequenciesMatchProbabilities) {
   double chi2 = 0.0;
   for (int a = 0; a < A; ++a) {
     const double expected = draws * p[a];
-    chi2 += (counts[static_cast<std::size_t>(a)] - expected) * (counts[static_cast<std::size_t>(a)] - expected) / expected;
+    const double diff = counts[static_cast<std::size_t>(a)] - expected;
+    chi2 += diff * diff / expected;
   }
   // 5 degrees of freedom: P(chi2 > 25) ~ 1.4e-4.
   EXPECT_LT(chi2, 25.0);
@@ -170,6 +173,11 @@ TEST(PolicyMlp, RejectsMismatchedArguments) {
   EXPECT_THROW(pi.logProbHvp(theta, X, {0, 1}, Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2),
                              Eigen::VectorXd::Ones(3)),
                std::invalid_argument);
+  Eigen::VectorXd th = theta;
+  EXPECT_THROW(pi.logProbGradient(th, X, {0, 1}, Eigen::VectorXd::Ones(2), th), std::invalid_argument);
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(pi.numParameters());
+  EXPECT_THROW(pi.logProbHvp(theta, X, {0, 1}, Eigen::VectorXd::Ones(2), Eigen::VectorXd::Ones(2), v, v),
+               std::invalid_argument);
 }
 
 TEST(PolicyMlpConfig, FieldsRoundTripAndChecks) {
@@ -203,6 +211,44 @@ TEST(PolicyMlpConfig, FieldsRoundTripAndChecks) {
   EXPECT_EQ(docs[0].key, "hidden");
   EXPECT_EQ(docs[0].default_value, "[64,64]");
   EXPECT_FALSE(docs[1].doc.empty());
+}
+
+}  // namespace
+}  // namespace uabs::policy
+
+namespace uabs::policy {
+namespace {
+
+TEST(PolicyMlpTanh, MatchesStdTanh) {
+  std::vector<double> x;
+  for (double e = -300; e <= 3; e += 0.01) {
+    x.push_back(std::pow(10.0, e));
+    x.push_back(-std::pow(10.0, e));
+  }
+  for (double t = -0.2; t <= 0.2; t += 1e-4) x.push_back(t);  // around the branch switch at |x| = 0.1
+  x.push_back(0.1);
+  x.push_back(-0.1);
+  x.push_back(0.0);
+  x.push_back(800.0);
+  x.push_back(-800.0);
+  x.push_back(1.0);  // odd count: the scalar tail runs too
+  std::vector<double> y = x;
+  detail::tanhInPlace(y.data(), static_cast<Eigen::Index>(y.size()));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double ref = std::tanh(x[i]);
+    ASSERT_EQ(std::signbit(y[i]), std::signbit(ref)) << x[i];
+    if (ref != 0.0) worst = std::max(worst, std::abs(y[i] - ref) / std::abs(ref));
+    else EXPECT_EQ(y[i], 0.0);
+  }
+  EXPECT_LT(worst, 1e-15);
+  double special[4] = {-0.0, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::quiet_NaN()};
+  detail::tanhInPlace(special, 4);
+  EXPECT_TRUE(special[0] == 0.0 && std::signbit(special[0]));
+  EXPECT_EQ(special[1], 1.0);
+  EXPECT_EQ(special[2], -1.0);
+  EXPECT_TRUE(std::isnan(special[3]));
 }
 
 }  // namespace

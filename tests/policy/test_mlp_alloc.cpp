@@ -1,12 +1,16 @@
 // probabilities() and sample() must not touch the heap: the environment loop calls them
-// once per step per UABS. Counts calls to malloc (which operator new and Eigen's
-// allocator both end in) by interposing glibc's malloc in this test binary.
+// once per step per UABS. Warm batch calls must not either, beyond their result (Eigen's
+// GEMM packing buffers would otherwise go to the heap and cost page faults per call).
+// Counts calls to malloc (which operator new and Eigen's allocator both end in) by
+// interposing glibc's malloc in this test binary.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <vector>
 
 #include "policy/helpers.hpp"
 #include "uabs/core/rng.hpp"
@@ -78,6 +82,27 @@ TEST(PolicyMlpAlloc, SingleStatePassesDoNotAllocate) {
     }
     EXPECT_TRUE(std::isfinite(sum));
   }
+}
+
+TEST(PolicyMlpAlloc, WarmBatchCallsAllocateNothingButTheirResult) {
+  const MlpPolicy pi(66, 9, MlpConfig{{64, 64}, 0.01});
+  Rng rng(42);
+  const Eigen::VectorXd theta = pi.initialParameters(rng);
+  const Eigen::Index T = 300;  // two chunks
+  const Eigen::MatrixXd X = testing::randomInputs(rng, T, 66);
+  const std::vector<int> actions = testing::randomActions(rng, T, 9);
+  const Eigen::VectorXd alpha = testing::randomVector(rng, T);
+  const Eigen::VectorXd v = testing::randomVector(rng, pi.numParameters());
+  Eigen::VectorXd grad, hv, g_alpha;
+  pi.logProbGradient(theta, X, actions, alpha, grad);  // warm-up: sizes the workspace
+  pi.logProbHvp(theta, X, actions, alpha, alpha, v, hv, &g_alpha);
+  MallocCounter counter;
+  pi.logProbGradient(theta, X, actions, alpha, grad);
+  pi.logProbHvp(theta, X, actions, alpha, alpha, v, hv, &g_alpha);
+  EXPECT_EQ(counter.count(), 0);
+  const Eigen::VectorXd l = pi.logProbabilities(theta, X, actions);
+  EXPECT_EQ(counter.count(), 1);  // the returned vector
+  g_sink = const_cast<double*>(l.data());
 }
 #else
 TEST(PolicyMlpAlloc, SingleStatePassesDoNotAllocate) { GTEST_SKIP() << "malloc counting needs glibc"; }

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "policy/helpers.hpp"
@@ -46,7 +49,8 @@ struct Problem {
     // Scale the weights up (x2.5) and give the biases random values.
     theta *= 2.5;
     for (int k = 1; k < static_cast<int>(pi.widths().size()); ++k)
-      for (int i = 0; i < pi.widths()[static_cast<std::size_t>(k)]; ++i) theta[pi.biasOffset(k) + i] = 0.5 * rng.normal();
+      for (int i = 0; i < pi.widths()[static_cast<std::size_t>(k)]; ++i)
+        theta[pi.biasOffset(k) + i] = 0.5 * rng.normal();
     X = randomInputs(rng, T, input_dim);
     actions = randomActions(rng, T, num_actions);
   }
@@ -232,6 +236,51 @@ TEST(PolicyMlpDerivatives, FullHessianOfExpObjectiveMatchesFiniteDifferences) {
     }
     EXPECT_LT(relativeError(g_out, g_fd), 1e-6) << shapeName(hidden);
   }
+}
+
+}  // namespace
+}  // namespace uabs::policy
+
+namespace uabs::policy {
+namespace {
+
+// Batches are processed in column chunks (about 230 rows for width 66); a long batch must
+// give the same results as the sum of its rows taken one at a time.
+TEST(PolicyMlpDerivatives, LongBatchesEqualSumsOfSingleRows) {
+  const Index T = 530;
+  const Problem p({64, 32}, 66, 9, T, 600);
+  Rng rng(601);
+  const VectorXd alpha = randomVector(rng, T);
+  const VectorXd beta = randomVector(rng, T);
+  const VectorXd v = randomVector(rng, p.pi.numParameters());
+
+  const VectorXd l = p.pi.logProbabilities(p.theta, p.X, p.actions);
+  VectorXd g_alpha;
+  const VectorXd g = p.pi.logProbGradient(p.theta, p.X, p.actions, alpha);
+  const VectorXd hv = p.pi.logProbHvp(p.theta, p.X, p.actions, alpha, beta, v, &g_alpha);
+
+  VectorXd g_sum = VectorXd::Zero(g.size());
+  VectorXd hv_sum = VectorXd::Zero(g.size());
+  for (Index t = 0; t < T; ++t) {
+    const MatrixXd x = p.X.row(t);
+    const std::vector<int> a{p.actions[static_cast<std::size_t>(t)]};
+    EXPECT_NEAR(l[t], p.pi.logProbabilities(p.theta, x, a)[0], 1e-12) << t;
+    g_sum += p.pi.logProbGradient(p.theta, x, a, alpha.segment(t, 1));
+    hv_sum += p.pi.logProbHvp(p.theta, x, a, alpha.segment(t, 1), beta.segment(t, 1), v);
+  }
+  EXPECT_LT(relativeError(g, g_sum), 1e-12);
+  EXPECT_LT(relativeError(g_alpha, g_sum), 1e-12);
+  EXPECT_LT(relativeError(hv, hv_sum), 1e-12);
+
+  // The out-parameter overloads give the same, and reuse a correctly sized output.
+  VectorXd out = VectorXd::Constant(g.size(), 7.0);
+  const double* data = out.data();
+  p.pi.logProbGradient(p.theta, p.X, p.actions, alpha, out);
+  EXPECT_EQ(out, g);
+  EXPECT_EQ(out.data(), data);
+  p.pi.logProbHvp(p.theta, p.X, p.actions, alpha, beta, v, out);
+  EXPECT_EQ(out, hv);
+  EXPECT_EQ(out.data(), data);
 }
 
 }  // namespace
