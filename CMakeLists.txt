@@ -12,6 +12,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(UABS_WERROR "Treat compiler warnings as errors" ON)
 option(UABS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UABS_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# AUTO: use AVX2 + FMA (x86-64-v3) when the build machine has them (about 1.7x faster
+# policy passes); OFF: portable SSE2 code. Runs record the choice (environment.json).
+set(UABS_ARCH "AUTO" CACHE STRING "Instruction set: AUTO, x86-64-v3 or OFF")
 
 # --- Dependencies: Debian packages only (tools/install-deps.sh) -----------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -23,6 +26,23 @@ if(NOT DEFINED SUMO_DIR AND EXISTS /usr/share/sumo/cmake)
   set(SUMO_DIR /usr/share/sumo/cmake)
 endif()
 find_package(SUMO REQUIRED)   # SUMO::libsumocpp (embedded), SUMO::libtracicpp (TraCI client)
+
+if(UABS_ARCH STREQUAL "AUTO")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs("int main() { return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")) ? 0 : 1; }"
+                        UABS_HOST_HAS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(UABS_HOST_HAS_X86_64_V3)
+    set(UABS_ARCH_FLAGS "-march=x86-64-v3")
+  endif()
+elseif(NOT UABS_ARCH STREQUAL "OFF")
+  set(UABS_ARCH_FLAGS "-march=${UABS_ARCH}")
+endif()
+if(UABS_ARCH_FLAGS)
+  add_compile_options(${UABS_ARCH_FLAGS})
+endif()
+message(STATUS "uabs: instruction set flags '${UABS_ARCH_FLAGS}'")
 
 # --- Warnings, shared by every target of the project -----------------------------------
 add_library(uabs_warnings INTERFACE)
