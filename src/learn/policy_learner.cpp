@@ -54,7 +54,10 @@ TaskOutcome PolicyLearner::runTask(const TaskRun& run) {
       break;
     }
   }
-  if (!out.aborted) finishTask(run.index, theta0, theta, std::move(kept), out.best_episode, out);
+  if (!out.aborted) {
+    out.theta_star = theta;
+    finishTask(run.index, theta0, theta, std::move(kept), out.best_episode, out);
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

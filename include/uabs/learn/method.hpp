@@ -67,7 +67,8 @@ struct TaskOutcome {
   int best_episode = 0;              ///< n* = argmax_n packets
   bool aborted = false;              ///< stopped before N episodes (the task must be re-run)
   std::vector<Vec2> initial_trajectory;  ///< argmax rollout of theta_i^0 (learners, if asked)
-  std::optional<Eigen::VectorXd> theta0; ///< theta_i^0 (learners)
+  std::optional<Eigen::VectorXd> theta0;      ///< theta_i^0 (learners)
+  std::optional<Eigen::VectorXd> theta_star;  ///< theta*_i after the N episodes (learners)
   std::optional<MetaUpdateStats> meta;   ///< CoMPS only
   double seconds = 0.0;
   double meanPackets() const;

@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "process.hpp"
+#include "uabs/core/config_fields.hpp"
+#include "uabs/service/experiment_config.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using uabs::testing_support::runUabs;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("uabs_test_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+std::vector<nlohmann::json> readLines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> out;
+  std::string line;
+  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));  // throws on a torn line
+  return out;
+}
+
+TEST(Cli, RunWritesResolvedConfigAndEpisodeLogs) {
+  const fs::path out = scratch("run");
+  const auto r = runUabs({"run", "toy", "--method", "conventional", "--seed", "3", "-K", "2", "-N", "4", "--out", out.string(),
+                          "--log-steps"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // config.json is complete: reading it back gives the same configuration.
+  const auto config = uabs::service::loadExperimentConfig((out / "config.json").string());
+  EXPECT_EQ(config.experiment.seeds, std::vector<std::uint64_t>{3});
+  EXPECT_EQ(config.experiment.tasks, 2);
+  EXPECT_TRUE(config.task.radio.los_a.has_value());  // resolved preset constants
+  EXPECT_EQ(uabs::service::resolvedJson(config), uabs::config::loadJsonFile((out / "config.json").string()));
+  const fs::path pair = out / "conventional" / "seed_3";
+  const auto episodes = readLines(pair / "episodes.jsonl");
+  ASSERT_EQ(episodes.size(), 8u);
+  for (const auto& e : episodes) {
+    EXPECT_EQ(e["trajectory"].size(), 61u);
+    EXPECT_LE(e["packets"].get<double>(), e["packets_made"].get<double>());
+  }
+  EXPECT_EQ(episodes[5]["task"], 1);
+  EXPECT_EQ(episodes[5]["episode"], 1);
+  const auto steps = readLines(pair / "steps.jsonl");
+  ASSERT_EQ(steps.size(), 8u * 60u);
+  int received = 0;
+  for (const auto& s : steps)
+    for (const auto& v : s["vehicles"]) {
+      received += v["packet_received"].get<bool>() ? 1 : 0;
+      EXPECT_TRUE(v.contains("snr_db") && v.contains("elevation_deg") && v.contains("los") && v.contains("path_loss_db"));
+      if (v["packet_received"].get<bool>()) {
+        EXPECT_TRUE(v["covered"].get<bool>() && v["packet_made"].get<bool>());
+      }
+    }
+  double packets = 0;
+  for (const auto& e : episodes) packets += e["packets"].get<double>();
+  EXPECT_EQ(received, static_cast<int>(packets));  // the step log accounts for every packet
+  EXPECT_TRUE(fs::exists(pair / "done.json"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+TEST(Cli, RerunningAFinishedExperimentRedoesNothing) {
+  const fs::path out = scratch("resume");
+  ASSERT_EQ(runUabs({"experiment", "toy", "--methods", "hover,random", "--seeds", "2", "-K", "2", "-N", "3", "--out",
+                     out.string()})
+                .exit_code,
+            0);
+  const auto before = fs::last_write_time(out / "random" / "seed_1" / "episodes.jsonl");
+  const auto r = runUabs({"experiment", "toy", "--methods", "hover,random", "--seeds", "2", "-K", "2", "-N", "3", "--out",
+                          out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 (seed, method) pairs to run, 4 already done"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::last_write_time(out / "random" / "seed_1" / "episodes.jsonl"), before);
+  // A different configuration in the same folder is refused, naming the file.
+  const auto other = runUabs({"experiment", "toy", "--methods", "hover", "--seeds", "2", "-K", "3", "-N", "3", "--out",
+                              out.string()});
+  EXPECT_NE(other.exit_code, 0);
+  EXPECT_NE(other.output.find("config.json"), std::string::npos) << other.output;
+}
+
+TEST(Cli, BadConfigurationsNameTheFileAndKey) {
+  const fs::path dir = scratch("bad");
+  fs::create_directories(dir);
+  auto check = [&](const std::string& text, const std::string& expect) {
+    const fs::path file = dir / "c.json";
+    std::ofstream(file) << text;
+    const auto r = runUabs({"config", file.string()});
+    EXPECT_NE(r.exit_code, 0) << text;
+    EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(expect), std::string::npos) << r.output;
+  };
+  check(R"({"preset": "toy", "task": {"c_maxx": 3}})", "task.c_maxx: unknown key");
+  check(R"({"preset": "toy", "task": {"p_msg": 1.5}})", "task.p_msg: must be in [0, 1]");
+  check(R"({"preset": "toy", "reinforce": {"discount": 0}})", "reinforce.discount");
+  check(R"({"preset": "toy", "task": {"uabs": {"start": [99, 0]}}})", "task.uabs: start position lies outside the area");
+  check(R"({"preset": "toy", "experiment": {"methods": ["comps", "maml"]}})", "experiment.methods[1]");
+  check(R"({"preset": "nope"})", "unknown preset");
+  check(R"({"preset": "toy",)", "not valid JSON");
+  const auto missing = runUabs({"config", (dir / "missing.json").string()});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find("missing.json: cannot open"), std::string::npos) << missing.output;
+  const auto set = runUabs({"config", "toy", "--set", "radio.bogus=1"});
+  EXPECT_NE(set.exit_code, 0);
+}
+
+TEST(Cli, DescribeListsTableOneParameters) {
+  const auto r = runUabs({"config", "--describe"});
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* key : {"task.c_max", "task.p_msg", "task.uabs.speed_mps", "task.radio.tx_power_dbm", "task.radio.noise_dbm",
+                          "task.radio.tx_gain_db", "task.radio.rx_gain_db", "task.radio.snr_threshold_db",
+                          "task.radio.carrier_ghz", "task.step_s", "reinforce.learning_rate", "reinforce.discount",
+                          "comps.meta_learning_rate", "experiment.tasks", "experiment.episodes",
+                          "scenario.toy.vehicle_speed_mps"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key;
+}
+
+}  // namespace
