@@ -31,10 +31,10 @@ class ExperienceStore;
 
 struct CompsConfig {
   double meta_learning_rate = 1e-4;          ///< kappa (Table I)
-  int meta_iterations = 20;                  ///< I_meta: meta-gradient steps after each task
-  int meta_batch_tasks = 5;                  ///< B: tasks sampled per meta-gradient step
+  int meta_iterations = 400;                 ///< I_meta: meta-gradient steps after each task
+  int meta_batch_tasks = 2;                  ///< B: tasks sampled per meta-gradient step
   std::optional<double> inner_learning_rate; ///< eta of eq. (13); null = REINFORCE's eta
-  double importance_clip = 2.0;              ///< c: rho_t is truncated at c (0 = no truncation)
+  double importance_clip = 10.0;             ///< c: rho_t is truncated at c (0 = no truncation)
   bool second_order = true;                  ///< differentiate through the inner step
   OptimizerConfig meta_optimizer;            ///< update rule of eq. (15)
   int max_stored_tasks = 0;                  ///< 0 = keep every task; else a uniform reservoir of this size
