@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "uabs/core/binary_io.hpp"
+#include "uabs/core/build_info.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
@@ -132,6 +133,7 @@ config::Json comparable(config::Json j) {
 
 ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& out, const ExperimentOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const std::string started = nowIso8601();
   makeDirectories(out);
   const config::Json resolved = resolvedJson(config);
   const fs::path config_file = out / "config.json";
@@ -221,6 +223,17 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& o
   if (progress) progress->finish();
   if (!result.stopped) writeSummary(out);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // One line per invocation: when, on what, built how, how long, what it did.
+  JsonlWriter(out / "invocations.jsonl")
+      .write(config::Json{{"started", started},
+                          {"finished", nowIso8601()},
+                          {"wall_seconds", round3(result.seconds)},
+                          {"workers", workers},
+                          {"pairs_run", result.pairs_run},
+                          {"pairs_skipped", result.pairs_skipped},
+                          {"stopped", result.stopped},
+                          {"build", buildInfo()},
+                          {"machine", machineInfo()}});
   return result;
 }
 
