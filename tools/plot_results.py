@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Figures of a uabs run folder (Python 3 + matplotlib only).
+
+  plot_results.py RUN_DIR --out PREFIX [--title T] [--rollouts 0,10,25,49]
+      PREFIX_packets.png       packets per episode (mean over the N episodes of task i)
+                               versus i, mean and std band over seeds, one line per method,
+                               reference policies dashed; above it, the initial trajectory
+                               from CoMPS's theta_i^0 for a few i (the paper's Fig. 3 / 4)
+  plot_results.py RUN_DIR --out PREFIX --trajectory METHOD:SEED:TASK [--net NET.xml[.gz]]
+      PREFIX_trajectory.png    first and last UABS trajectory of that task over the road
+                               network of its net (default: the net in config.json)
+
+Everything is read from the run folder (summary.json, tasks.jsonl, episodes.jsonl,
+config.json), so any figure can be re-made from the folder alone.
+"""
+import argparse
+import gzip
+import json
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+LEARNERS = ["comps", "transfer", "conventional"]
+REFERENCES = ["greedy", "random", "hover"]
+COLORS = {"comps": "tab:red", "transfer": "tab:blue", "conventional": "tab:green",
+          "greedy": "black", "random": "tab:gray", "hover": "tab:brown"}
+LABELS = {"comps": "CoMPS (meta-RL)", "transfer": "transfer RL", "conventional": "conventional RL",
+          "greedy": "greedy (reference)", "random": "random (reference)", "hover": "hover (reference)"}
+
+
+def read_jsonl(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def area_of(config):
+    a = config["task"]["area"]
+    return a["x_min"], a["y_min"], a["x_max"], a["y_max"]
+
+
+def net_file_of(run_dir, config):
+    scenario = config.get("scenario", {})
+    for key in ("net_file", "net"):
+        if scenario.get("sumo", {}).get(key):
+            return scenario["sumo"][key]
+    tasks = os.path.join(run_dir, "tasks.json")
+    if os.path.exists(tasks):
+        for t in load(tasks):
+            for key in ("net_file", "net"):
+                if t.get(key):
+                    return t[key]
+    return None
+
+
+def draw_net(ax, net_path):
+    opener = gzip.open if net_path.endswith(".gz") else open
+    with opener(net_path, "rb") as f:
+        root = ET.parse(f).getroot()
+    for edge in root.iter("edge"):
+        if edge.get("function") == "internal":
+            continue
+        for lane in edge.iter("lane"):
+            pts = [tuple(map(float, p.split(","))) for p in lane.get("shape", "").split()]
+            if len(pts) >= 2:
+                xs, ys = zip(*[(p[0], p[1]) for p in pts])
+                ax.plot(xs, ys, color="0.8", linewidth=0.6, zorder=1)
+            break  # one lane per edge is enough for a map
+
+
+def draw_area(ax, config):
+    x0, y0, x1, y1 = area_of(config)
+    ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], color="0.5", linewidth=0.8, linestyle=":")
+    ax.set_xlim(x0 - 0.03 * (x1 - x0), x1 + 0.03 * (x1 - x0))
+    ax.set_ylim(y0 - 0.03 * (y1 - y0), y1 + 0.03 * (y1 - y0))
+    ax.set_aspect("equal")
+
+
+def plot_packets(run_dir, out, title, rollouts):
+    summary = load(os.path.join(run_dir, "summary.json"))
+    config = load(os.path.join(run_dir, "config.json"))
+    methods = summary["methods"]
+    comps_tasks = None
+    seed0 = config["experiment"]["seeds"][0]
+    path = os.path.join(run_dir, "comps", "seed_%d" % seed0, "tasks.jsonl")
+    if "comps" in methods and os.path.exists(path):
+        comps_tasks = {t["task"]: t for t in read_jsonl(path)}
+    rollouts = [i for i in rollouts if comps_tasks and i in comps_tasks and "initial_trajectory" in comps_tasks[i]]
+    n_top = len(rollouts)
+    fig = plt.figure(figsize=(max(8, 2.2 * n_top), 7.5 if n_top else 5))
+    if n_top:
+        grid = fig.add_gridspec(2, n_top, height_ratios=[1, 1.6], hspace=0.35)
+        for k, i in enumerate(rollouts):
+            ax = fig.add_subplot(grid[0, k])
+            draw_area(ax, config)
+            traj = comps_tasks[i]["initial_trajectory"]
+            xs, ys = zip(*traj)
+            ax.plot(xs, ys, color="black", linewidth=1.5)
+            ax.plot(xs[0], ys[0], "o", color="tab:red", markersize=4)
+            ax.set_title("i = %d (%s)" % (i, comps_tasks[i].get("task_id", "")), fontsize=8)
+            ax.tick_params(labelsize=6)
+        ax_main = fig.add_subplot(grid[1, :])
+    else:
+        ax_main = fig.add_subplot(1, 1, 1)
+    for m in LEARNERS + REFERENCES:
+        if m not in methods:
+            continue
+        mean = methods[m]["curve_mean"]
+        std = methods[m]["curve_std"]
+        xs = list(range(len(mean)))
+        dashed = m in REFERENCES
+        ax_main.plot(xs, mean, color=COLORS[m], linestyle="--" if dashed else "-", linewidth=1.2 if dashed else 1.8,
+                     label="%s (%d seeds)" % (LABELS[m], methods[m]["seeds"]))
+        if not dashed:
+            lo = [a - b for a, b in zip(mean, std)]
+            hi = [a + b for a, b in zip(mean, std)]
+            ax_main.fill_between(xs, lo, hi, color=COLORS[m], alpha=0.18, linewidth=0)
+    ax_main.set_xlabel("task index i")
+    ax_main.set_ylabel("packets per episode (mean over N = %d episodes)" % summary["episodes"])
+    ax_main.grid(alpha=0.3)
+    ax_main.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    if n_top:
+        fig.text(0.5, 0.62, "initial trajectory from CoMPS's meta-learned theta_i^0 (seed %d)" % seed0,
+                 ha="center", fontsize=8)
+    fig.savefig(out + "_packets.png", dpi=130, bbox_inches="tight")
+    print(out + "_packets.png")
+
+
+def plot_trajectory(run_dir, out, spec, net, title):
+    method, seed, task = spec.split(":")
+    config = load(os.path.join(run_dir, "config.json"))
+    episodes = [e for e in read_jsonl(os.path.join(run_dir, method, "seed_" + seed, "episodes.jsonl"))
+                if e["task"] == int(task) and "trajectory" in e]
+    if not episodes:
+        sys.exit("no logged trajectory for %s (log.trajectories must be all or first_last)" % spec)
+    fig, ax = plt.subplots(figsize=(9, 6))
+    net = net or net_file_of(run_dir, config)
+    if net and os.path.exists(net):
+        draw_net(ax, net)
+    draw_area(ax, config)
+    first, last = episodes[0], episodes[-1]
+    for e, color, label in ((first, "tab:gray", "episode %d" % first["episode"]),
+                            (last, "tab:red", "episode %d" % last["episode"])):
+        xs, ys = zip(*e["trajectory"])
+        ax.plot(xs, ys, color=color, linewidth=1.6, label="%s: %d packets" % (label, e["packets"]), zorder=3)
+    ax.plot(first["trajectory"][0][0], first["trajectory"][0][1], "o", color="black", zorder=4, label="p_u[0]")
+    ax.legend(fontsize=8)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title or "UABS trajectory, %s seed %s task %s (%s)" % (method, seed, task, last.get("task_id", "")))
+    fig.savefig(out + "_trajectory.png", dpi=130, bbox_inches="tight")
+    print(out + "_trajectory.png")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("run_dir")
+    p.add_argument("--out", required=True, help="output prefix, e.g. docs/figures/toy")
+    p.add_argument("--title", default="")
+    p.add_argument("--rollouts", default="0,5,10,25,49", help="task indices of the initial-trajectory panels")
+    p.add_argument("--trajectory", help="METHOD:SEED:TASK: plot that task's trajectories over its net instead")
+    p.add_argument("--net", help="net file for --trajectory (default: from the run's configuration)")
+    a = p.parse_args()
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    if a.trajectory:
+        plot_trajectory(a.run_dir, a.out, a.trajectory, a.net, a.title)
+    else:
+        plot_packets(a.run_dir, a.out, a.title, [int(x) for x in a.rollouts.split(",") if x != ""])
+
+
+if __name__ == "__main__":
+    main()
