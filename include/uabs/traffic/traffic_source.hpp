@@ -17,6 +17,8 @@
 
 namespace uabs::traffic {
 
+class LiveView;  // live_view.hpp
+
 /// Index of a vehicle in its source's name table (stable for the lifetime of the source).
 using VehicleId = std::uint32_t;
 
@@ -59,6 +61,10 @@ class TrafficSource {
 
   /// One-line description for logs ("scripted: 3 vehicles", "libsumo: run.sumocfg", ...).
   virtual std::string describe() const = 0;
+
+  /// The live view (sumo-gui) of this source, or nullptr when it has none. In GUI mode the
+  /// env calls liveView()->show(...) after reset() and after every step() (live_view.hpp).
+  virtual LiveView* liveView() { return nullptr; }
 };
 
 }  // namespace uabs::traffic

@@ -1,0 +1,129 @@
+#pragma once
+/// \file sumo_traffic.hpp
+/// Live SUMO traffic behind the TrafficSource interface (library uabs_sumo).
+///
+/// One implementation over two SUMO APIs: embedded libsumo (SumoBackend::Embedded, the
+/// default and the fastest) and a TraCI client (SumoBackend::Traci) that launches a
+/// `sumo` / `sumo-gui` server on a free port or connects to one already running, as one
+/// client among several. For the same configuration and SUMO seed both give the same
+/// positions, bit for bit.
+///
+/// What the env does with a source (any TrafficSource):
+/// \code
+///   auto source = uabs::traffic::makeSumoTraffic(config, T);   // nothing runs yet
+///   for each episode n:
+///     source->reset(seed_n);            // (re)loads SUMO with an explicit --seed
+///     [gui] source->liveView()->show(p_u[0], radius, covered);
+///     for t = 1..T:
+///       source->step();
+///       frame = source->vehicles();     // ground users on the road, sorted by id
+///       [gui] source->liveView()->show(p_u[t], radius, covered);
+///   source.reset();                     // closes SUMO (and its server)
+/// \endcode
+///
+/// Limits (docs/sumo.md): libsumo holds one simulation per process and is not thread
+/// safe: a second embedded source that starts while one is live throws SimulationError
+/// (use backend traci for several simulations at once). libtraci is not thread safe
+/// either: use all TraCI sources of a process from one thread at a time.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "uabs/traffic/live_view.hpp"
+#include "uabs/traffic/sumo_config.hpp"
+#include "uabs/traffic/synthetic_demand.hpp"
+#include "uabs/traffic/trace.hpp"
+#include "uabs/traffic/traffic_source.hpp"
+
+namespace uabs::traffic {
+
+/// Live SUMO traffic. The ground users are the scenario's own vehicles selected by the
+/// penetration rate plus the demand's vehicles; every other vehicle is background
+/// traffic. Time t = 0 is `warmup_s` after the scenario's begin; each step() advances
+/// SUMO by `step_length_s`.
+class SumoTraffic final : public TrafficSource {
+ public:
+  /// Checks the configuration and the scenario files (a missing or malformed file is a
+  /// ConfigError / SimulationError naming it); SUMO starts at the first reset().
+  explicit SumoTraffic(SumoTrafficConfig config);
+  ~SumoTraffic() override;
+  SumoTraffic(const SumoTraffic&) = delete;
+  SumoTraffic& operator=(const SumoTraffic&) = delete;
+
+  void reset(std::uint64_t seed) override;
+  void step() override;
+  int time() const override;
+  const VehicleFrame& vehicles() const override;
+  const std::string& name(VehicleId id) const override;
+  double stepLength() const override;
+  bool deterministic() const override;
+  std::string describe() const override;
+  LiveView* liveView() override;
+
+  /// Ends the simulation (and a launched server); frees the embedded slot. A later
+  /// reset() starts SUMO again.
+  void close();
+  bool running() const;
+
+  /// The SUMO --seed of the current episode, and the one episode seed `seed` maps to.
+  std::uint32_t sumoSeed() const;
+  std::uint32_t sumoSeedFor(std::uint64_t seed) const;
+
+  /// TraCI: the server's port (to connect further clients to a launched server); 0 for embedded.
+  int port() const;
+  /// TraCI launch: the server's process id; 0 otherwise.
+  int serverPid() const;
+
+  /// The operating area: the configured one, else the net boundary (needs a started
+  /// simulation for the latter: call after reset()).
+  Area area() const;
+  /// The net as the synthetic generator sees it (needs a started simulation).
+  NetInfo netInfo();
+  /// Routes between two edges as SUMO would (needs a started simulation); empty if none.
+  RouteFound findRoute(const std::string& from, const std::string& to, const std::string& vtype = {});
+
+  /// Whether a vehicle (by this source's id) came from the demand / the scenario.
+  bool isDemandVehicle(VehicleId id) const;
+  /// Scenario vehicles seen departing this episode, and how many were made ground users.
+  std::size_t scenarioVehiclesDeparted() const;
+  std::size_t scenarioGroundUsersDeparted() const;
+
+  /// Warnings of the last reset (skipped ground users, dropped additional files, ...).
+  const std::vector<std::string>& warnings() const;
+  /// The SUMO arguments of the last start/load (without the binary).
+  const std::vector<std::string>& arguments() const;
+  const SumoTrafficConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The factory the env calls for a SUMO task: a live SumoTraffic (mode live, or GUI), or a
+/// record-once/replay source (mode replay) that records `horizon_steps` steps per SUMO
+/// seed. GUI mode forces backend traci, server launch, the sumo-gui binary and live mode.
+std::unique_ptr<TrafficSource> makeSumoTraffic(const SumoTrafficConfig& config, int horizon_steps);
+
+/// The configuration the factory actually runs (GUI overrides applied); for logs.
+SumoTrafficConfig effectiveConfig(const SumoTrafficConfig& config);
+
+/// A stable identity of a task's traffic (everything that changes the positions; not
+/// the backend, timeouts, GUI or output folder): the key of its traces.
+std::string trafficKey(const SumoTrafficConfig& config);
+
+/// Reads the net of a scenario through SUMO (edges, boundary). Starts and closes its own
+/// simulation (with the configured backend).
+NetInfo readNetInfo(const SumoConfig& sumo);
+
+/// The paper's urban task stream on a scenario: K synthetic tasks from one seed, routed by
+/// SUMO (one short simulation is started for the routing and closed again).
+std::vector<SyntheticTask> generateSyntheticTasks(const SumoConfig& sumo, const SyntheticDemandConfig& demand, int k,
+                                                  std::uint64_t seed);
+
+/// The SumoTrafficConfig of one synthetic task over a scenario: demand, area, name; the
+/// rest from `base` (its penetration rate is left as is, so background stays background).
+SumoTrafficConfig synthesizedTaskConfig(const SumoTrafficConfig& base, const SyntheticTask& task);
+
+}  // namespace uabs::traffic

@@ -1,0 +1,156 @@
+#pragma once
+/// \file trace.hpp
+/// Trace record and replay. UABS actions do not change the traffic, so the ground users'
+/// positions of a task for one SUMO seed can be recorded once and replayed in every
+/// episode that uses that seed: replay gives the live positions bit for bit, at the cost
+/// of a memory copy per step.
+///
+/// File format (version 1, little-endian, all integers unsigned unless said):
+/// \verbatim
+///   magic        8 bytes  "UABSTRC\0"
+///   version      u32      1
+///   flags        u32      0 (reserved)
+///   step_length  f64      seconds per step
+///   sumo_seed    u64      the SUMO --seed the traffic was recorded with
+///   key          u32 length + bytes   what traffic this is (the source's identity)
+///   source       u32 length + bytes   describe() of the recording source
+///   names        u32 count, then per name: u32 length + bytes (SUMO vehicle id)
+///   frames       u32 count (= recorded steps + 1: t = 0 .. steps)
+///                per frame: u32 n, then n x (u32 name index, f64 x, f64 y)
+///   checksum     u64      FNV-1a 64 of every byte before it
+/// \endverbatim
+/// Positions are stored as the doubles the source gave (no quantisation). A reader
+/// rejects a bad magic, an unknown version, a truncated file or a checksum mismatch with
+/// an error that names the file.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "uabs/traffic/traffic_source.hpp"
+
+namespace uabs::traffic {
+
+/// One recorded episode of traffic.
+struct Trace {
+  static constexpr std::uint32_t kVersion = 1;
+
+  double step_length_s = 1.0;
+  std::uint64_t sumo_seed = 0;
+  std::string key;                 ///< identity of the traffic (config hash etc.)
+  std::string source;              ///< describe() of the source it was recorded from
+  std::vector<std::string> names;  ///< name table; GroundVehicle::id indexes it
+  std::vector<VehicleFrame> frames;  ///< frames[t], t = 0 .. steps()
+
+  int steps() const noexcept { return frames.empty() ? 0 : static_cast<int>(frames.size()) - 1; }
+};
+
+/// Serialises a trace (the format above).
+std::string encodeTrace(const Trace& trace);
+/// Parses a trace; `what` names the origin (a file) in error messages.
+Trace decodeTrace(std::string_view bytes, const std::string& what);
+
+/// Writes a trace atomically (writeFileAtomic); throws IoError naming the file.
+void writeTrace(const std::filesystem::path& path, const Trace& trace);
+/// Reads a trace; throws IoError (cannot read) or Error (malformed) naming the file.
+Trace readTrace(const std::filesystem::path& path);
+
+/// Runs `source` from reset(seed) for `steps` steps and records what it yields. Names are
+/// numbered in order of first appearance. `sumo_seed` and `key` are stored as given.
+Trace recordTrace(TrafficSource& source, std::uint64_t seed, int steps, std::uint64_t sumo_seed = 0,
+                  std::string key = {});
+
+/// Replays traces. reset(seed) picks the trace for `seed` (through `lookup`); step()
+/// advances through it; stepping past its end throws SimulationError. Vehicle ids index
+/// this source's own name table, which grows as traces bring new names, exactly as a live
+/// source's does: replaying the traces a live source was recorded from, in the same
+/// order, yields the same ids, names and positions.
+class TraceReplay final : public TrafficSource {
+ public:
+  /// Gives the trace for an episode seed (may load, record or throw).
+  using Lookup = std::function<std::shared_ptr<const Trace>(std::uint64_t seed)>;
+
+  /// Replays the same trace for every seed.
+  explicit TraceReplay(std::shared_ptr<const Trace> trace);
+  /// Replays the trace `lookup(seed)` at each reset(seed). `deterministic`: the lookup
+  /// gives the same traffic for every seed.
+  TraceReplay(Lookup lookup, std::string description, bool deterministic = false);
+
+  void reset(std::uint64_t seed) override;
+  void step() override;
+  int time() const override { return t_; }
+  const VehicleFrame& vehicles() const override;
+  const std::string& name(VehicleId id) const override { return names_.at(id); }
+  double stepLength() const override { return step_length_s_; }
+  bool deterministic() const override { return deterministic_; }
+  std::string describe() const override;
+
+  /// The trace of the current episode (nullptr before the first reset).
+  const Trace* current() const noexcept { return trace_.get(); }
+
+ private:
+  struct Prepared {
+    std::shared_ptr<const Trace> trace;
+    std::vector<VehicleFrame> frames;  ///< frames with this source's ids, sorted by id
+  };
+  const Prepared& prepare(const std::shared_ptr<const Trace>& trace);
+
+  std::shared_ptr<const Trace> fixed_;
+  Lookup lookup_;
+  bool deterministic_ = false;
+  std::string description_;
+  std::vector<std::string> names_;
+  std::unordered_map<std::string, VehicleId> ids_;
+  std::map<const Trace*, Prepared> prepared_;  ///< small: one entry per trace seen
+  std::shared_ptr<const Trace> trace_;
+  const Prepared* prep_ = nullptr;
+  double step_length_s_ = 1.0;
+  int t_ = 0;
+  VehicleFrame empty_;
+};
+
+/// Record-once, replay-after: a source that, for each SUMO seed, runs the live source once
+/// for `steps` steps, keeps the trace (in memory, and in `dir` if not empty) and replays
+/// it. A trace file found in `dir` from an earlier run is used without running SUMO, if
+/// its key, seed and length match. The live source is created on first need only.
+struct TraceCacheOptions {
+  std::filesystem::path dir;  ///< where trace files live; empty = memory only
+  std::string key;            ///< identity of the traffic; part of the file name (hashed)
+  int steps = 300;            ///< steps to record per seed (the episode horizon T)
+  std::size_t memory_traces = 8;  ///< traces kept in memory (most recently used)
+  /// Keep the live source between recordings (faster: reset by reload instead of a new
+  /// start) at the price of holding it, e.g. the one embedded SUMO of the process.
+  bool keep_live = false;
+};
+
+class LiveFactory {
+ public:
+  virtual ~LiveFactory() = default;
+  /// A new live source.
+  virtual std::unique_ptr<TrafficSource> make() = 0;
+  /// The SUMO seed a live source uses for episode seed `seed` (so a cached trace can be
+  /// found before anything runs).
+  virtual std::uint64_t sumoSeed(std::uint64_t seed) const = 0;
+  /// True if every episode seed maps to the same SUMO seed.
+  virtual bool fixedSeed() const = 0;
+  /// What the live source is ("libsumo: default.sumocfg, 23 synthetic ground users").
+  virtual std::string describe() const = 0;
+};
+
+/// Builds the record-once/replay source. The returned source's describe() reads
+/// "replay(<live description>)".
+std::unique_ptr<TrafficSource> makeRecordReplay(std::shared_ptr<LiveFactory> live, TraceCacheOptions options);
+
+/// The file name a cached trace gets: "<hash of key>-seed<sumo_seed>-T<steps>.uabstrace".
+std::string traceFileName(std::string_view key, std::uint64_t sumo_seed, int steps);
+
+/// FNV-1a 64 hash (used for the checksum and for file names).
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept;
+
+}  // namespace uabs::traffic
