@@ -23,7 +23,7 @@ struct Connection {
   SumoConfig config;                  ///< backend, server mode, host, port, clients, timeouts
   std::string error_log;              ///< SUMO's --error-log (read back to explain failures)
   std::string binary_path;            ///< launch: resolved executable
-  std::string run_dir;                ///< launch: the server's working directory and log folder
+  std::string run_dir;                ///< log folder (launch: also the server's working directory)
   std::string server_log;             ///< launch: the server's stdout/stderr
 };
 
@@ -44,7 +44,8 @@ class Api {
   virtual bool isOpen() const = 0;
 
   virtual double time() = 0;
-  virtual void stepTo(double t) = 0;
+  /// One simulation step (step_length_s).
+  virtual void step() = 0;
   /// Vehicles that departed / arrived in the last step.
   virtual void departedArrived(std::vector<std::string>& departed, std::vector<std::string>& arrived) = 0;
   /// Starts watching a vehicle's position (TraCI: a subscription; embedded: nothing).

@@ -5,15 +5,20 @@
 // connection, how positions and departures are fetched) are under #ifdef LIBTRACI.
 // Everything is in an anonymous namespace: the two compilations never meet at link time.
 
+#include <fcntl.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <limits>
+#include <sstream>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -30,19 +35,72 @@ namespace {
 
 namespace S = LIBSUMO_NAMESPACE;
 
-/// The last "Error: ..." lines SUMO wrote to its error log.
-std::string errorLines(const std::string& log, std::size_t lines = 4) {
-  if (log.empty()) return {};
-  std::ifstream in(log);
+/// SUMO's "Error: ..." messages (with their indented continuation lines) in `text`,
+/// the last `count` of them joined by " | ".
+std::string errorMessages(const std::string& text, std::size_t count = 4) {
   std::vector<std::string> errors;
+  std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("Error:", 0) == 0) errors.push_back(line);
+  bool in_error = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Error:", 0) == 0) {
+      errors.push_back(line);
+      in_error = true;
+    } else if (in_error && !line.empty() && line[0] == ' ') {
+      errors.back() += line;
+    } else {
+      in_error = false;
+    }
+  }
   std::string out;
-  const std::size_t from = errors.size() > lines ? errors.size() - lines : 0;
+  const std::size_t from = errors.size() > count ? errors.size() - count : 0;
   for (std::size_t k = from; k < errors.size(); ++k) out += (out.empty() ? "" : " | ") + errors[k];
   return out;
 }
+
+std::string fileText(const std::string& file) {
+  if (file.empty()) return {};
+  std::ifstream in(file);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+#ifndef LIBTRACI
+/// libsumo prints its errors to stderr and may not flush its --error-log when a start
+/// fails: while libsumo loads, stderr goes to a file, which is then read (and echoed).
+class StderrCapture {
+ public:
+  explicit StderrCapture(const std::string& file) : file_(file) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (saved_ >= 0 && fd >= 0) ::dup2(fd, 2);
+    if (fd >= 0) ::close(fd);
+  }
+  /// Restores stderr; returns what was written meanwhile and echoes it unless `silent`.
+  std::string finish(bool echo) {
+    if (saved_ < 0) return {};
+    std::fflush(stderr);
+    std::cerr.flush();
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    saved_ = -1;
+    std::string text = fileText(file_);
+    if (echo && !text.empty()) {
+      [[maybe_unused]] const ssize_t n = ::write(2, text.data(), text.size());
+    }
+    return text;
+  }
+  ~StderrCapture() { finish(true); }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+
+ private:
+  std::string file_;
+  int saved_ = -1;
+};
+#endif
 
 std::string numberText(double x) {
   char buf[64];
@@ -101,15 +159,25 @@ class ApiImpl final : public Api {
     }
     std::vector<std::string> cmd{"sumo"};
     cmd.insert(cmd.end(), args.begin(), args.end());
+    StderrCapture capture(c_.run_dir + "/libsumo-stderr.log");
     try {
       S::Simulation::start(cmd);
+      capture.finish(true);
     } catch (...) {
+      captured_ = capture.finish(false);
       try {
         S::Simulation::close();
       } catch (...) {
       }
       release();
-      rethrow("start");
+      open_ = true;  // for rethrow's message
+      try {
+        rethrow("start");
+      } catch (...) {
+        open_ = false;
+        captured_.clear();
+        throw;
+      }
     }
     open_ = true;
 #else
@@ -126,8 +194,19 @@ class ApiImpl final : public Api {
   }
 
   void load(const std::vector<std::string>& args) override {
+#ifndef LIBTRACI
+    StderrCapture capture(c_.run_dir + "/libsumo-stderr.log");
+    try {
+      call("reset (load)", [&] { S::Simulation::load(args); });
+      capture.finish(true);
+    } catch (const SimulationError& e) {
+      const std::string errors = errorMessages(capture.finish(false));
+      std::string text = e.what();
+      if (!errors.empty()) text += " [SUMO: " + errors + "]";
+      throw SimulationError(text);
+    }
+#else
     call("reset (load)", [&] { S::Simulation::load(args); });
-#ifdef LIBTRACI
     subscribeSimulation();
 #endif
   }
@@ -171,8 +250,8 @@ class ApiImpl final : public Api {
     return t;
   }
 
-  void stepTo(double t) override {
-    call("step to " + numberText(t) + " s", [&] { S::Simulation::step(t); });
+  void step() override {
+    call("the simulation step", [&] { S::Simulation::step(); });
   }
 
   void departedArrived(std::vector<std::string>& departed, std::vector<std::string>& arrived) override {
@@ -414,6 +493,9 @@ class ApiImpl final : public Api {
 #ifdef LIBTRACI
     if (fatal) {
       dead_ = true;
+      // A killed server resets the connection a moment before it can be reaped.
+      if (server_ && !watchdog_.fired())
+        for (int k = 0; k < 100 && server_->alive(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
       if (watchdog_.fired()) {
         text = c_.owner + ": " + describe() + ": no answer to " + watchdog_.what() + " within " + numberText(watchdog_.seconds()) +
                " s (sumo.step_timeout_s / connect_timeout_s); " +
@@ -432,7 +514,8 @@ class ApiImpl final : public Api {
 #else
     (void)fatal;
 #endif
-    const std::string errors = errorLines(c_.error_log);
+    std::string errors = errorMessages(captured_);
+    if (errors.empty()) errors = errorMessages(fileText(c_.error_log));
     if (!errors.empty() && text.find(errors) == std::string::npos) text += " [SUMO: " + errors + "]";
     throw SimulationError(text);
   }
@@ -512,7 +595,7 @@ class ApiImpl final : public Api {
       const bool port_taken = tail.find("ddress already in use") != std::string::npos || tail.find("bind") != std::string::npos;
       if (port_taken && cfg.port == 0 && attempt < 3) continue;  // lost a race for the free port: try another
       std::string text = c_.owner + ": " + c_.binary_path + " ended before accepting a connection (" + exit_text + ")";
-      const std::string errors = errorLines(c_.error_log);
+      const std::string errors = errorMessages(fileText(c_.server_log));
       if (!errors.empty()) text += " [SUMO: " + errors + "]";
       if (!tail.empty()) text += "; last lines of " + c_.server_log + ":\n" + tail;
       throw SimulationError(text);
@@ -571,6 +654,7 @@ class ApiImpl final : public Api {
 
   Connection c_;
   bool open_ = false;
+  std::string captured_;  // SUMO's stderr of a failed embedded start
   std::unordered_set<std::string> edges_;
 };
 

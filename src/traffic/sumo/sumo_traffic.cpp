@@ -169,7 +169,7 @@ struct SumoTraffic::Impl final : LiveView {
     if (api && api->isOpen() && shot_pending && !broken) {
       try {
         Armed armed(*api, cfg.sumo.step_timeout_s, "the step that takes the last screenshot");
-        api->stepTo(0.0);
+        api->step();
       } catch (...) {
       }
     }
@@ -208,7 +208,7 @@ struct SumoTraffic::Impl final : LiveView {
           throw SimulationError(owner + ": the connected server's simulation was adopted for the first episode; a second reset needs sumo.sumocfg or sumo.net_file to reload");
         if (shot_pending) {
           Armed armed(*api, cfg.sumo.step_timeout_s, "the step that takes the last screenshot");
-          api->stepTo(0.0);
+          api->step();
           shot_pending = false;
         }
         Armed armed(*api, cfg.sumo.step_timeout_s, "the reset (load)");
@@ -237,7 +237,7 @@ struct SumoTraffic::Impl final : LiveView {
     const double t0 = start + static_cast<double>(warm_steps) * cfg.sumo.step_length_s;
     addDemand(t0);
     for (int k = 0; k < warm_steps; ++k) {
-      api->stepTo(0.0);
+      api->step();
       track();
     }
     t = 0;
@@ -335,7 +335,7 @@ struct SumoTraffic::Impl final : LiveView {
     if (!ready) throw SimulationError(owner + ": step() before reset()" + (broken ? " (the last reset or step failed)" : ""));
     try {
       Armed armed(*api, cfg.sumo.step_timeout_s, "step " + std::to_string(t + 1));
-      api->stepTo(0.0);
+      api->step();
       track();
       ++t;
       fillFrame();
