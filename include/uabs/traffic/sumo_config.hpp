@@ -65,10 +65,11 @@ struct SumoGuiConfig {
   std::string screenshot_dir;        ///< save view PNGs here; empty = none
   int screenshot_every = 1;          ///< one screenshot every this many steps
   std::array<int, 2> window_size{1280, 800};
-  std::string settings_file;         ///< sumo-gui settings (scheme, ...); empty = the sumocfg's / default
+  std::string settings_file;         ///< sumo-gui settings (scheme, ...); empty = uabs's own (see docs/sumo.md)
   std::optional<Area> view;          ///< visible area; null = the operating area (or the net)
   bool keep_open = false;            ///< leave the window open when the source closes
   double uabs_size_m = 40.0;         ///< drawn size of the UABS marker
+  double vehicle_exaggeration = 3.0; ///< vehicles drawn this many times their size (uabs's settings only)
   std::array<int, 4> uabs_rgba{220, 20, 60, 255};
   std::array<int, 4> disc_rgba{30, 144, 255, 60};
   std::array<int, 4> ground_user_rgba{255, 215, 0, 255};
@@ -83,10 +84,11 @@ struct SumoGuiConfig {
     v("screenshot_dir", screenshot_dir, any(), "folder for PNG screenshots of the view; empty = none");
     v("screenshot_every", screenshot_every, between(1, 1e9), "one screenshot every N steps");
     v("window_size", window_size, between(100, 10000), "sumo-gui window [width, height] in pixels");
-    v("settings_file", settings_file, any(), "sumo-gui settings file; empty = the scenario's or SUMO's default");
+    v("settings_file", settings_file, any(), "sumo-gui settings file; empty = uabs's own (white background, larger vehicles)");
     v("view", view, any(), "area shown [m]; null = the operating area, else the net boundary");
     v("keep_open", keep_open, any(), "keep the sumo-gui window open after the source closes");
-    v("uabs_size_m", uabs_size_m, positive(), "size of the UABS marker (POI) [m]");
+    v("uabs_size_m", uabs_size_m, positive(), "size of the UABS marker (POI and a diamond) [m]");
+    v("vehicle_exaggeration", vehicle_exaggeration, between(1.0, 100.0), "vehicle size factor in uabs's GUI settings");
     v("uabs_rgba", uabs_rgba, between(0, 255), "UABS marker colour [r, g, b, a]");
     v("disc_rgba", disc_rgba, between(0, 255), "coverage disc colour [r, g, b, a] (a < 255: translucent)");
     v("ground_user_rgba", ground_user_rgba, between(0, 255), "colour of ground users that are not covered");

@@ -66,7 +66,8 @@ class Api {
   virtual bool hasGui() = 0;
   virtual void addPoi(const std::string& id, const Vec2& p, const std::array<int, 4>& rgba, double size) = 0;
   virtual void movePoi(const std::string& id, const Vec2& p) = 0;
-  virtual void addPolygon(const std::string& id, const std::vector<Vec2>& shape, const std::array<int, 4>& rgba) = 0;
+  /// A filled polygon; `layer` < 0 draws it under the roads.
+  virtual void addPolygon(const std::string& id, const std::vector<Vec2>& shape, const std::array<int, 4>& rgba, int layer) = 0;
   virtual void setPolygon(const std::string& id, const std::vector<Vec2>& shape) = 0;
   virtual void setVehicleColor(const std::string& id, const std::array<int, 4>& rgba) = 0;
   virtual void setView(const std::string& view, const Area& area) = 0;

@@ -390,8 +390,8 @@ class ApiImpl final : public Api {
   void movePoi(const std::string& id, const Vec2& p) override {
     call("move POI " + id, [&] { S::POI::setPosition(id, p.x(), p.y()); });
   }
-  void addPolygon(const std::string& id, const std::vector<Vec2>& shape, const std::array<int, 4>& rgba) override {
-    call("add polygon " + id, [&] { S::Polygon::add(id, shapeOf(shape), color(rgba), true, "uabs-coverage", 110); });
+  void addPolygon(const std::string& id, const std::vector<Vec2>& shape, const std::array<int, 4>& rgba, int layer) override {
+    call("add polygon " + id, [&] { S::Polygon::add(id, shapeOf(shape), color(rgba), true, "uabs", layer); });
   }
   void setPolygon(const std::string& id, const std::vector<Vec2>& shape) override {
     call("move polygon " + id, [&] { S::Polygon::setShape(id, shapeOf(shape)); });

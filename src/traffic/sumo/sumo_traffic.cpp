@@ -142,6 +142,7 @@ struct SumoTraffic::Impl final : LiveView {
     conn.error_log = stem + "-errors.log";
     conn.server_log = stem + "-server.log";
     conn.run_dir = run_dir->path();
+    if (gui && cfg.sumo.gui.settings_file.empty()) cfg.sumo.gui.settings_file = writeGuiSettings(stem + "-gui.xml");
     scenario = sumo_detail::prepareScenario(cfg.sumo, run_dir->path(), conn.error_log, gui);
     owner = !cfg.name.empty() ? cfg.name : (scenario.label.empty() ? std::string("sumo traffic") : scenario.label);
     conn.owner = owner;
@@ -160,6 +161,27 @@ struct SumoTraffic::Impl final : LiveView {
   }
 
   ~Impl() override { close(); }
+
+  /// uabs's sumo-gui settings: white background, vehicles and the UABS POI large enough
+  /// to see on a whole-district view.
+  std::string writeGuiSettings(const std::string& file) const {
+    const auto& g = cfg.sumo.gui;
+    char text[1024];
+    std::snprintf(text, sizeof text,
+                  "<viewsettings>\n"
+                  "  <scheme name=\"uabs\">\n"
+                  "    <background backgroundColor=\"white\" showGrid=\"0\"/>\n"
+                  "    <vehicles vehicleMode=\"0\" vehicleQuality=\"2\" vehicle_minSize=\"1\" vehicle_exaggeration=\"%.2f\""
+                  " vehicle_constantSize=\"0\" showBlinker=\"0\"/>\n"
+                  "    <pois poi_minSize=\"0\" poi_exaggeration=\"%.2f\" poi_constantSize=\"0\" poiDetail=\"16\""
+                  " poiName_show=\"1\" poiName_size=\"60\" poiName_color=\"%d,%d,%d\" poiName_constantSize=\"1\"/>\n"
+                  "  </scheme>\n"
+                  "  <delay value=\"0\"/>\n"
+                  "</viewsettings>\n",
+                  g.vehicle_exaggeration, g.uabs_size_m / 2.6, g.uabs_rgba[0], g.uabs_rgba[1], g.uabs_rgba[2]);
+    writeFileAtomic(file, text);
+    return file;
+  }
 
   std::unique_ptr<Api> makeApi() const {
     return cfg.sumo.backend == SumoBackend::Embedded ? sumo_detail::makeEmbeddedApi(conn) : sumo_detail::makeTraciApi(conn);
@@ -355,11 +377,13 @@ struct SumoTraffic::Impl final : LiveView {
       const double r = std::max(radius, 0.5);
       if (!drawn) {
         api->setView("View #0", g.view.value_or(*area_));
-        api->addPolygon("uabs_coverage", circle(uabs, r, g.disc_vertices), g.disc_rgba);
+        api->addPolygon("uabs_coverage", circle(uabs, r, g.disc_vertices), g.disc_rgba, -1);  // under the roads
+        api->addPolygon("uabs_marker", circle(uabs, 0.5 * g.uabs_size_m, 4), g.uabs_rgba, 130);
         api->addPoi("uabs", uabs, g.uabs_rgba, g.uabs_size_m);
         drawn = true;
       } else {
         api->setPolygon("uabs_coverage", circle(uabs, r, g.disc_vertices));
+        api->setPolygon("uabs_marker", circle(uabs, 0.5 * g.uabs_size_m, 4));
         api->movePoi("uabs", uabs);
       }
       covered_sorted.assign(covered.begin(), covered.end());
@@ -440,8 +464,16 @@ RouteFound SumoTraffic::findRoute(const std::string& from, const std::string& to
 
 std::string SumoTraffic::describe() const {
   const auto& c = impl_->cfg;
-  std::string s = c.sumo.backend == SumoBackend::Embedded ? std::string("libsumo")
-                                                           : (impl_->api ? impl_->api->describe() : std::string("traci"));
+  std::string s = "libsumo";
+  if (c.sumo.backend == SumoBackend::Traci) {
+    if (impl_->api && impl_->api->isOpen()) {
+      s = impl_->api->describe();
+    } else if (c.sumo.server == SumoServer::Launch) {
+      s = "traci " + fs::path(impl_->conn.binary_path).filename().string();
+    } else {
+      s = "traci server " + c.sumo.host + ":" + std::to_string(c.sumo.port);
+    }
+  }
   s += ": " + (impl_->scenario.label.empty() ? std::string("server's simulation") : fs::path(impl_->scenario.label).filename().string());
   if (!c.demand.vehicles.empty()) s += ", " + std::to_string(c.demand.vehicles.size()) + " synthetic ground users";
   const double rate = c.penetration();
