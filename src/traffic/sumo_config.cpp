@@ -15,6 +15,7 @@ void absolute(std::string& file, const std::filesystem::path& base) {
 void resolvePaths(SumoConfig& config, const std::filesystem::path& base) {
   absolute(config.sumocfg, base);
   absolute(config.net_file, base);
+  absolute(config.osm_file, base);
   for (auto& f : config.route_files) absolute(f, base);
   for (auto& f : config.additional_files) absolute(f, base);
   absolute(config.output_dir, base);

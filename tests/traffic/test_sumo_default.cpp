@@ -142,6 +142,61 @@ TEST(SumoDefault, TraciLaunchGivesTheSamePositionsAsEmbedded) {
   EXPECT_TRUE(sameFrames(embedded, traci));
 }
 
+TEST(SumoDefault, SyntheticTaskStreamIsWrittenOnceAndReadBack) {
+  TempDir out;
+  SumoTaskStreamConfig stream;
+  stream.traffic = onScenario(defaultScenario(), out.str());
+  stream.traffic.name = "default stream";
+  stream.k = 3;
+  stream.seed = 9;
+  stream.area_size = std::array<double, 2>{1000.0, 600.0};
+  stream.tasks_file = out.str() + "/tasks.json";
+  const auto tasks = makeSumoTaskStream(stream);
+  ASSERT_EQ(tasks.size(), 3u);
+  ASSERT_TRUE(fs::exists(stream.tasks_file));
+  for (const auto& t : tasks) {
+    EXPECT_NEAR(t.task.area.width(), 1000.0, 1e-9);
+    EXPECT_NEAR(t.task.area.height(), 600.0, 1e-9);
+    EXPECT_TRUE(t.task.area.contains(t.task.uabsStart()));
+    EXPECT_EQ(t.traffic.demand.vehicles.size(), t.task.demand.vehicles.size());
+    EXPECT_THAT(t.traffic.name, HasSubstr("default stream task"));
+  }
+  // A second call reads the file: the same tasks, no routing.
+  const auto again = makeSumoTaskStream(stream);
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    EXPECT_EQ(config::toJson(tasks[i].task).dump(), config::toJson(again[i].task).dump());
+  // Task 1 runs.
+  auto source = makeSumoTraffic(tasks[1].traffic, 50);
+  const auto frames = run(*source, 0, 50);
+  EXPECT_GT(vehicleSteps(frames), 0u);
+}
+
+TEST(SumoDefault, PenetrationTaskStreamSamplesPerTask) {
+  TempDir out;
+  SumoTaskStreamConfig stream;
+  stream.traffic = onScenario(defaultScenario(), out.str());
+  stream.traffic.penetration_rate = 0.2;
+  stream.ground_users = GroundUsers::Scenario;
+  stream.k = 2;
+  const auto tasks = makeSumoTaskStream(stream);
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_NE(tasks[0].traffic.selection_seed, tasks[1].traffic.selection_seed);
+  EXPECT_TRUE(tasks[0].traffic.demand.vehicles.empty());
+  std::set<std::string> a, b;
+  {
+    SumoTraffic s(tasks[0].traffic);
+    for (const auto& f : run(s, 0, 120))
+      for (const auto& [n, x, y] : f) a.insert(n);
+  }
+  {
+    SumoTraffic s(tasks[1].traffic);
+    for (const auto& f : run(s, 0, 120))
+      for (const auto& [n, x, y] : f) b.insert(n);
+  }
+  EXPECT_FALSE(a.empty());
+  EXPECT_NE(a, b) << "each task selects its own ground users";
+}
+
 TEST(SumoDefault, WarmupPutsTrafficOnTheRoadAtTimeZero) {
   TempDir out;
   auto c = onScenario(defaultScenario(), out.str());

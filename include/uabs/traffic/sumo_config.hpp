@@ -102,6 +102,7 @@ struct SumoConfig {
   SumoBackend backend = SumoBackend::Embedded;
   std::string sumocfg;                         ///< a .sumocfg; or give net_file
   std::string net_file;                        ///< a .net.xml[.gz]; overrides the sumocfg's net
+  std::string osm_file;                        ///< an OpenStreetMap extract, converted by netconvert (if no net_file)
   std::vector<std::string> route_files;        ///< added to the sumocfg's
   std::vector<std::string> additional_files;   ///< added to the sumocfg's
   OutputAdditionals output_additionals = OutputAdditionals::Drop;
@@ -126,6 +127,8 @@ struct SumoConfig {
     v("backend", backend, any(), "embedded: libsumo in process; traci: a sumo server over TraCI");
     v("sumocfg", sumocfg, any(), "SUMO configuration (.sumocfg); or give net_file");
     v("net_file", net_file, any(), "road net (.net.xml or .net.xml.gz); overrides the sumocfg's net-file");
+    v("osm_file", osm_file, any(),
+      "OpenStreetMap extract (.osm.xml[.gz]) made into the net by netconvert (cached in output_dir); used without net_file");
     v("route_files", route_files, any(), "route files loaded besides the sumocfg's");
     v("additional_files", additional_files, any(), "additional files loaded besides the sumocfg's");
     v("output_additionals", output_additionals, any(),
@@ -148,8 +151,8 @@ struct SumoConfig {
   template <class R>
   void validate(const R& r) const {
     const bool connect = backend == SumoBackend::Traci && server == SumoServer::Connect;
-    if (sumocfg.empty() && net_file.empty() && !connect)
-      r.failField("sumocfg", "give a .sumocfg or a net_file (only traci connect may go without: it adopts the server's simulation)");
+    if (sumocfg.empty() && net_file.empty() && osm_file.empty() && !connect)
+      r.failField("sumocfg", "give a .sumocfg, a net_file or an osm_file (only traci connect may go without: it adopts the server's simulation)");
     if (client_order < 1) r.failField("client_order", "must be >= 1");
     if (backend == SumoBackend::Traci && server == SumoServer::Connect && port == 0)
       r.failField("port", "connect needs the server's port");
@@ -194,6 +197,36 @@ struct SumoTrafficConfig {
     v("mode", mode, any(), "live: run SUMO every episode; replay: record each SUMO seed once, replay after");
     v("trace_dir", trace_dir, any(), "replay: folder of trace files (reused across runs); empty = memory only");
     v("name", name, any(), "names the task in messages");
+  }
+};
+
+/// Who the ground users of a task stream are.
+enum class GroundUsers {
+  Synthetic,  ///< G synthetic vehicles per task (the paper's urban tasks), the scenario's own vehicles are background
+  Scenario,   ///< the scenario's own vehicles at `traffic.penetration_rate`, sampled per task
+};
+
+/// A stream of K tasks on one SUMO scenario (the paper's urban experiment, Section IV-B).
+struct SumoTaskStreamConfig {
+  SumoTrafficConfig traffic;                 ///< the scenario and what every task shares
+  GroundUsers ground_users = GroundUsers::Synthetic;
+  SyntheticDemandConfig demand;              ///< synthetic: the task distribution (also p_msg for both kinds)
+  int k = 50;                                ///< K tasks
+  std::uint64_t seed = 0;                    ///< the stream's seed (task i uses deriveSeed(seed, i))
+  std::optional<std::array<double, 2>> area_size;  ///< [w, h]: an area of this size centred in the net
+  std::string tasks_file;                    ///< synthetic: read the tasks from here; if absent, generate and write it
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("traffic", traffic, any(), "the scenario (SUMO settings, seeds, mode) shared by the tasks");
+    v("ground_users", ground_users, any(), "synthetic: G added vehicles per task; scenario: the scenario's own at penetration_rate");
+    v("demand", demand, any(), "synthetic task distribution (G, speeds, departures, p_msg, area)");
+    v("k", k, between(1, 1e7), "K: number of tasks");
+    v("seed", seed, any(), "seed of the task stream");
+    v("area_size", area_size, positive(),
+      "[w, h] of an operating area centred in the net (paper: [1500, 900]); null = traffic.area or the whole net");
+    v("tasks_file", tasks_file, any(), "synthetic: JSON task file to read, or to write when it does not exist yet");
   }
 };
 
@@ -246,5 +279,12 @@ struct uabs::config::EnumNames<uabs::traffic::TrafficMode> {
   static constexpr std::array<std::pair<uabs::traffic::TrafficMode, const char*>, 2> values{{
       {uabs::traffic::TrafficMode::Live, "live"},
       {uabs::traffic::TrafficMode::Replay, "replay"},
+  }};
+};
+template <>
+struct uabs::config::EnumNames<uabs::traffic::GroundUsers> {
+  static constexpr std::array<std::pair<uabs::traffic::GroundUsers, const char*>, 2> values{{
+      {uabs::traffic::GroundUsers::Synthetic, "synthetic"},
+      {uabs::traffic::GroundUsers::Scenario, "scenario"},
   }};
 };

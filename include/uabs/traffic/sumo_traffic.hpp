@@ -113,6 +113,13 @@ SumoTrafficConfig effectiveConfig(const SumoTrafficConfig& config);
 /// the backend, timeouts, GUI or output folder): the key of its traces.
 std::string trafficKey(const SumoTrafficConfig& config);
 
+/// Makes a SUMO net from an OpenStreetMap extract with netconvert (argument vector, no
+/// shell): passenger roads, ramps and traffic lights guessed, junctions joined, isolated
+/// edges removed (docs/sumo.md). Writes `net_file` (.net.xml or .net.xml.gz); its log goes
+/// next to it (<net_file>.log). Throws SimulationError with netconvert's errors, or after
+/// `timeout_s`.
+void convertOsm(const std::string& osm_file, const std::string& net_file, double timeout_s = 300.0);
+
 /// Reads the net of a scenario through SUMO (edges, boundary). Starts and closes its own
 /// simulation (with the configured backend).
 NetInfo readNetInfo(const SumoConfig& sumo);
@@ -121,6 +128,21 @@ NetInfo readNetInfo(const SumoConfig& sumo);
 /// SUMO (one short simulation is started for the routing and closed again).
 std::vector<SyntheticTask> generateSyntheticTasks(const SumoConfig& sumo, const SyntheticDemandConfig& demand, int k,
                                                   std::uint64_t seed);
+
+/// One task of a stream: tau_0 (area, p_u[0], p_msg, ground users) and its traffic.
+struct SumoTask {
+  SyntheticTask task;         ///< area, uabs_start, p_msg; demand empty for GroundUsers::Scenario
+  SumoTrafficConfig traffic;  ///< what makeSumoTraffic(traffic, T) needs
+};
+
+/// The K tasks of a stream. Synthetic: read from `tasks_file` if it exists, else generated
+/// (routed by SUMO) and written there. Scenario: task i samples the scenario's vehicles at
+/// the penetration rate with selection seed deriveSeed(seed, i) and draws p_u[0] and p_msg.
+/// The area: traffic.area, else area_size centred in the net, else the net boundary.
+std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config);
+
+/// An area of size w x h centred in `net` (clipped to it).
+Area centredArea(const Area& net, double w, double h);
 
 /// The SumoTrafficConfig of one synthetic task over a scenario: demand, area, name; the
 /// rest from `base` (its penetration rate is left as is, so background stays background).

@@ -497,6 +497,7 @@ std::vector<std::string> scenarioInputs(const SumoConfig& config) {
     for (const auto& f : cfg.files("additional-files")) out.push_back(f);
   }
   if (!config.net_file.empty()) out.push_back(abs(config.net_file));
+  if (config.net_file.empty() && !config.osm_file.empty()) out.push_back(abs(config.osm_file));
   for (const auto& f : config.route_files) out.push_back(abs(f));
   for (const auto& f : config.additional_files) out.push_back(abs(f));
   return out;

@@ -20,6 +20,7 @@
 #include "scenario.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
+#include "uabs/core/rng.hpp"
 #include "uabs/traffic/penetration.hpp"
 
 namespace uabs::traffic {
@@ -80,6 +81,10 @@ struct Armed {
 };
 
 }  // namespace
+
+/// A configuration that only loads the scenario (no ground users, no GUI, no warm-up):
+/// for reading the net and routing.
+SumoTrafficConfig netOnlyConfig(const SumoConfig& sumo);
 
 // --- the source ------------------------------------------------------------------------
 
@@ -142,6 +147,21 @@ struct SumoTraffic::Impl final : LiveView {
     conn.error_log = stem + "-errors.log";
     conn.server_log = stem + "-server.log";
     conn.run_dir = run_dir->path();
+    if (cfg.sumo.net_file.empty() && !cfg.sumo.osm_file.empty()) {
+      // One conversion per OSM content (named by its hash) in the output folder.
+      const std::string osm = fs::absolute(cfg.sumo.osm_file).lexically_normal().string();
+      std::string bytes;
+      try {
+        bytes = readFile(osm);
+      } catch (const IoError&) {
+        throw ConfigError("", "sumo.osm_file", osm + " cannot be read");
+      }
+      char name[64];
+      std::snprintf(name, sizeof name, "osm-%016llx.net.xml.gz", static_cast<unsigned long long>(fnv1a64(bytes)));
+      const std::string net = run_dir->path() + "/" + name;
+      if (!fs::exists(net)) convertOsm(osm, net);
+      cfg.sumo.net_file = net;
+    }
     if (gui && cfg.sumo.gui.settings_file.empty()) cfg.sumo.gui.settings_file = writeGuiSettings(stem + "-gui.xml");
     scenario = sumo_detail::prepareScenario(cfg.sumo, run_dir->path(), conn.error_log, gui);
     owner = !cfg.name.empty() ? cfg.name : (scenario.label.empty() ? std::string("sumo traffic") : scenario.label);
@@ -557,8 +577,7 @@ std::unique_ptr<TrafficSource> makeSumoTraffic(const SumoTrafficConfig& config, 
   return makeRecordReplay(std::make_shared<SumoLiveFactory>(c), o);
 }
 
-namespace {
-SumoTrafficConfig netOnly(const SumoConfig& sumo) {
+SumoTrafficConfig netOnlyConfig(const SumoConfig& sumo) {
   SumoTrafficConfig t;
   t.sumo = sumo;
   t.sumo.gui = SumoGuiConfig{};
@@ -566,10 +585,43 @@ SumoTrafficConfig netOnly(const SumoConfig& sumo) {
   t.penetration_rate = 0.0;
   return t;
 }
-}  // namespace
+
+void convertOsm(const std::string& osm_file, const std::string& net_file, double timeout_s) {
+  const std::string netconvert = sumo_detail::findExecutable("netconvert");
+  if (netconvert.empty())
+    throw SimulationError(osm_file + ": SUMO is not installed: 'netconvert' is not in PATH (install the Debian package sumo)");
+  const std::string osm = fs::absolute(osm_file).lexically_normal().string();
+  const std::string out = fs::absolute(net_file).lexically_normal().string();
+  if (!fs::is_regular_file(osm)) throw ConfigError(osm, "", "OpenStreetMap file does not exist");
+  const std::string folder = fs::path(out).parent_path().string();
+  makeDirectories(folder);
+  const std::string tmp = out + ".part" + std::to_string(::getpid()) + (out.size() > 3 && out.substr(out.size() - 3) == ".gz" ? ".gz" : "");
+  const std::string log = out + ".log";
+  sumo_detail::ServerProcess p(netconvert,
+                               {"--osm-files", osm, "-o", tmp, "--geometry.remove", "--ramps.guess", "--junctions.join",
+                                "--tls.guess-signals", "--tls.discard-simple", "--tls.join", "--keep-edges.by-vclass", "passenger",
+                                "--remove-edges.isolated", "--no-warnings", "--output.street-names", "true"},
+                               folder, log);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (p.alive() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (p.alive()) {
+    p.kill();
+    p.stop(std::chrono::milliseconds(2000));
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw SimulationError(osm + ": netconvert did not finish within " + std::to_string(static_cast<int>(timeout_s)) + " s");
+  }
+  const std::string status = p.exitText();
+  if (status != "exited with status 0" || !fs::exists(tmp)) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw SimulationError(osm + ": netconvert failed (" + status + "); last lines of " + log + ":\n" + p.logTail(8));
+  }
+  fs::rename(tmp, out);
+}
 
 NetInfo readNetInfo(const SumoConfig& sumo) {
-  SumoTraffic src(netOnly(sumo));
+  SumoTraffic src(netOnlyConfig(sumo));
   src.reset(0);
   NetInfo n = src.netInfo();
   src.close();
@@ -578,13 +630,80 @@ NetInfo readNetInfo(const SumoConfig& sumo) {
 
 std::vector<SyntheticTask> generateSyntheticTasks(const SumoConfig& sumo, const SyntheticDemandConfig& demand, int k,
                                                   std::uint64_t seed) {
-  SumoTraffic src(netOnly(sumo));
+  SumoTraffic src(netOnlyConfig(sumo));
   src.reset(0);
   const NetInfo net = src.netInfo();
   const Router router = [&](const std::string& from, const std::string& to) { return src.findRoute(from, to, demand.vtype); };
   auto tasks = generateSyntheticTasks(net, router, demand, k, seed);
   src.close();
   return tasks;
+}
+
+Area centredArea(const Area& net, double w, double h) {
+  const Vec2 c = net.center();
+  Area a{c.x() - 0.5 * w, c.y() - 0.5 * h, c.x() + 0.5 * w, c.y() + 0.5 * h};
+  a.x_min = std::max(a.x_min, net.x_min);
+  a.y_min = std::max(a.y_min, net.y_min);
+  a.x_max = std::min(a.x_max, net.x_max);
+  a.y_max = std::min(a.y_max, net.y_max);
+  return a;
+}
+
+std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config) {
+  const SumoTrafficConfig& base = config.traffic;
+  const std::string where = base.name.empty() ? std::string("task stream") : base.name;
+  // The operating area.
+  std::optional<Area> area = base.area;
+  std::optional<NetInfo> net;
+  if (!area || config.ground_users == GroundUsers::Synthetic) {
+    const bool need_net = !(config.ground_users == GroundUsers::Synthetic && !config.tasks_file.empty() && fs::exists(config.tasks_file));
+    if (need_net || !area) net = readNetInfo(base.sumo);
+  }
+  if (!area) {
+    area = net->boundary;
+    if (config.area_size) area = centredArea(net->boundary, (*config.area_size)[0], (*config.area_size)[1]);
+  }
+  if (!area->valid()) throw ConfigError("", "area", where + ": the operating area is empty");
+
+  std::vector<SumoTask> out;
+  if (config.ground_users == GroundUsers::Synthetic) {
+    std::vector<SyntheticTask> tasks;
+    if (!config.tasks_file.empty() && fs::exists(config.tasks_file)) {
+      tasks = readTasksFile(config.tasks_file);
+      if (static_cast<int>(tasks.size()) < config.k)
+        throw ConfigError(config.tasks_file, "tasks", "holds " + std::to_string(tasks.size()) + " tasks, the stream needs k = " +
+                                                          std::to_string(config.k));
+      tasks.resize(static_cast<std::size_t>(config.k));
+    } else {
+      SyntheticDemandConfig d = config.demand;
+      d.area = area;
+      // Route with one short simulation (closed again before any task runs).
+      SumoTraffic router(netOnlyConfig(base.sumo));
+      router.reset(0);
+      const Router route = [&](const std::string& from, const std::string& to) { return router.findRoute(from, to, d.vtype); };
+      tasks = generateSyntheticTasks(*net, route, d, config.k, config.seed);
+      router.close();
+      if (!config.tasks_file.empty()) writeTasksFile(config.tasks_file, tasks);
+    }
+    for (const auto& t : tasks) out.push_back({t, synthesizedTaskConfig(base, t)});
+  } else {
+    for (int i = 0; i < config.k; ++i) {
+      SumoTask st;
+      st.task.index = i;
+      st.task.seed = deriveSeed(config.seed, static_cast<std::uint64_t>(i));
+      st.task.area = *area;
+      Rng rng(st.task.seed);
+      st.task.uabs_start = {rng.uniform(area->x_min, area->x_max), rng.uniform(area->y_min, area->y_max)};
+      const auto& d = config.demand;
+      st.task.p_msg = d.p_msg_max > d.p_msg_min ? rng.uniform(d.p_msg_min, d.p_msg_max) : d.p_msg_min;
+      st.traffic = base;
+      st.traffic.area = *area;
+      st.traffic.selection_seed = st.task.seed;
+      st.traffic.name = where + " task " + std::to_string(i);
+      out.push_back(std::move(st));
+    }
+  }
+  return out;
 }
 
 SumoTrafficConfig synthesizedTaskConfig(const SumoTrafficConfig& base, const SyntheticTask& task) {
