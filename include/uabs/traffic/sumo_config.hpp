@@ -72,8 +72,9 @@ struct SumoGuiConfig {
   double vehicle_exaggeration = 3.0; ///< vehicles drawn this many times their size (uabs's settings only)
   std::array<int, 4> uabs_rgba{220, 20, 60, 255};
   std::array<int, 4> disc_rgba{30, 144, 255, 60};
-  std::array<int, 4> ground_user_rgba{255, 215, 0, 255};
-  std::array<int, 4> covered_rgba{50, 205, 50, 255};
+  std::array<int, 4> ground_user_rgba{0, 90, 255, 255};
+  std::array<int, 4> covered_rgba{0, 200, 0, 255};
+  std::array<int, 4> background_rgba{150, 150, 150, 255};
   int disc_vertices = 48;
 
   template <class V>
@@ -93,6 +94,7 @@ struct SumoGuiConfig {
     v("disc_rgba", disc_rgba, between(0, 255), "coverage disc colour [r, g, b, a] (a < 255: translucent)");
     v("ground_user_rgba", ground_user_rgba, between(0, 255), "colour of ground users that are not covered");
     v("covered_rgba", covered_rgba, between(0, 255), "colour of covered ground users");
+    v("background_rgba", background_rgba, between(0, 255), "colour of background vehicles (not ground users)");
     v("disc_vertices", disc_vertices, between(8, 1000), "vertices of the coverage disc polygon");
   }
 };

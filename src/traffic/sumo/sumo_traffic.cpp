@@ -331,7 +331,10 @@ struct SumoTraffic::Impl final : LiveView {
         gue = isGroundUser(cfg.selection_seed, name, rate);
         if (gue) ++scenario_gues;
       }
-      if (!gue) continue;
+      if (!gue) {
+        if (gui) api->setVehicleColor(name, cfg.sumo.gui.background_rgba);
+        continue;
+      }
       std::optional<VehicleId> id;
       if (const auto it = ids.find(name); it != ids.end()) id = it->second;
       active.push_back({name, id});
@@ -498,7 +501,11 @@ std::string SumoTraffic::describe() const {
   if (!c.demand.vehicles.empty()) s += ", " + std::to_string(c.demand.vehicles.size()) + " synthetic ground users";
   const double rate = c.penetration();
   if (rate > 0.0) s += ", penetration " + std::to_string(rate).substr(0, 5) + " of the scenario's vehicles";
-  s += std::string(", SUMO seed ") + (c.seed_policy == SumoSeedPolicy::Fixed ? "fixed " : "per episode, now ") + std::to_string(impl_->seed);
+  if (c.seed_policy == SumoSeedPolicy::Fixed) {
+    s += ", SUMO seed " + std::to_string(impl_->episodes > 0 ? impl_->seed : traffic::sumoSeedFor(c.seed_policy, c.sumo_seed, 0));
+  } else {
+    s += ", SUMO seed per episode" + (impl_->episodes > 0 ? " (now " + std::to_string(impl_->seed) + ")" : std::string());
+  }
   return s;
 }
 
