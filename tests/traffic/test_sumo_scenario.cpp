@@ -140,7 +140,7 @@ TEST(SumoCfg, ConfigFieldsAreStrict) {
   EXPECT_THAT(errorOf([&] { config::readConfig(k, c, "task.json"); }), HasSubstr("choose one of: embedded, traci"));
   const auto m = config::parseJson(R"({"sumo": {"backend": "embedded"}})", "task.json");
   SumoTrafficConfig fresh;
-  EXPECT_THAT(errorOf([&] { config::readConfig(m, fresh, "task.json"); }), HasSubstr("sumo.sumocfg: give a .sumocfg or a net_file"));
+  EXPECT_THAT(errorOf([&] { config::readConfig(m, fresh, "task.json"); }), HasSubstr("sumo.sumocfg: give a .sumocfg, a net_file or an osm_file"));
   const auto ok = config::parseJson(R"({"sumo": {"sumocfg": "a.sumocfg", "gui": {"enabled": true, "realtime": 2}},
     "penetration_rate": 0.25, "seed_policy": "per_episode", "mode": "replay"})", "task.json");
   c = SumoTrafficConfig{};
