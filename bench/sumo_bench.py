@@ -97,15 +97,20 @@ print("| run | wall s | CPU s | vehicle-steps |")
 print("| --- | ---: | ---: | ---: |")
 for key, label, _ in kinds + loop_kinds:
     c = "" if C[key] != C[key] else f"{C[key]:.3f}"
-    print(f"| {label} | {W[key]:.4f} | {c} | {count[key]} |")
+    w = f"{W[key]:.4f}" if W[key] >= 0.001 else f"{W[key]:.2g}"
+    print(f"| {label} | {w} | {c} | {count[key]} |")
 print()
 print("| ratio | wall | CPU |")
 print("| --- | ---: | ---: |")
 
 
+def fmt(x):
+    return f"{x:.3f}" if x >= 0.01 else f"{x:.2g}"
+
+
 def row(label, a, b, with_cpu=True):
-    c = f"{C[a] / C[b]:.3f}" if with_cpu and C[b] > 0 else ""
-    print(f"| {label} | {W[a] / W[b]:.3f} | {c} |")
+    c = fmt(C[a] / C[b]) if with_cpu and C[b] > 0 else ""
+    print(f"| {label} | {fmt(W[a] / W[b])} | {c} |")
 
 
 row("libsumo (start + episode + close) / plain sumo binary", "embedded_cold", "sumo_binary")

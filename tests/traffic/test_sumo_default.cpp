@@ -308,13 +308,17 @@ TEST(SumoDefault, UnroutableGroundUserIsSkippedWithAWarningOrFails) {
   lost.id = "lost";
   lost.from = "ab";
   lost.to = "cd";
-  c.demand.vehicles = {ok, lost};
+  DemandVehicle jump;  // an explicit route whose edges do not connect
+  jump.id = "jump";
+  jump.edges = {"ab", "cd"};
+  c.demand.vehicles = {ok, lost, jump};
   {
     SumoTraffic s(c);
     s.reset(0);
-    ASSERT_EQ(s.warnings().size(), 1u);
-    EXPECT_THAT(s.warnings().front(), HasSubstr("lost"));
-    EXPECT_THAT(s.warnings().front(), HasSubstr("cannot be routed"));
+    ASSERT_EQ(s.warnings().size(), 2u);
+    EXPECT_THAT(s.warnings()[0], HasSubstr("lost"));
+    EXPECT_THAT(s.warnings()[0], HasSubstr("cannot be routed"));
+    EXPECT_THAT(s.warnings()[1], HasSubstr("ground user jump cannot be added"));
     std::set<std::string> seen;
     for (int k = 0; k < 10; ++k) {
       s.step();

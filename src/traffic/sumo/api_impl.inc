@@ -372,10 +372,17 @@ class ApiImpl final : public Api {
 
   void addVehicle(const std::string& id, const std::string& route, const std::string& vtype, double depart,
                   double max_speed) override {
+    bool valid = true;
     call("add vehicle " + id, [&] {
       S::Vehicle::add(id, route, vtype.empty() ? std::string("DEFAULT_VEHTYPE") : vtype, numberText(depart), "best", "base", "max");
-      S::Vehicle::setMaxSpeed(id, max_speed);
+      valid = S::Vehicle::isRouteValid(id);
+      if (valid) {
+        S::Vehicle::setMaxSpeed(id, max_speed);
+      } else {
+        S::Vehicle::remove(id);
+      }
     });
+    if (!valid) throw SimulationError("SUMO finds its route invalid (consecutive edges not connected, or closed to its vClass)");
   }
 
   bool hasGui() override {

@@ -301,18 +301,18 @@ struct SumoTraffic::Impl final : LiveView {
       std::string why;
       if (edges.empty()) {
         edges = api->findRoute(v.from, v.to, v.vtype, t0 + v.depart_s).edges;
-        if (edges.empty()) why = "no route from \"" + v.from + "\" to \"" + v.to + "\"";
+        if (edges.empty()) why = "cannot be routed: no route from \"" + v.from + "\" to \"" + v.to + "\"";
       }
       if (why.empty()) {
         try {
           api->addRoute("uabs!" + v.id, edges);
           api->addVehicle(v.id, "uabs!" + v.id, v.vtype, t0 + v.depart_s, v.max_speed_mps);
         } catch (const SimulationError& e) {
-          why = e.what();
+          why = std::string("cannot be added (SUMO refuses its route or id): ") + e.what();
         }
       }
       if (!why.empty()) {
-        const std::string text = owner + ": ground user " + v.id + " cannot be routed: " + why;
+        const std::string text = owner + ": ground user " + v.id + " " + why;
         if (cfg.unroutable == Unroutable::Fail) throw SimulationError(text + " (sumo: unroutable = \"fail\")");
         warnings.push_back(text + "; skipped");
         spdlog::warn("{}; skipped", text);
