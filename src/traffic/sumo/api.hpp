@@ -50,7 +50,8 @@ class Api {
   virtual void departedArrived(std::vector<std::string>& departed, std::vector<std::string>& arrived) = 0;
   /// Starts watching a vehicle's position (TraCI: a subscription; embedded: nothing).
   virtual void watch(const std::string& vehicle) = 0;
-  /// Positions of watched vehicles; a vehicle off the road gets NaN.
+  /// Positions of watched vehicles; a vehicle off the road this step (teleporting) gets
+  /// NaN, a vehicle SUMO no longer knows (removed without arriving) gets +infinity.
   virtual void positions(const std::vector<const std::string*>& vehicles, std::vector<Vec2>& out) = 0;
 
   virtual std::string option(const std::string& name) = 0;

@@ -287,7 +287,13 @@ class ApiImpl final : public Api {
     out.resize(vehicles.size());
 #ifndef LIBTRACI
     call("vehicle positions", [&] {
-      for (std::size_t k = 0; k < vehicles.size(); ++k) out[k] = positionOf(S::Vehicle::getPosition(*vehicles[k]));
+      for (std::size_t k = 0; k < vehicles.size(); ++k) {
+        try {
+          out[k] = positionOf(S::Vehicle::getPosition(*vehicles[k]));
+        } catch (const libsumo::TraCIException&) {
+          out[k] = Vec2(std::numeric_limits<double>::infinity(), 0.0);  // removed without arriving
+        }
+      }
     });
 #else
     call("vehicle positions", [&] {
@@ -295,7 +301,10 @@ class ApiImpl final : public Api {
       for (std::size_t k = 0; k < vehicles.size(); ++k) {
         out[k] = Vec2(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN());
         const auto it = all.find(*vehicles[k]);
-        if (it == all.end()) continue;
+        if (it == all.end()) {
+          out[k] = Vec2(std::numeric_limits<double>::infinity(), 0.0);  // the subscription ended: the vehicle is gone
+          continue;
+        }
         const auto var = it->second.find(libsumo::VAR_POSITION);
         if (var == it->second.end()) continue;
         if (const auto* p = dynamic_cast<const libsumo::TraCIPosition*>(var->second.get())) out[k] = positionOf(*p);

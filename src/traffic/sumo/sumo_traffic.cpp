@@ -122,6 +122,7 @@ struct SumoTraffic::Impl final : LiveView {
   };
   std::vector<Active> active;
   std::vector<std::string> departed, arrived;
+  std::unordered_set<std::string> gone;
   std::vector<const std::string*> ptrs;
   std::vector<Vec2> pos;
   VehicleFrame frame;
@@ -323,7 +324,10 @@ struct SumoTraffic::Impl final : LiveView {
   /// Applies the last step's departures and arrivals to the active ground users.
   void track() {
     api->departedArrived(departed, arrived);
+    gone.clear();
+    if (!arrived.empty()) gone.insert(arrived.begin(), arrived.end());
     for (const auto& name : departed) {
+      if (gone.count(name) != 0) continue;  // departed and arrived within the step
       const bool demand = demand_ids.count(name) != 0;
       bool gue = demand;
       if (!demand) {
@@ -340,15 +344,7 @@ struct SumoTraffic::Impl final : LiveView {
       active.push_back({name, id});
       api->watch(name);
     }
-    if (!arrived.empty()) {
-      if (arrived.size() == 1) {
-        const auto it = std::find_if(active.begin(), active.end(), [&](const Active& a) { return a.name == arrived.front(); });
-        if (it != active.end()) active.erase(it);
-      } else {
-        const std::unordered_set<std::string> gone(arrived.begin(), arrived.end());
-        std::erase_if(active, [&](const Active& a) { return gone.count(a.name) != 0; });
-      }
-    }
+    if (!gone.empty()) std::erase_if(active, [&](const Active& a) { return gone.count(a.name) != 0; });
   }
 
   void fillFrame() {
@@ -357,9 +353,14 @@ struct SumoTraffic::Impl final : LiveView {
     api->positions(ptrs, pos);
     frame.clear();
     bool sorted = true;
+    bool vanished = false;
     for (std::size_t k = 0; k < active.size(); ++k) {
       const Vec2& p = pos[k];
       if (std::isnan(p.x())) continue;  // not on the road this step
+      if (std::isinf(p.x())) {          // removed by SUMO without arriving
+        vanished = true;
+        continue;
+      }
       if (cfg.clip_to_area && !area_->contains(p)) continue;
       auto& a = active[k];
       if (!a.id) {
@@ -374,6 +375,13 @@ struct SumoTraffic::Impl final : LiveView {
       frame.push_back({*a.id, p});
     }
     if (!sorted) std::sort(frame.begin(), frame.end(), [](const GroundVehicle& x, const GroundVehicle& y) { return x.id < y.id; });
+    if (vanished) {
+      std::vector<Active> kept;
+      kept.reserve(active.size());
+      for (std::size_t k = 0; k < active.size(); ++k)
+        if (!std::isinf(pos[k].x())) kept.push_back(std::move(active[k]));
+      active = std::move(kept);
+    }
   }
 
   void step() {
