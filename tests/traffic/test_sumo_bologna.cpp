@@ -39,13 +39,14 @@ TEST(SumoBologna, EmbeddedAndTraciGiveIdenticalPositions) {
     EXPECT_THAT(s.warnings().at(0), HasSubstr("joined_detectors.add.xml: additional file left out"));
   }
   c.sumo.backend = SumoBackend::Traci;
-  {
+  for (const auto fetch : {TraciPositions::Context, TraciPositions::Subscriptions}) {
+    c.sumo.traci_positions = fetch;  // one context subscription for the net, or one per vehicle
     SumoTraffic s(c);
     traci = run(s, 0, kT);
+    EXPECT_TRUE(sameFrames(embedded, traci)) << config::enumName(fetch);
   }
   EXPECT_GT(embedded.back().size(), 400u) << "Bologna joined has ~650 vehicles on the road at 300 s";
   EXPECT_GT(vehicleSteps(embedded), 100000u);
-  EXPECT_TRUE(sameFrames(embedded, traci));
 }
 
 TEST(SumoBologna, ReplayEqualsLiveExactly) {

@@ -52,6 +52,13 @@ enum class Unroutable {
   Fail,  ///< throw SimulationError naming it
 };
 
+/// How a TraCI source fetches positions each step.
+enum class TraciPositions {
+  Auto,           ///< context when most vehicles are ground users (penetration >= 0.5), else subscriptions
+  Subscriptions,  ///< one variable subscription per ground user
+  Context,        ///< one context subscription around a junction covering the whole net
+};
+
 /// Live SUMO, or record each SUMO seed's traffic once and replay it.
 enum class TrafficMode {
   Live,    ///< every episode runs SUMO (needed for co-simulation and the GUI)
@@ -121,6 +128,7 @@ struct SumoConfig {
   std::string output_dir;                      ///< SUMO's logs; empty = a private temporary folder
   std::vector<std::string> extra_args;         ///< more SUMO options, verbatim (argument vector, no shell)
   bool quiet = true;                           ///< --no-warnings (warnings still reach the error log)
+  TraciPositions traci_positions = TraciPositions::Auto;
   SumoGuiConfig gui;
 
   template <class V>
@@ -148,6 +156,8 @@ struct SumoConfig {
     v("output_dir", output_dir, any(), "folder for SUMO's error log and server log; empty = private temp folder");
     v("extra_args", extra_args, any(), "further SUMO options, passed verbatim as arguments (never through a shell)");
     v("quiet", quiet, any(), "pass --no-warnings (errors are still reported)");
+    v("traci_positions", traci_positions, any(),
+      "traci: subscriptions (one per ground user), context (one for the whole net), or auto (context if penetration >= 0.5)");
     v("gui", gui, any(), "sumo-gui live view");
   }
   template <class R>
@@ -288,5 +298,13 @@ struct uabs::config::EnumNames<uabs::traffic::GroundUsers> {
   static constexpr std::array<std::pair<uabs::traffic::GroundUsers, const char*>, 2> values{{
       {uabs::traffic::GroundUsers::Synthetic, "synthetic"},
       {uabs::traffic::GroundUsers::Scenario, "scenario"},
+  }};
+};
+template <>
+struct uabs::config::EnumNames<uabs::traffic::TraciPositions> {
+  static constexpr std::array<std::pair<uabs::traffic::TraciPositions, const char*>, 3> values{{
+      {uabs::traffic::TraciPositions::Auto, "auto"},
+      {uabs::traffic::TraciPositions::Subscriptions, "subscriptions"},
+      {uabs::traffic::TraciPositions::Context, "context"},
   }};
 };

@@ -22,6 +22,7 @@ struct Connection {
   std::string owner;                  ///< names the task / source in messages
   SumoConfig config;                  ///< backend, server mode, host, port, clients, timeouts
   std::string error_log;              ///< SUMO's --error-log (read back to explain failures)
+  bool context_positions = false;     ///< TraCI: positions by one context subscription (not per vehicle)
   std::string binary_path;            ///< launch: resolved executable
   std::string run_dir;                ///< log folder (launch: also the server's working directory)
   std::string server_log;             ///< launch: the server's stdout/stderr

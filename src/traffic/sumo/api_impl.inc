@@ -277,6 +277,7 @@ class ApiImpl final : public Api {
 
   void watch(const std::string& vehicle) override {
 #ifdef LIBTRACI
+    if (c_.context_positions) return;  // the context subscription covers every vehicle
     call("subscribe to vehicle " + vehicle, [&] { S::Vehicle::subscribe(vehicle, std::vector<int>{libsumo::VAR_POSITION}); });
 #else
     (void)vehicle;
@@ -296,6 +297,21 @@ class ApiImpl final : public Api {
       }
     });
 #else
+    if (c_.context_positions) {
+      call("vehicle positions (context subscription)", [&] {
+        const auto all = S::Junction::getContextSubscriptionResults(context_junction_);
+        for (std::size_t k = 0; k < vehicles.size(); ++k) {
+          // Not in range: not on the road this step (the range covers the whole net).
+          out[k] = Vec2(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN());
+          const auto it = all.find(*vehicles[k]);
+          if (it == all.end()) continue;
+          const auto var = it->second.find(libsumo::VAR_POSITION);
+          if (var == it->second.end()) continue;
+          if (const auto* p = dynamic_cast<const libsumo::TraCIPosition*>(var->second.get())) out[k] = positionOf(*p);
+        }
+      });
+      return;
+    }
     call("vehicle positions", [&] {
       const auto all = S::Vehicle::getAllSubscriptionResults();
       for (std::size_t k = 0; k < vehicles.size(); ++k) {
@@ -557,6 +573,17 @@ class ApiImpl final : public Api {
     call("subscribe to departures", [&] {
       S::Simulation::subscribe(std::vector<int>{libsumo::VAR_DEPARTED_VEHICLES_IDS, libsumo::VAR_ARRIVED_VEHICLES_IDS});
     });
+    if (c_.context_positions) {
+      call("context subscription", [&] {
+        const auto junctions = S::Junction::getIDList();
+        if (junctions.empty()) throw SimulationError(c_.owner + ": the net has no junction for the context subscription");
+        context_junction_ = junctions.front();
+        const auto b = S::Simulation::getNetBoundary();
+        const double reach = 2.0 * std::hypot(b.value[1].x - b.value[0].x, b.value[1].y - b.value[0].y) + 1000.0;
+        S::Junction::subscribeContext(context_junction_, libsumo::CMD_GET_VEHICLE_VARIABLE, reach,
+                                      std::vector<int>{libsumo::VAR_POSITION});
+      });
+    }
   }
 
   /// The watchdog's action: make the blocked read return.
@@ -664,6 +691,7 @@ class ApiImpl final : public Api {
   int port_ = 0;
   int sock_fd_ = -1;
   std::set<int> before_;
+  std::string context_junction_;
   bool dead_ = false;
   std::string dead_text_;
 #endif

@@ -145,6 +145,9 @@ struct SumoTraffic::Impl final : LiveView {
     run_dir = std::make_unique<RunDir>(cfg.sumo.output_dir);
     const std::string stem = run_dir->path() + "/sumo-" + std::to_string(::getpid()) + "-" + std::to_string(n);
     conn.config = cfg.sumo;
+    conn.context_positions =
+        cfg.sumo.traci_positions == TraciPositions::Context ||
+        (cfg.sumo.traci_positions == TraciPositions::Auto && cfg.penetration() >= 0.5);
     conn.error_log = stem + "-errors.log";
     conn.server_log = stem + "-server.log";
     conn.run_dir = run_dir->path();
