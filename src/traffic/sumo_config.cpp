@@ -28,6 +28,7 @@ void resolvePaths(SumoConfig& config, const std::filesystem::path& base) {
 std::uint32_t sumoSeedFor(SumoSeedPolicy policy, std::uint32_t sumo_seed, std::uint64_t episode_seed) noexcept {
   constexpr std::uint64_t kRange = 2147483647ULL;  // SUMO's --seed is an int; keep it in [0, 2^31 - 2]
   if (policy == SumoSeedPolicy::Fixed) return static_cast<std::uint32_t>(sumo_seed % kRange);
+  if (policy == SumoSeedPolicy::Given) return static_cast<std::uint32_t>(episode_seed % kRange);
   return static_cast<std::uint32_t>(deriveSeed(sumo_seed, episode_seed) % kRange);
 }
 

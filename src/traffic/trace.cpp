@@ -5,6 +5,7 @@
 #include <cstring>
 #include <list>
 #include <mutex>
+#include <exception>
 #include <system_error>
 
 #include "uabs/core/error.hpp"
@@ -286,62 +287,100 @@ std::string TraceReplay::describe() const {
 
 // --- record once, replay after -------------------------------------------------------
 
-namespace {
+TraceStore::TraceStore(std::filesystem::path dir, std::size_t memory_traces)
+    : dir_(std::move(dir)), capacity_(std::max<std::size_t>(memory_traces, 1)) {}
 
-struct CacheState {
-  std::shared_ptr<LiveFactory> live;
-  TraceCacheOptions options;
-  std::unique_ptr<TrafficSource> source;  // kept only with keep_live
-  std::list<std::shared_ptr<const Trace>> memory;  // most recent first
+std::shared_ptr<TraceStore> TraceStore::forDir(const std::filesystem::path& dir) {
+  static std::mutex registry_mutex;
+  static std::map<std::string, std::weak_ptr<TraceStore>> registry;
+  std::error_code ec;
+  const std::string name = dir.empty() ? std::string() : std::filesystem::absolute(dir, ec).lexically_normal().string();
+  std::lock_guard lock(registry_mutex);
+  auto& slot = registry[name];
+  if (auto s = slot.lock()) return s;
+  auto s = std::make_shared<TraceStore>(name);
+  slot = s;
+  return s;
+}
 
-  std::shared_ptr<const Trace> lookup(std::uint64_t seed) {
-    const std::uint64_t sumo_seed = live->sumoSeed(seed);
-    for (auto it = memory.begin(); it != memory.end(); ++it) {
-      if ((*it)->sumo_seed == sumo_seed) {
-        auto t = *it;
-        memory.splice(memory.begin(), memory, it);
-        return t;
-      }
+std::size_t TraceStore::recorded() const {
+  std::lock_guard lock(mutex_);
+  return recorded_;
+}
+
+std::shared_ptr<const Trace> TraceStore::get(const std::string& key, std::uint64_t sumo_seed, int steps,
+                                             const std::function<Trace()>& record) {
+  const std::string id = key + "\n" + std::to_string(sumo_seed) + "\n" + std::to_string(steps);
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    const auto it = std::find_if(lru_.begin(), lru_.end(), [&](const auto& e) { return e.first == id; });
+    if (it != lru_.end()) {
+      lru_.splice(lru_.begin(), lru_, it);
+      return lru_.front().second;
     }
-    std::shared_ptr<const Trace> trace;
+    if (in_flight_.count(id) == 0) break;
+    done_.wait(lock);  // another thread is loading or recording this trace
+  }
+  in_flight_.insert(id);
+  lock.unlock();
+
+  std::shared_ptr<const Trace> trace;
+  std::exception_ptr error;
+  bool fresh = false;
+  try {
     std::filesystem::path file;
-    if (!options.dir.empty()) {
-      file = options.dir / traceFileName(options.key, sumo_seed, options.steps);
+    if (!dir_.empty()) {
+      file = dir_ / traceFileName(key, sumo_seed, steps);
       std::error_code ec;
       if (std::filesystem::exists(file, ec)) {
         auto t = std::make_shared<Trace>(readTrace(file));
-        if (t->key != options.key || t->sumo_seed != sumo_seed || t->steps() != options.steps)
+        if (t->key != key || t->sumo_seed != sumo_seed || t->steps() != steps)
           throw Error(file.string() + ": trace does not match this task (key, seed or length differ); delete it to record anew");
         trace = std::move(t);
       }
     }
     if (!trace) {
-      if (!source) source = live->make();
-      auto t = std::make_shared<Trace>(recordTrace(*source, seed, options.steps, sumo_seed, options.key));
-      if (!options.keep_live) source.reset();
+      static std::mutex recording;  // one recording at a time in the process (libsumo)
+      std::lock_guard one(recording);
+      auto t = std::make_shared<Trace>(record());
       if (!file.empty()) {
-        makeDirectories(options.dir);
+        makeDirectories(dir_);
         writeTrace(file, *t);
       }
       trace = std::move(t);
+      fresh = true;
     }
-    memory.push_front(trace);
-    while (memory.size() > std::max<std::size_t>(options.memory_traces, 1)) memory.pop_back();
-    return trace;
+  } catch (...) {
+    error = std::current_exception();
   }
-};
 
-}  // namespace
+  lock.lock();
+  in_flight_.erase(id);
+  if (trace) {
+    lru_.emplace_front(id, trace);
+    while (lru_.size() > capacity_) lru_.pop_back();
+    if (fresh) ++recorded_;
+  }
+  lock.unlock();
+  done_.notify_all();
+  if (error) std::rethrow_exception(error);
+  return trace;
+}
 
 std::unique_ptr<TrafficSource> makeRecordReplay(std::shared_ptr<LiveFactory> live, TraceCacheOptions options) {
   if (!live) throw Error("makeRecordReplay: no live factory");
   if (options.steps < 0) throw Error("makeRecordReplay: steps must be >= 0");
-  auto state = std::make_shared<CacheState>();
-  state->live = live;
-  state->options = std::move(options);
+  auto store = options.store ? options.store : TraceStore::forDir({});
   const bool fixed = live->fixedSeed();
   const std::string description = "replay(" + live->describe() + ")";
-  return std::make_unique<TraceReplay>([state](std::uint64_t seed) { return state->lookup(seed); }, description, fixed);
+  auto lookup = [live, store, key = options.key, steps = options.steps](std::uint64_t seed) {
+    const std::uint64_t sumo_seed = live->sumoSeed(seed);
+    return store->get(key, sumo_seed, steps, [&] {
+      auto source = live->make();
+      return recordTrace(*source, seed, steps, sumo_seed, key);
+    });
+  };
+  return std::make_unique<TraceReplay>(std::move(lookup), description, fixed);
 }
 
 }  // namespace uabs::traffic

@@ -258,6 +258,43 @@ TEST(SumoDefault, ReplayModeRecordsOnceAndReplaysExactly) {
   EXPECT_TRUE(sameFrames(live2, run(*r, 2, 100)));
 }
 
+/// The env runs (seed, method) pairs in parallel, each with its own source over the same
+/// traffic: replay sources from one factory, on several threads, record each SUMO seed once
+/// and give the live traffic.
+TEST(SumoDefault, FactoryMakesParallelReplaySourcesThatRecordOnce) {
+  TempDir out;
+  SumoConfig sumo;
+  sumo.sumocfg = defaultScenario();
+  const auto task = generateSyntheticTasks(sumo, smallDemand(), 1, 21).front();
+  auto c = synthesizedTaskConfig(onScenario(defaultScenario(), out.str()), task);
+  c.seed_policy = SumoSeedPolicy::Given;  // the env passes the SUMO seed itself
+  std::vector<NamedFrame> live7, live8;
+  {
+    SumoTraffic s(c);
+    live7 = run(s, 7, 60);
+    EXPECT_EQ(s.sumoSeed(), 7u);
+    live8 = run(s, 8, 60);
+  }
+  c.mode = TrafficMode::Replay;
+  c.trace_dir = out.str() + "/traces";
+  const SumoTrafficFactory factory(c, 60);
+  std::vector<std::thread> threads;
+  std::vector<int> ok(4, 0);
+  for (int k = 0; k < 4; ++k) {
+    threads.emplace_back([&, k] {
+      auto source = factory.make();
+      ok[static_cast<std::size_t>(k)] = sameFrames(run(*source, 7, 60), live7) && sameFrames(run(*source, 8, 60), live8) &&
+                                        sameFrames(run(*source, 7, 60), live7);
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, std::vector<int>(4, 1));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(c.trace_dir)) files += e.path().extension() == ".uabstrace";
+  EXPECT_EQ(files, 2u);
+  EXPECT_EQ(TraceStore::forDir(c.trace_dir)->recorded(), 2u);
+}
+
 TEST(SumoDefault, UnknownEdgeIsReportedByNameWithTheTask) {
   TempDir out;
   auto c = onScenario(defaultScenario(), out.str());

@@ -167,6 +167,7 @@ TEST(SumoCfg, SeedsAreInSumosRange) {
     EXPECT_EQ(v, sumoSeedFor(SumoSeedPolicy::PerEpisode, 42, s));
   }
   EXPECT_EQ(seen.size(), 1000u);
+  EXPECT_EQ(sumoSeedFor(SumoSeedPolicy::Given, 42, 77), 77u);
 }
 
 TEST(SumoCfg, ResolvePathsMakesNamesAbsolute) {

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <limits>
 
@@ -48,12 +51,13 @@ class Factory final : public LiveFactory {
  public:
   std::unique_ptr<TrafficSource> make() override {
     ++made;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // recording takes a while
     return std::make_unique<SeededScripted>();
   }
   std::uint64_t sumoSeed(std::uint64_t seed) const override { return fixed ? 5 : seed; }
   bool fixedSeed() const override { return fixed; }
   std::string describe() const override { return "factory"; }
-  int made = 0;
+  std::atomic<int> made{0};
   bool fixed = false;
 };
 
@@ -147,11 +151,10 @@ TEST(Trace, ReplayEqualsTheRecordedSource) {
 }
 
 TEST(Trace, RecordsEachSeedOnceAndReplaysAcrossRuns) {
-  // Live: one source for seeds 1, 2, 1; replay: the same three traces in the same order.
   TempDir dir;
   auto factory = std::make_shared<Factory>();
   TraceCacheOptions o;
-  o.dir = dir.path;
+  o.store = std::make_shared<TraceStore>(dir.path);
   o.key = "test";
   o.steps = 30;
   auto cached = makeRecordReplay(factory, o);
@@ -162,19 +165,47 @@ TEST(Trace, RecordsEachSeedOnceAndReplaysAcrossRuns) {
   for (const auto& e : fs::directory_iterator(dir.path)) files += e.path().extension() == ".uabstrace";
   EXPECT_EQ(files, 2u);
 
-  // A later run finds the files and records nothing.
+  // A later run (a new store on the same folder) finds the files and records nothing.
   auto factory2 = std::make_shared<Factory>();
+  o.store = std::make_shared<TraceStore>(dir.path);
   auto again = makeRecordReplay(factory2, o);
   SeededScripted live2;
   expectSame(live2, *again, 2, 30);
   EXPECT_EQ(factory2->made, 0);
 
   // A file of another task (other key) is refused.
-  o.key = "other";
   const auto mine = dir.path / traceFileName("test", 2, 30);
   fs::copy_file(mine, dir.path / traceFileName("other", 2, 30));
+  o.key = "other";
+  o.store = std::make_shared<TraceStore>(dir.path);
   auto wrong = makeRecordReplay(std::make_shared<Factory>(), o);
   EXPECT_THROW(wrong->reset(2), Error);
+}
+
+TEST(Trace, ParallelSourcesShareOneRecordingPerSeed) {
+  auto factory = std::make_shared<Factory>();
+  TraceCacheOptions o;
+  o.store = std::make_shared<TraceStore>();
+  o.key = "parallel";
+  o.steps = 20;
+  std::vector<std::thread> threads;
+  std::vector<std::size_t> seen(8, 0);
+  for (int k = 0; k < 8; ++k) {
+    threads.emplace_back([&, k] {
+      auto source = makeRecordReplay(factory, o);  // each (seed, method) pair gets its own source
+      for (const std::uint64_t seed : {3, 4, 3}) {
+        source->reset(seed);
+        for (int t = 0; t < 20; ++t) {
+          source->step();
+          seen[static_cast<std::size_t>(k)] += source->vehicles().size();
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(factory->made, 2) << "seeds 3 and 4, once each, whatever the threads";
+  EXPECT_EQ(o.store->recorded(), 2u);
+  for (const auto n : seen) EXPECT_EQ(n, seen.front());
 }
 
 TEST(Trace, FixedSeedFactoryRecordsOnce) {

@@ -44,6 +44,7 @@ enum class OutputAdditionals {
 enum class SumoSeedPolicy {
   Fixed,       ///< every episode uses `sumo_seed`: the same traffic in every episode
   PerEpisode,  ///< episode seed s uses deriveSeed(sumo_seed, s) mod 2^31-1: new traffic per episode
+  Given,       ///< episode seed s is the SUMO seed (s mod 2^31-1): for an env that manages SUMO seeds itself
 };
 
 /// A ground user that cannot be routed (no path between its edges).
@@ -201,7 +202,8 @@ struct SumoTrafficConfig {
       "fraction of the scenario's own vehicles that are ground users; null = 1 without demand, 0 with");
     v("selection_seed", selection_seed, any(), "seed of the penetration-rate sampling (the task seed)");
     v("demand", demand, any(), "ground users added to the scenario (synthetic task)");
-    v("seed_policy", seed_policy, any(), "fixed: one SUMO seed for every episode; per_episode: a new one each episode");
+    v("seed_policy", seed_policy, any(),
+      "fixed: sumo_seed in every episode; per_episode: derived from sumo_seed and the episode seed; given: the episode seed is the SUMO seed");
     v("sumo_seed", sumo_seed, between(0, 2147483646), "SUMO --seed (fixed), or the base of per-episode seeds");
     v("unroutable", unroutable, any(), "a ground user without a route: skip (warning) or fail");
     v("area", area, any(), "operating area [m] in SUMO's net frame; null = the net boundary");
@@ -274,9 +276,10 @@ struct uabs::config::EnumNames<uabs::traffic::OutputAdditionals> {
 };
 template <>
 struct uabs::config::EnumNames<uabs::traffic::SumoSeedPolicy> {
-  static constexpr std::array<std::pair<uabs::traffic::SumoSeedPolicy, const char*>, 2> values{{
+  static constexpr std::array<std::pair<uabs::traffic::SumoSeedPolicy, const char*>, 3> values{{
       {uabs::traffic::SumoSeedPolicy::Fixed, "fixed"},
       {uabs::traffic::SumoSeedPolicy::PerEpisode, "per_episode"},
+      {uabs::traffic::SumoSeedPolicy::Given, "given"},
   }};
 };
 template <>

@@ -106,6 +106,26 @@ class SumoTraffic final : public TrafficSource {
 /// seed. GUI mode forces backend traci, server launch, the sumo-gui binary and live mode.
 std::unique_ptr<TrafficSource> makeSumoTraffic(const SumoTrafficConfig& config, int horizon_steps);
 
+/// The same as a reusable, thread-safe factory: make() may be called concurrently (e.g.
+/// one source per (seed, method) pair running in parallel). In replay mode all sources of
+/// the process that share a trace_dir share one TraceStore, so a (task, SUMO seed) is
+/// recorded once whatever the number of sources and threads; the trace key is computed
+/// once, here. In live mode each make() is a new SumoTraffic (embedded: one live at a time).
+class SumoTrafficFactory {
+ public:
+  SumoTrafficFactory(SumoTrafficConfig config, int horizon_steps);
+  std::unique_ptr<TrafficSource> make() const;
+  const SumoTrafficConfig& config() const noexcept { return config_; }
+  /// The SUMO seed a source from this factory uses for episode seed `seed`.
+  std::uint32_t sumoSeedFor(std::uint64_t seed) const;
+
+ private:
+  SumoTrafficConfig config_;
+  int horizon_steps_;
+  std::string key_;
+  std::shared_ptr<TraceStore> store_;
+};
+
 /// The configuration the factory actually runs (GUI overrides applied); for logs.
 SumoTrafficConfig effectiveConfig(const SumoTrafficConfig& config);
 
@@ -140,6 +160,10 @@ struct SumoTask {
 /// the penetration rate with selection seed deriveSeed(seed, i) and draws p_u[0] and p_msg.
 /// The area: traffic.area, else area_size centred in the net, else the net boundary.
 std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config);
+
+/// What a run's logs record about a task: index, seed, G, area, p_u[0], p_msg, scenario,
+/// penetration rate, seed policy and SUMO seed, mode, backend.
+config::Json taskDescription(const SumoTask& task);
 
 /// An area of size w x h centred in `net` (clipped to it).
 Area centredArea(const Area& net, double w, double h);

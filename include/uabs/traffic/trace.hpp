@@ -23,11 +23,15 @@
 /// rejects a bad magic, an unknown version, a truncated file or a checksum mismatch with
 /// an error that names the file.
 
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <list>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -115,20 +119,40 @@ class TraceReplay final : public TrafficSource {
   VehicleFrame empty_;
 };
 
-/// Record-once, replay-after: a source that, for each SUMO seed, runs the live source once
-/// for `steps` steps, keeps the trace (in memory, and in `dir` if not empty) and replays
-/// it. A trace file found in `dir` from an earlier run is used without running SUMO, if
-/// its key, seed and length match. The live source is created on first need only.
-struct TraceCacheOptions {
-  std::filesystem::path dir;  ///< where trace files live; empty = memory only
-  std::string key;            ///< identity of the traffic; part of the file name (hashed)
-  int steps = 300;            ///< steps to record per seed (the episode horizon T)
-  std::size_t memory_traces = 8;  ///< traces kept in memory (most recently used)
-  /// Keep the live source between recordings (faster: reset by reload instead of a new
-  /// start) at the price of holding it, e.g. the one embedded SUMO of the process.
-  bool keep_live = false;
+/// Traces shared by every replay source that uses the store (thread-safe). A trace is
+/// identified by (key, SUMO seed, steps); get() returns it from memory, else from `dir`
+/// (a file of an earlier run, checked against key, seed and length), else records it with
+/// `record` and writes it to `dir`. While one thread records or loads a trace, other
+/// threads asking for the same one wait for it; recordings are serialised process-wide
+/// (libsumo runs one simulation per process). The most recently used `memory_traces`
+/// traces stay in memory.
+class TraceStore {
+ public:
+  explicit TraceStore(std::filesystem::path dir = {}, std::size_t memory_traces = 64);
+  TraceStore(const TraceStore&) = delete;
+  TraceStore& operator=(const TraceStore&) = delete;
+
+  /// The process-wide store for a folder ("" = memory only), created on first use.
+  static std::shared_ptr<TraceStore> forDir(const std::filesystem::path& dir);
+
+  std::shared_ptr<const Trace> get(const std::string& key, std::uint64_t sumo_seed, int steps,
+                                   const std::function<Trace()>& record);
+
+  const std::filesystem::path& dir() const noexcept { return dir_; }
+  /// Traces recorded by this store so far (not loaded from files or memory).
+  std::size_t recorded() const;
+
+ private:
+  std::filesystem::path dir_;
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable done_;
+  std::list<std::pair<std::string, std::shared_ptr<const Trace>>> lru_;  // most recent first
+  std::set<std::string> in_flight_;
+  std::size_t recorded_ = 0;
 };
 
+/// Makes the live sources a replay source records from.
 class LiveFactory {
  public:
   virtual ~LiveFactory() = default;
@@ -143,8 +167,16 @@ class LiveFactory {
   virtual std::string describe() const = 0;
 };
 
-/// Builds the record-once/replay source. The returned source's describe() reads
-/// "replay(<live description>)".
+/// Record-once, replay-after: a source that, for each SUMO seed, gets the trace of `steps`
+/// steps from `store` (which runs a live source from `live` once, if no file or memory
+/// holds it) and replays it. describe() reads "replay(<live description>)". The live
+/// source is destroyed right after recording (it does not hold libsumo).
+struct TraceCacheOptions {
+  std::string key;                    ///< identity of the traffic (part of the file name, hashed)
+  int steps = 300;                    ///< steps to record per seed (the episode horizon T)
+  std::shared_ptr<TraceStore> store;  ///< null = TraceStore::forDir("") (memory only, process-wide)
+};
+
 std::unique_ptr<TrafficSource> makeRecordReplay(std::shared_ptr<LiveFactory> live, TraceCacheOptions options);
 
 /// The file name a cached trace gets: "<hash of key>-seed<sumo_seed>-T<steps>.uabstrace".

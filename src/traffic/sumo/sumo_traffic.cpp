@@ -515,7 +515,8 @@ std::string SumoTraffic::describe() const {
   if (c.seed_policy == SumoSeedPolicy::Fixed) {
     s += ", SUMO seed " + std::to_string(impl_->episodes > 0 ? impl_->seed : traffic::sumoSeedFor(c.seed_policy, c.sumo_seed, 0));
   } else {
-    s += ", SUMO seed per episode" + (impl_->episodes > 0 ? " (now " + std::to_string(impl_->seed) + ")" : std::string());
+    s += std::string(", SUMO seed ") + (c.seed_policy == SumoSeedPolicy::Given ? "given" : "per episode") +
+         (impl_->episodes > 0 ? " (now " + std::to_string(impl_->seed) + ")" : std::string());
   }
   return s;
 }
@@ -583,16 +584,49 @@ class SumoLiveFactory final : public LiveFactory {
 }  // namespace
 
 std::unique_ptr<TrafficSource> makeSumoTraffic(const SumoTrafficConfig& config, int horizon_steps) {
-  const SumoTrafficConfig c = effectiveConfig(config);
-  if (c.mode == TrafficMode::Live) return std::make_unique<SumoTraffic>(c);
-  if (horizon_steps < 0) throw Error("makeSumoTraffic: horizon_steps must be >= 0");
-  // Check the scenario now (a missing file is reported at construction, as in live mode).
-  sumo_detail::scenarioInputs(c.sumo);
+  return SumoTrafficFactory(config, horizon_steps).make();
+}
+
+SumoTrafficFactory::SumoTrafficFactory(SumoTrafficConfig config, int horizon_steps)
+    : config_(effectiveConfig(config)), horizon_steps_(horizon_steps) {
+  if (horizon_steps_ < 0) throw Error("SumoTrafficFactory: horizon_steps must be >= 0");
+  if (config_.mode == TrafficMode::Replay) {
+    // Checks the scenario now: a missing file is reported here, as a live source would.
+    key_ = trafficKey(config_);
+    store_ = TraceStore::forDir(config_.trace_dir);
+  }
+}
+
+std::unique_ptr<TrafficSource> SumoTrafficFactory::make() const {
+  if (config_.mode == TrafficMode::Live) return std::make_unique<SumoTraffic>(config_);
   TraceCacheOptions o;
-  o.dir = c.trace_dir;
-  o.key = trafficKey(c);
-  o.steps = horizon_steps;
-  return makeRecordReplay(std::make_shared<SumoLiveFactory>(c), o);
+  o.store = store_;
+  o.key = key_;
+  o.steps = horizon_steps_;
+  return makeRecordReplay(std::make_shared<SumoLiveFactory>(config_), o);
+}
+
+std::uint32_t SumoTrafficFactory::sumoSeedFor(std::uint64_t seed) const {
+  return traffic::sumoSeedFor(config_.seed_policy, config_.sumo_seed, seed);
+}
+
+config::Json taskDescription(const SumoTask& t) {
+  config::Json j;
+  j["index"] = t.task.index;
+  j["seed"] = t.task.seed;
+  const auto& c = t.traffic;
+  j["scenario"] = !c.sumo.sumocfg.empty() ? c.sumo.sumocfg : (!c.sumo.net_file.empty() ? c.sumo.net_file : c.sumo.osm_file);
+  j["ground_users"] = c.demand.vehicles.empty() ? "scenario" : "synthetic";
+  j["G"] = t.task.demand.vehicles.size();
+  j["penetration_rate"] = c.penetration();
+  j["area"] = config::toJson(t.task.area);
+  j["uabs_start"] = t.task.uabs_start;
+  j["p_msg"] = t.task.p_msg;
+  j["seed_policy"] = config::enumName(c.seed_policy);
+  j["sumo_seed"] = c.sumo_seed;
+  j["mode"] = config::enumName(c.mode);
+  j["backend"] = config::enumName(effectiveConfig(c).sumo.backend);
+  return j;
 }
 
 SumoTrafficConfig netOnlyConfig(const SumoConfig& sumo) {
