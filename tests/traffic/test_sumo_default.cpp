@@ -461,7 +461,7 @@ TEST(SumoDefault, ServerThatDiesMidEpisodeIsReportedAndResetRecovers) {
 TEST(SumoDefault, HungServerIsKilledByTheStepTimeout) {
   TempDir out;
   auto c = onScenario(defaultScenario(), out.str(), SumoBackend::Traci);
-  c.sumo.step_timeout_s = 1.0;
+  c.sumo.step_timeout_s = 2.0;
   SumoTraffic s(c);
   s.reset(0);
   s.step();
@@ -472,10 +472,11 @@ TEST(SumoDefault, HungServerIsKilledByTheStepTimeout) {
     FAIL() << "expected an error";
   } catch (const SimulationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("no answer"));
-    EXPECT_THAT(e.what(), HasSubstr("within 1 s"));
+    EXPECT_THAT(e.what(), HasSubstr("within 2 s"));
   }
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(waited, 5.0);
+  EXPECT_GE(waited, 1.9);
+  EXPECT_LT(waited, 8.0);
 }
 
 TEST(SumoDefault, ConnectToNothingTimesOut) {
@@ -540,7 +541,7 @@ TEST(SumoDefault, HungConnectedServerTimesOutWithoutKillingIt) {
   auto c = onScenario(defaultScenario(), out.str(), SumoBackend::Traci);
   c.sumo.server = SumoServer::Connect;
   c.sumo.port = port;
-  c.sumo.step_timeout_s = 1.0;
+  c.sumo.step_timeout_s = 2.0;
   SumoTraffic s(c);
   s.reset(0);  // adopts the server's simulation
   EXPECT_EQ(s.sumoSeed(), 42u) << "the adopted simulation's seed is read from the server";
