@@ -34,7 +34,8 @@ void addInfoCommands(CLI::App& app, Action& action) {
   cfg->callback([&action, source, describe]() {
     action = [source, describe]() {
       if (*describe) {
-        for (const auto& row : config::describe<service::ExperimentConfig>()) {
+        const service::ExperimentConfig defaults;
+        for (const auto& row : config::describe(defaults)) {
           std::cout << row.key << " = " << row.default_value;
           if (!row.allowed.empty()) std::cout << "   (" << row.allowed << ")";
           std::cout << "\n    " << row.doc << "\n";

@@ -12,6 +12,8 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
+#include "uabs/env/live_view_observer.hpp"
+#include "uabs/env/sumo_task_stream.hpp"
 #include "uabs/service/run_logs.hpp"
 #include "uabs/service/summary.hpp"
 
@@ -19,10 +21,12 @@ namespace uabs::service {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<env::TaskStream> makeTaskStream(const ExperimentConfig& config, const fs::path& /*work*/) {
+std::unique_ptr<env::TaskStream> makeTaskStream(const ExperimentConfig& config, const fs::path& work) {
   switch (config.scenario.kind) {
     case ScenarioKind::Toy:
       return std::make_unique<env::ToyTaskStream>(config.scenario.toy, config.task, config.experiment.tasks);
+    case ScenarioKind::Sumo:
+      return std::make_unique<env::SumoTaskStream>(withRunFolder(config, work.string()).scenario.sumo, config.task);
   }
   throw Error("unknown scenario kind");
 }
@@ -87,6 +91,10 @@ bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, cons
   JsonlWriter tasks(folder / "tasks.jsonl");
   std::unique_ptr<StepLog> steps;
   if (config.log.steps) steps = std::make_unique<StepLog>(folder / "steps.jsonl", context);
+  env::LiveViewObserver live_view;
+  ObserverList observers;
+  observers.add(steps.get());
+  if (config.scenario.kind == ScenarioKind::Sumo && config.scenario.sumo.traffic.sumo.gui.enabled) observers.add(&live_view);
   if (config.log.save_initialisations && learn::isLearner(pair.method)) makeDirectories(folder / "init");
   const std::string label = method->name() + " s" + std::to_string(pair.seed);
   ProgressSink sink(episodes, progress, label, stream.size(), config.experiment.episodes);
@@ -105,7 +113,7 @@ bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, cons
     run.seed = pair.seed;
     run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
     run.sink = &sink;
-    run.observer = steps.get();
+    run.observer = observers.empty() ? nullptr : &observers;
     run.stop = stop;
     run.initial_rollout = config.log.initial_rollout && learn::isLearner(pair.method);
     const learn::TaskOutcome outcome = method->runTask(run);
@@ -131,7 +139,8 @@ config::Json comparable(config::Json j) {
 
 }  // namespace
 
-ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& out, const ExperimentOptions& options) {
+ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
+  const ExperimentConfig config = withRunFolder(given, out.string());
   const auto start = std::chrono::steady_clock::now();
   const std::string started = nowIso8601();
   makeDirectories(out);
@@ -158,6 +167,14 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& o
       tasks.push_back(d);
     }
     writeFileAtomic(out / "tasks.json", tasks.dump(2) + "\n");
+  }
+
+  // Expensive traffic work first, in this thread (libsumo runs one simulation per process).
+  for (int i = 0; i < stream->size(); ++i) {
+    if (options.stop != nullptr && options.stop->load()) break;
+    if (options.progress != nullptr && config.scenario.kind == ScenarioKind::Sumo)
+      *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream->size() << "\n";
+    stream->prepare(i, config.experiment.episodes);
   }
 
   std::vector<Pair> todo;
@@ -187,6 +204,12 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const fs::path& o
   }
   int workers = config.experiment.workers > 0 ? config.experiment.workers
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto& sumo = config.scenario.sumo.traffic;
+  if (config.scenario.kind == ScenarioKind::Sumo && (sumo.mode == traffic::TrafficMode::Live || sumo.sumo.gui.enabled)) {
+    if (workers > 1 && options.progress != nullptr)
+      *options.progress << "[" << config.name << "] live SUMO traffic: one (seed, method) pair at a time\n";
+    workers = 1;  // one live simulation per process (libsumo) and a libtraci used from one thread
+  }
   workers = std::max(1, std::min<int>(workers, static_cast<int>(todo.size())));
 
   std::mutex mutex;

@@ -5,7 +5,13 @@
 #include "uabs/core/error.hpp"
 #include "uabs/service/presets.hpp"
 
+#ifndef UABS_SOURCE_DIR
+#define UABS_SOURCE_DIR "."
+#endif
+
 namespace uabs::service {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -69,6 +75,27 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
   }
   ExperimentConfig c;
   config::readConfig(j, c, file);
+  // Relative scenario paths: relative to the configuration file, or for a preset to the
+  // uabs source tree (where sumo_scenarios/ lives).
+  const fs::path base = file.rfind("preset:", 0) == 0 ? fs::path(UABS_SOURCE_DIR) : fs::absolute(source).parent_path();
+  traffic::resolvePaths(c.scenario.sumo.traffic.sumo, base);
+  auto& tf = c.scenario.sumo.tasks_file;
+  if (!tf.empty() && fs::path(tf).is_relative()) tf = (base / tf).lexically_normal().string();
+  auto& td = c.scenario.sumo.traffic.trace_dir;
+  if (!td.empty() && fs::path(td).is_relative()) td = (base / td).lexically_normal().string();
+  return c;
+}
+
+ExperimentConfig withRunFolder(ExperimentConfig c, const std::string& out) {
+  if (c.scenario.kind == ScenarioKind::Sumo) {
+    const fs::path folder = fs::absolute(out);
+    auto& s = c.scenario.sumo;
+    s.k = c.experiment.tasks;
+    if (s.tasks_file.empty() && s.ground_users == traffic::GroundUsers::Synthetic)
+      s.tasks_file = (folder / "sumo_tasks.json").string();
+    if (s.traffic.trace_dir.empty() && s.traffic.mode == traffic::TrafficMode::Replay)
+      s.traffic.trace_dir = (folder / "traces").string();
+  }
   return c;
 }
 

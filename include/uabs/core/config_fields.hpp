@@ -304,10 +304,16 @@ Json toJson(const T& value) {
 }
 
 template <HasFields T>
-std::vector<FieldDoc> describe(T value = {}) {
+std::vector<FieldDoc> describe(const T& value) {
+  T copy = value;
   Describer d;
-  value.fields(d);
+  copy.fields(d);
   return d.rows();
+}
+
+template <HasFields T>
+std::vector<FieldDoc> describe() {
+  return describe(T{});
 }
 
 /// Parses JSON text; a syntax error becomes a ConfigError naming the file and position.

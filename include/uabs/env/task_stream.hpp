@@ -44,6 +44,9 @@ class TaskStream {
   virtual int size() const = 0;
   /// Task i, 0 <= i < size(). May be called from several threads.
   virtual TaskInstance task(int i) const = 0;
+  /// Does the expensive work of task i's traffic ahead of time (a recorded stream
+  /// records the traces of its first `episodes` episodes). Optional; single-threaded.
+  virtual void prepare(int /*i*/, int /*episodes*/) const {}
 };
 
 /// The toy stream of Section IV-A: clockwise and counter-clockwise tasks alternating.

@@ -17,20 +17,32 @@
 #include "uabs/learn/method.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/policy/mlp.hpp"
+#include "uabs/traffic/sumo_config.hpp"
 
 namespace uabs::service {
 
-enum class ScenarioKind { Toy };
+enum class ScenarioKind { Toy, Sumo };
+
+/// The SUMO stream's defaults for experiments: record each task's traffic once and
+/// replay it for every (seed, method) pair.
+inline traffic::SumoTaskStreamConfig defaultSumoStream() {
+  traffic::SumoTaskStreamConfig c;
+  c.traffic.mode = traffic::TrafficMode::Replay;
+  return c;
+}
 
 struct ScenarioConfig {
   ScenarioKind kind = ScenarioKind::Toy;
   env::ToyConfig toy;
+  traffic::SumoTaskStreamConfig sumo = defaultSumoStream();
 
   template <class V>
   void fields(V& v) {
     using namespace uabs::config;
-    v("kind", kind, any(), "toy: the two alternating tasks of Section IV-A");
+    v("kind", kind, any(), "toy: the two alternating tasks of Section IV-A; sumo: the urban tasks of Section IV-B on a SUMO scenario");
     v("toy", toy, any(), "toy scenario (kind = toy)");
+    v("sumo", sumo, any(),
+      "SUMO task stream (kind = sumo); its k is experiment.tasks, relative paths are relative to the configuration file");
   }
 };
 
@@ -115,12 +127,17 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
 /// The fully resolved configuration as JSON (radio constants filled in).
 config::Json resolvedJson(const ExperimentConfig& config);
 
+/// Fills what a run folder decides: the SUMO task file and trace folder inside `out`
+/// (unless set), k = experiment.tasks.
+ExperimentConfig withRunFolder(ExperimentConfig config, const std::string& out);
+
 }  // namespace uabs::service
 
 template <>
 struct uabs::config::EnumNames<uabs::service::ScenarioKind> {
-  static constexpr std::array<std::pair<uabs::service::ScenarioKind, const char*>, 1> values{{
+  static constexpr std::array<std::pair<uabs::service::ScenarioKind, const char*>, 2> values{{
       {uabs::service::ScenarioKind::Toy, "toy"},
+      {uabs::service::ScenarioKind::Sumo, "sumo"},
   }};
 };
 

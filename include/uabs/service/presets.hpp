@@ -1,7 +1,9 @@
 #pragma once
 /// \file presets.hpp
 /// Named configurations shipped with uabs (`uabs preset NAME` prints one):
-///   toy    Section IV-A, Table I toy column, toy radio values of docs/model.md
+///   toy            Section IV-A, Table I toy column, toy radio values of docs/model.md
+///   urban          Section IV-B, Table I urban column, on sumo_scenarios/default
+///   urban-bologna  the same on ../shared/scenarios/bologna/joined (when present)
 /// Every value not named in a preset is the default of its config struct.
 
 #include <string>

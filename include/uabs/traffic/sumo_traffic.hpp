@@ -60,7 +60,7 @@ class SumoTraffic final : public TrafficSource {
   double stepLength() const override;
   bool deterministic() const override;
   std::string describe() const override;
-  LiveView* liveView() override;
+  LiveView* liveView() const override;
 
   /// Ends the simulation (and a launched server); frees the embedded slot. A later
   /// reset() starts SUMO again.

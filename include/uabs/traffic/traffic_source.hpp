@@ -64,7 +64,7 @@ class TrafficSource {
 
   /// The live view (sumo-gui) of this source, or nullptr when it has none. In GUI mode the
   /// env calls liveView()->show(...) after reset() and after every step() (live_view.hpp).
-  virtual LiveView* liveView() { return nullptr; }
+  virtual LiveView* liveView() const { return nullptr; }
 };
 
 }  // namespace uabs::traffic

@@ -461,7 +461,7 @@ const VehicleFrame& SumoTraffic::vehicles() const { return impl_->frame; }
 const std::string& SumoTraffic::name(VehicleId id) const { return impl_->names.at(id); }
 double SumoTraffic::stepLength() const { return impl_->cfg.sumo.step_length_s; }
 bool SumoTraffic::deterministic() const { return impl_->cfg.seed_policy == SumoSeedPolicy::Fixed; }
-LiveView* SumoTraffic::liveView() { return impl_->gui ? impl_.get() : nullptr; }
+LiveView* SumoTraffic::liveView() const { return impl_->gui ? impl_.get() : nullptr; }
 void SumoTraffic::close() { impl_->close(); }
 bool SumoTraffic::running() const { return impl_->api && impl_->api->isOpen(); }
 std::uint32_t SumoTraffic::sumoSeed() const { return impl_->seed; }
