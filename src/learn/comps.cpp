@@ -11,8 +11,8 @@ namespace uabs::learn {
 
 // eq. (13)
 InnerStep innerStep(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
-                    double gamma, double eta, double clip) {
-  const Eigen::VectorXd G = discountedReturns(episode.rewards, gamma);
+                    double gamma, double eta, double clip, ReturnWeights returns) {
+  const Eigen::VectorXd G = returnWeights(episode.rewards, gamma, returns);
   const Eigen::VectorXd l = policy.logProbabilities(theta0, episode.states, episode.actions);
   InnerStep s;
   s.rho = (l.array().exp() / episode.behaviour.array()).matrix();
@@ -35,8 +35,9 @@ double behaviourCloningLoss(const policy::MlpPolicy& policy, const Eigen::Vector
 }
 
 MetaGradient metaGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
-                          const env::Experience& skilled, double gamma, double eta, double clip, bool second_order) {
-  const InnerStep inner = innerStep(policy, theta0, episode, gamma, eta, clip);
+                          const env::Experience& skilled, double gamma, double eta, double clip, bool second_order,
+                          ReturnWeights returns) {
+  const InnerStep inner = innerStep(policy, theta0, episode, gamma, eta, clip, returns);
   MetaGradient m;
   m.loss = behaviourCloningLoss(policy, inner.theta, skilled);
   const Eigen::VectorXd minus_one = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(skilled.actions.size()), -1.0);
@@ -52,7 +53,8 @@ MetaGradient metaGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd
 
 // eq. (15)
 MetaUpdateStats metaUpdate(const policy::MlpPolicy& policy, Eigen::VectorXd& theta0, const ExperienceStore& store,
-                           const CompsConfig& config, double gamma, double eta, Optimizer& meta_optimizer, Rng& rng) {
+                           const CompsConfig& config, double gamma, double eta, Optimizer& meta_optimizer, Rng& rng,
+                           ReturnWeights returns) {
   MetaUpdateStats stats;
   if (store.empty() || config.meta_iterations <= 0) return stats;
   const auto start = std::chrono::steady_clock::now();
@@ -80,7 +82,7 @@ MetaUpdateStats metaUpdate(const policy::MlpPolicy& policy, Eigen::VectorXd& the
       const env::Experience episode = store.loadEpisode(key, n);
       const env::Experience skilled = store.loadSkilled(key);
       const MetaGradient m =
-          metaGradient(policy, theta0, episode, skilled, gamma, eta, config.importance_clip, config.second_order);
+          metaGradient(policy, theta0, episode, skilled, gamma, eta, config.importance_clip, config.second_order, returns);
       sum += m.gradient;
       loss += m.loss;
     }

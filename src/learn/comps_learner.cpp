@@ -59,7 +59,8 @@ class CompsLearner final : public PolicyLearner {
     Rng rng(deriveSeed(deriveSeed(setup_.seed, kMetaStream), static_cast<std::uint64_t>(task)));
     const double eta = c.inner_learning_rate.value_or(setup_.reinforce.learning_rate);
     meta_optimizer_.reset();
-    outcome.meta = metaUpdate(policy_, theta0_, store_, c, setup_.reinforce.discount, eta, meta_optimizer_, rng);
+    outcome.meta = metaUpdate(policy_, theta0_, store_, c, setup_.reinforce.discount, eta, meta_optimizer_, rng,
+                              setup_.reinforce.returns);
   }
 
  private:

@@ -6,8 +6,8 @@ namespace uabs::learn {
 
 // eq. (8): sum_t grad log pi(a[t]|s[t]) G[t], i.e. the gradient of sum_t G[t] l_t.
 Eigen::VectorXd policyGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta,
-                               const env::Experience& e, double gamma) {
-  const Eigen::VectorXd G = discountedReturns(e.rewards, gamma);
+                               const env::Experience& e, double gamma, ReturnWeights returns) {
+  const Eigen::VectorXd G = returnWeights(e.rewards, gamma, returns);
   return policy.logProbGradient(theta, e.states, e.actions, G);
 }
 
@@ -18,7 +18,7 @@ void Reinforce::beginTask() { optimizer_.reset(); }
 
 // eq. (9): theta <- theta + eta grad J
 void Reinforce::update(Eigen::VectorXd& theta, const env::Experience& e) {
-  optimizer_.ascend(theta, policyGradient(policy_, theta, e, config_.discount));
+  optimizer_.ascend(theta, policyGradient(policy_, theta, e, config_.discount, config_.returns));
 }
 
 }  // namespace uabs::learn

@@ -25,6 +25,21 @@ TEST(Returns, DiscountedReturnsByHand) {
   EXPECT_DOUBLE_EQ(env::discountedReturn(r, 0.5), 1.875);
 }
 
+TEST(Returns, NormalizedWeightsAreStandardisedReturns) {
+  Eigen::VectorXd r(5);
+  r << 3, 0, 1, 4, 2;
+  const Eigen::VectorXd G = learn::discountedReturns(r, 0.8);
+  const Eigen::VectorXd w = learn::returnWeights(r, 0.8, learn::ReturnWeights::Normalized);
+  EXPECT_NEAR(w.mean(), 0.0, 1e-12);
+  EXPECT_NEAR(std::sqrt(w.squaredNorm() / 5.0), 1.0, 1e-12);
+  // an affine map of G with a positive slope: the order of the steps is kept
+  for (int t = 1; t < 5; ++t) EXPECT_EQ(G[t] > G[t - 1], w[t] > w[t - 1]);
+  EXPECT_EQ(learn::returnWeights(r, 0.8, learn::ReturnWeights::Raw), G);
+  // constant returns: all weights zero, no division by zero
+  const Eigen::VectorXd flat = learn::returnWeights(Eigen::VectorXd::Zero(4), 0.8, learn::ReturnWeights::Normalized);
+  EXPECT_TRUE(flat.isZero());
+}
+
 TEST(Reinforce, GradientIsSumOfScoreTimesReturn) {
   // eq. (8) against a per-step sum of single-row gradients.
   policy::MlpPolicy pol(4, 9, policy::MlpConfig{{6}, 1.0});

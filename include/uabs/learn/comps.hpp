@@ -23,6 +23,7 @@
 #include "uabs/core/config_fields.hpp"
 #include "uabs/env/experience.hpp"
 #include "uabs/learn/optimizer.hpp"
+#include "uabs/learn/returns.hpp"
 #include "uabs/policy/mlp.hpp"
 
 namespace uabs::learn {
@@ -62,9 +63,10 @@ struct InnerStep {
   Eigen::VectorXd curvature;  ///< G_t rho_t [rho_t < c] (beta of the HVP)
 };
 
-/// eq. (13) on one episode of the full set (states, actions, rewards, behaviour probs).
+/// eq. (13) on one episode of the full set (states, actions, rewards, behaviour probs);
+/// G_t weighted as REINFORCE weights it (`returns`).
 InnerStep innerStep(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
-                    double gamma, double eta, double clip);
+                    double gamma, double eta, double clip, ReturnWeights returns = ReturnWeights::Raw);
 
 /// eq. (14): - sum_t log pi_theta(a*_t | s*_t) on the skilled episode.
 double behaviourCloningLoss(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta, const env::Experience& skilled);
@@ -75,7 +77,8 @@ struct MetaGradient {
   Eigen::VectorXd gradient;
 };
 MetaGradient metaGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
-                          const env::Experience& skilled, double gamma, double eta, double clip, bool second_order);
+                          const env::Experience& skilled, double gamma, double eta, double clip, bool second_order,
+                          ReturnWeights returns = ReturnWeights::Raw);
 
 /// Statistics of one meta-update (after one task).
 struct MetaUpdateStats {
@@ -89,6 +92,7 @@ struct MetaUpdateStats {
 /// replacement when the store has at least B), one episode of each full set uniformly,
 /// and descends the mean meta-gradient. Uses only stored experience.
 MetaUpdateStats metaUpdate(const policy::MlpPolicy& policy, Eigen::VectorXd& theta0, const ExperienceStore& store,
-                           const CompsConfig& config, double gamma, double eta, Optimizer& meta_optimizer, Rng& rng);
+                           const CompsConfig& config, double gamma, double eta, Optimizer& meta_optimizer, Rng& rng,
+                           ReturnWeights returns = ReturnWeights::Raw);
 
 }  // namespace uabs::learn

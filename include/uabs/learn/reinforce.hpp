@@ -10,6 +10,7 @@
 #include "uabs/core/config_fields.hpp"
 #include "uabs/env/experience.hpp"
 #include "uabs/learn/optimizer.hpp"
+#include "uabs/learn/returns.hpp"
 #include "uabs/policy/mlp.hpp"
 
 namespace uabs::learn {
@@ -17,6 +18,7 @@ namespace uabs::learn {
 struct ReinforceConfig {
   double learning_rate = 0.001;  ///< eta (Table I)
   double discount = 0.8;         ///< gamma (Table I)
+  ReturnWeights returns = ReturnWeights::Raw;
   OptimizerConfig optimizer;
 
   template <class V>
@@ -24,13 +26,14 @@ struct ReinforceConfig {
     using namespace uabs::config;
     v("learning_rate", learning_rate, positive(), "eta (Table I): REINFORCE learning rate, eq. (9)");
     v("discount", discount, {0.0, 1.0, false, true}, "gamma (Table I): discount factor in (0, 1]");
+    v("returns", returns, any(), "raw: G[t] as in eq. (8); normalized: G[t] standardised within the episode");
     v("optimizer", optimizer, any(), "update rule for eq. (9)");
   }
 };
 
-/// eq. (8) for one episode's experience.
+/// eq. (8) for one episode's experience (with `returns` weights; Raw is the paper's).
 Eigen::VectorXd policyGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta,
-                               const env::Experience& e, double gamma);
+                               const env::Experience& e, double gamma, ReturnWeights returns = ReturnWeights::Raw);
 
 /// The REINFORCE learner of one task: one update (eq. (9)) per episode.
 class Reinforce {
