@@ -14,6 +14,11 @@ void addExperimentCommands(CLI::App& app, Action& action);
 /// `uabs preset`, `uabs config`.
 void addInfoCommands(CLI::App& app, Action& action);
 
+/// `uabs serve` (the long-running learner).
+void addServeCommands(CLI::App& app, Action& action);
+/// `uabs inspect`.
+void addInspectCommands(CLI::App& app, Action& action);
+
 /// SIGINT / SIGTERM set this; long work stops after the current episode.
 const std::atomic<bool>& stopFlag();
 void installStopHandlers();

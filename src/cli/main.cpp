@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   uabs::cli::Action action;
   uabs::cli::addExperimentCommands(app, action);
   uabs::cli::addInfoCommands(app, action);
+  uabs::cli::addServeCommands(app, action);
+  uabs::cli::addInspectCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

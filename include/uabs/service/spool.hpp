@@ -1,0 +1,41 @@
+#pragma once
+/// \file spool.hpp
+/// The spool folder users drop task files into (protocol in serve.hpp / docs/service.md).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace uabs::service {
+
+struct SpoolFile {
+  std::filesystem::path path;
+  std::string name;
+  std::int64_t arrival_ns = 0;  ///< ctime: set by the rename that put the file in place
+};
+
+/// True for names the spool never takes: hidden (".x"), in progress (*.tmp, *.part,
+/// *.partial, *~), and taken files.
+bool isInProgressName(const std::string& name);
+
+/// Regular files of `spool` that are ready, oldest arrival first (ties by name). Files
+/// modified less than `settle_s` ago are left for a later scan.
+std::vector<SpoolFile> scanSpool(const std::filesystem::path& spool, double settle_s);
+
+/// ".uabs-taken-<seq>-<name>" and back.
+std::string takenName(int seq, const std::string& name);
+struct TakenName {
+  int seq = 0;
+  std::string name;
+};
+std::optional<TakenName> parseTakenName(const std::string& file_name);
+
+/// "<seq>-<name>" with seq zero-padded to 6 digits (names in tasks/ and failed/).
+std::string seqName(int seq, const std::string& name);
+
+/// Moves a file (rename; across file systems: copy, fsync, rename, unlink).
+void moveFile(const std::filesystem::path& from, const std::filesystem::path& to);
+
+}  // namespace uabs::service

@@ -1,0 +1,182 @@
+#include "uabs/service/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <set>
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/learn/experience_store.hpp"
+#include "uabs/service/journal.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+using config::Json;
+
+namespace {
+
+constexpr const char* kFormat = "uabs-checkpoint-1";
+
+std::string versionName(int v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%06d", v);
+  return buf;
+}
+
+void syncTree(const fs::path& folder) {
+  for (const auto& e : fs::recursive_directory_iterator(folder)) syncPath(e.path());
+  syncPath(folder);
+}
+
+bool isStoreFile(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n.rfind("task_", 0) == 0 && n.size() > 4 && n.substr(n.size() - 4) == ".exp";
+}
+
+bool sameFile(const fs::path& a, const fs::path& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_ino == sb.st_ino && sa.st_dev == sb.st_dev;
+}
+
+void linkOrCopy(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::create_hard_link(from, to, ec);
+  if (ec) {
+    fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError(to.string() + ": cannot link or copy " + from.string() + ": " + ec.message());
+  }
+}
+
+}  // namespace
+
+void syncPath(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+std::optional<CheckpointInfo> currentCheckpoint(const fs::path& state) {
+  const fs::path manifest = state / "checkpoint.json";
+  if (!fs::exists(manifest)) return std::nullopt;
+  const Json m = config::loadJsonFile(manifest.string());
+  if (m.value("format", "") != kFormat) throw ConfigError(manifest.string(), "format", "not a uabs checkpoint manifest");
+  const fs::path folder = state / m.value("folder", "");
+  const fs::path own = folder / "checkpoint.json";
+  const Json j = config::loadJsonFile(own.string());
+  CheckpointInfo info;
+  info.version = j.value("version", -1);
+  if (info.version != m.value("version", -2))
+    throw ConfigError(own.string(), "version", "does not match the manifest " + manifest.string());
+  info.tasks_done = j.value("tasks_done", 0);
+  info.last_seq = j.value("last_seq", -1);
+  info.last_attempt = j.value("last_attempt", "");
+  info.method = j.value("method", "");
+  info.time = j.value("time", "");
+  info.folder = fs::absolute(folder);
+  for (const auto& f : j.value("files", Json::array())) {
+    const fs::path p = folder / f.get<std::string>();
+    if (!fs::exists(p)) throw IoError(p.string() + ": listed in " + own.string() + " but missing");
+    if (isStoreFile(p)) ++info.store_files;
+  }
+  return info;
+}
+
+void writeCheckpoint(const fs::path& state, const learn::Method& method, CheckpointInfo& info) {
+  const fs::path root = state / "checkpoints";
+  makeDirectories(root);
+  const fs::path final_folder = root / versionName(info.version);
+  const fs::path tmp = root / (versionName(info.version) + ".tmp");
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  if (fs::exists(final_folder)) fs::remove_all(final_folder, ec);  // an uncommitted earlier try
+  makeDirectories(tmp / "method");
+  makeDirectories(tmp / "store");
+  method.saveState(tmp / "method");
+  if (const auto init = method.nextInitialisation()) writeVectorFile(tmp / "init.vec", *init);
+  const fs::path store = state / "store";
+  if (fs::exists(store))
+    for (const auto& e : fs::directory_iterator(store))
+      if (e.is_regular_file() && isStoreFile(e.path())) linkOrCopy(e.path(), tmp / "store" / e.path().filename());
+  Json files = Json::array();
+  for (const auto& e : fs::recursive_directory_iterator(tmp))
+    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), tmp).generic_string());
+  info.method = method.name();
+  info.time = utcNow();
+  Json j{{"format", kFormat},           {"version", info.version},   {"tasks_done", info.tasks_done},
+         {"last_seq", info.last_seq},   {"last_attempt", info.last_attempt}, {"method", info.method},
+         {"time", info.time},           {"files", files}};
+  writeFileAtomic(tmp / "checkpoint.json", j.dump(2) + "\n");
+  syncTree(tmp);
+  fs::rename(tmp, final_folder, ec);
+  if (ec) throw IoError(final_folder.string() + ": cannot rename checkpoint folder: " + ec.message());
+  syncPath(root);
+  const Json manifest{{"format", kFormat},
+                      {"version", info.version},
+                      {"folder", fs::relative(final_folder, state).generic_string()},
+                      {"tasks_done", info.tasks_done},
+                      {"time", info.time}};
+  writeFileAtomic(state / "checkpoint.json", manifest.dump(2) + "\n");
+  info.folder = fs::absolute(final_folder);
+  info.store_files = 0;
+  for (const auto& f : files)
+    if (isStoreFile(f.get<std::string>())) ++info.store_files;
+}
+
+void restoreStore(const fs::path& state, const std::optional<CheckpointInfo>& info) {
+  const fs::path store = state / "store";
+  makeDirectories(store);
+  std::set<std::string> wanted;
+  if (info && fs::exists(info->folder / "store"))
+    for (const auto& e : fs::directory_iterator(info->folder / "store"))
+      if (e.is_regular_file()) wanted.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(store)) {
+    const std::string name = e.path().filename().string();
+    if (wanted.count(name) == 0 || !sameFile(e.path(), info->folder / "store" / name)) {
+      std::error_code ec;
+      fs::remove_all(e.path(), ec);
+    }
+  }
+  for (const auto& name : wanted)
+    if (!fs::exists(store / name)) linkOrCopy(info->folder / "store" / name, store / name);
+  syncPath(store);
+}
+
+void loadCheckpoint(const CheckpointInfo& info, learn::Method& method) { method.loadState(info.folder / "method"); }
+
+std::optional<Eigen::VectorXd> checkpointInitialisation(const CheckpointInfo& info) {
+  if (!fs::exists(info.folder / "init.vec")) return std::nullopt;
+  return readVectorFile(info.folder / "init.vec");
+}
+
+void verifyCheckpoint(const CheckpointInfo& info) {
+  for (const auto& e : fs::recursive_directory_iterator(info.folder)) {
+    if (!e.is_regular_file()) continue;
+    if (e.path().extension() == ".vec") (void)readVectorFile(e.path());
+  }
+  if (fs::exists(info.folder / "store")) {
+    const learn::ExperienceStore store(info.folder / "store");  // reads every header
+    for (auto key : store.keys()) (void)store.loadSkilled(key);
+  }
+}
+
+void pruneCheckpoints(const fs::path& state, int keep_version) {
+  const fs::path root = state / "checkpoints";
+  if (!fs::exists(root)) return;
+  const std::string keep = versionName(keep_version);
+  for (const auto& e : fs::directory_iterator(root)) {
+    if (e.path().filename().string() == keep) continue;
+    std::error_code ec;
+    fs::remove_all(e.path(), ec);
+  }
+}
+
+}  // namespace uabs::service

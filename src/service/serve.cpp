@@ -1,0 +1,544 @@
+#include "uabs/service/serve.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ostream>
+#include <set>
+#include <thread>
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/core/progress.hpp"
+#include "uabs/service/checkpoint.hpp"
+#include "uabs/service/experiment.hpp"
+#include "uabs/service/journal.hpp"
+#include "uabs/service/method_factory.hpp"
+#include "uabs/service/run_logs.hpp"
+#include "uabs/service/spool.hpp"
+#include "uabs/service/state_lock.hpp"
+#include "uabs/service/task_files.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+using config::Json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kSettingsFormat = "uabs-service-1";
+
+struct Settings {
+  ExperimentConfig config;
+  learn::MethodKind method = learn::MethodKind::Comps;
+  std::uint64_t seed = 0;
+  std::string scenario;
+  long long generate = 0;  ///< -1 endless, 0 none, else K
+
+  Json json() const {
+    return Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", config::enumName(method)},
+                {"seed", seed},              {"scenario", scenario},           {"generate", generate}};
+  }
+};
+
+/// The first key where two JSON values differ ("config.reinforce.learning_rate").
+std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      if (!b.contains(it.key())) return p;
+      const std::string d = firstDifference(it.value(), b[it.key()], p);
+      if (!d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+    return {};
+  }
+  return a == b ? std::string() : (path.empty() ? std::string("(top)") : path);
+}
+
+Settings resolveSettings(const ServeOptions& o) {
+  const auto stored = serviceSettings(o.state);
+  const fs::path settings_file = o.state / "service.json";
+  Settings s;
+  if (o.config_source.empty() && o.overrides.empty() && stored) {
+    config::readConfig((*stored)["config"], s.config, settings_file.string(), "config");
+  } else {
+    s.config = loadExperimentConfig(o.config_source.empty() ? "toy" : o.config_source, o.overrides);
+  }
+  if (o.episodes > 0) s.config.experiment.episodes = o.episodes;
+  auto stored_enum = [&](const char* key) -> std::optional<learn::MethodKind> {
+    if (!stored || !stored->contains(key)) return std::nullopt;
+    return config::enumFromName<learn::MethodKind>((*stored)[key].get<std::string>());
+  };
+  s.method = o.method ? *o.method : stored_enum("method").value_or(learn::MethodKind::Comps);
+  if (!learn::isLearner(s.method))
+    throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
+  s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
+  s.scenario = !o.scenario.empty() ? o.scenario : (stored ? (*stored).value("scenario", "") : "");
+  if (o.generate)
+    s.generate = *o.generate;
+  else if (stored)
+    s.generate = (*stored).value("generate", 0LL);
+  else
+    s.generate = s.scenario.empty() ? 0 : -1;
+  if (stored) {
+    const Json now = s.json();
+    const std::string diff = firstDifference(*stored, now, "");
+    if (!diff.empty())
+      throw ConfigError(settings_file.string(), diff,
+                        "this state folder belongs to a service with other settings (differs at this key); "
+                        "restart with the same settings (or none: they are read from service.json), or use another --state");
+  }
+  return s;
+}
+
+/// Progress per episode, and the inner episode log.
+class ServeSink final : public learn::EpisodeSink {
+ public:
+  ServeSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
+      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes) {}
+  void onEpisode(const learn::EpisodeRecord& r) override {
+    inner_.onEpisode(r);
+    if (progress_ == nullptr) return;
+    char detail[200];
+    std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
+                  r.experience->packets());
+    progress_->advance(1, detail);
+  }
+
+ private:
+  learn::EpisodeSink& inner_;
+  Progress* progress_;
+  std::string label_;
+  int episodes_;
+};
+
+/// Paces steps at `factor` times wall clock (--realtime).
+class Pacer final : public env::StepObserver {
+ public:
+  Pacer(double factor, double step_s) : period_(step_s / factor) {}
+  void onReset(const env::UabsEnv&) override { start_ = Clock::now(); }
+  void onStep(const env::UabsEnv&, int t, int, int) override {
+    std::this_thread::sleep_until(start_ + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(period_ * (t + 1))));
+  }
+
+ private:
+  double period_;
+  Clock::time_point start_ = Clock::now();
+};
+
+/// episodes_to_90pct: the first episode reaching 90 % of the task's best packets.
+int episodesToFraction(const std::vector<double>& packets, double fraction) {
+  double best = 0.0;
+  for (double p : packets) best = std::max(best, p);
+  for (std::size_t n = 0; n < packets.size(); ++n)
+    if (packets[n] >= fraction * best) return static_cast<int>(n);
+  return static_cast<int>(packets.size());
+}
+
+enum class Phase { Prepare, Run, Commit };
+
+class Service {
+ public:
+  explicit Service(const ServeOptions& o)
+      : o_(o),
+        state_(fs::absolute(o.state)),
+        spool_(fs::absolute(o.spool.empty() ? o.state / "spool" : o.spool)),
+        lock_(state_),
+        settings_(resolveSettings(o)),
+        journal_(state_ / "journal.jsonl"),
+        kinds_(TaskKinds::standard()),
+        encoder_(makeConfiguredEncoder(settings_.config)) {
+    for (const char* d : {"logs", "tasks", "failed", "work", "checkpoints", "store"}) makeDirectories(state_ / d);
+    makeDirectories(spool_);
+    if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
+    if (!settings_.scenario.empty() && !registerSumoTaskKinds(scratch_kinds_))
+      throw ConfigError("--scenario", "", "a scenario generator needs the SUMO task kinds, which this build lacks");
+    if (settings_.generate != 0) {
+      ExperimentConfig c = settings_.config;
+      c.experiment.tasks = settings_.generate > 0 ? static_cast<int>(std::min<long long>(settings_.generate, 1000000))
+                                                  : 1000000;
+      generator_ = makeTaskStream(c, state_ / "work");
+    }
+  }
+
+  ServeResult run() {
+    journal_.note({{"event", "service"},
+                   {"action", "start"},
+                   {"pid", ::getpid()},
+                   {"method", config::enumName(settings_.method)},
+                   {"spool", spool_.string()}});
+    recover();
+    spdlog::info("serve: state {} spool {} method {} N={} | {} done, {} failed so far, checkpoint v{}", state_.string(),
+                 spool_.string(), config::enumName(settings_.method), settings_.config.experiment.episodes,
+                 journal_.doneCount(), journal_.failedCount(), ckpt_.version);
+    tasks_log_ = JsonlWriter(state_ / "logs" / "tasks.jsonl");
+    const auto started = Clock::now();
+    bool idle_logged = false;
+    while (!stopRequested()) {
+      if (o_.max_tasks > 0 && result_.done + result_.failed >= o_.max_tasks) break;
+      queueSpoolFiles();
+      std::optional<int> next = nextPending();
+      if (!next && generator_ && generatorLeft()) next = queueGeneratorTask();
+      if (!next) {
+        if (o_.exit_when_idle) break;
+        if (!idle_logged) spdlog::info("serve: idle, waiting for task files in {}", spool_.string());
+        idle_logged = true;
+        std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_s));
+        continue;
+      }
+      idle_logged = false;
+      runTask(*next);
+    }
+    result_.stopped = stopRequested();
+    result_.tasks_done_total = journal_.doneCount();
+    const double minutes = std::chrono::duration<double>(Clock::now() - started).count() / 60.0;
+    journal_.note({{"event", "service"},
+                   {"action", "stop"},
+                   {"pid", ::getpid()},
+                   {"reason", result_.stopped ? "signal" : "idle or limit"},
+                   {"done", result_.done},
+                   {"failed", result_.failed}});
+    spdlog::info("serve: stopping ({}); this run: {} done, {} failed, {} retried ({:.1f} tasks/min); checkpoint v{} "
+                 "has {} tasks",
+                 result_.stopped ? "signal" : "idle or limit", result_.done, result_.failed, result_.retried,
+                 minutes > 0 ? (result_.done + result_.failed) / minutes : 0.0, ckpt_.version, ckpt_.tasks_done);
+    return result_;
+  }
+
+ private:
+  bool stopRequested() const { return o_.stop != nullptr && o_.stop->load(); }
+
+  // ---- start-up -------------------------------------------------------------------------
+  void recover() {
+    const auto current = currentCheckpoint(state_);
+    if (current) {
+      ckpt_ = *current;
+      // The checkpoint is the commit point of a task: finish its journal transition.
+      if (ckpt_.last_seq >= 0) {
+        const TaskRecord* r = journal_.find(ckpt_.last_seq);
+        if (r != nullptr && r->status != TaskStatus::Done) {
+          spdlog::info("serve: task {} completed before the last stop (attempt {}), recording it", ckpt_.last_seq,
+                       ckpt_.last_attempt);
+          journal_.done(ckpt_.last_seq, ckpt_.last_attempt, ckpt_.tasks_done - 1, {{"recovered", true}});
+        }
+      }
+      if (journal_.doneCount() != ckpt_.tasks_done)
+        throw Error(state_.string() + ": journal has " + std::to_string(journal_.doneCount()) +
+                    " done tasks but the checkpoint " + std::to_string(ckpt_.tasks_done));
+    }
+    for (const auto& [seq, r] : journal_.tasks()) {
+      if (r.status == TaskStatus::Running) {
+        spdlog::warn("serve: attempt {} of task {} ({}) was interrupted; it runs again", r.attempt, seq, r.name);
+        journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
+      }
+    }
+    // Files of finished tasks still in the spool (stopped between the journal line and the move).
+    for (const auto& [seq, r] : journal_.tasks()) {
+      if (r.file.empty() || !fs::exists(r.file)) continue;
+      if (r.status == TaskStatus::Done) moveFile(r.file, state_ / "tasks" / seqName(seq, r.name));
+      if (r.status == TaskStatus::Failed) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
+    }
+    // Files taken but not yet journaled (stopped between the rename and the journal line).
+    for (const auto& e : fs::directory_iterator(spool_)) {
+      const auto t = parseTakenName(e.path().filename().string());
+      if (!t || journal_.find(t->seq) != nullptr) continue;
+      journal_.reserveSeq(t->seq);
+      queueFile(t->seq, t->name, e.path());
+    }
+    if (!current) {
+      buildMethod();
+      ckpt_ = CheckpointInfo{};
+      writeCheckpoint(state_, *method_, ckpt_);
+    } else {
+      buildMethod();
+    }
+    pruneCheckpoints(state_, ckpt_.version);
+  }
+
+  /// (Re)builds the learner on the current checkpoint: store restored to its files.
+  void buildMethod() {
+    method_.reset();
+    const auto current = currentCheckpoint(state_);
+    restoreStore(state_, current);
+    method_ = learn::makeMethod(
+        methodSetup(settings_.config, settings_.method, settings_.seed, encoder_->dim(), state_ / "store"));
+    if (current) loadCheckpoint(*current, *method_);
+  }
+
+  // ---- queue ----------------------------------------------------------------------------
+  void queueFile(int seq, const std::string& name, const fs::path& taken) {
+    TaskRecord r;
+    r.seq = seq;
+    r.source = "spool";
+    r.name = name;
+    r.file = taken.string();
+    r.kind = kinds_.kindOfFile(name).value_or("unknown");
+    journal_.queued(r);
+    spdlog::info("serve: queued task {} from {} (kind {})", seq, name, r.kind);
+  }
+
+  void queueSpoolFiles() {
+    for (const auto& f : scanSpool(spool_, o_.settle_s)) {
+      if (!kinds_.kindOfFile(f.name) && TaskKinds::isScenarioData(f.name)) {
+        if (ignored_.insert(f.name).second)
+          spdlog::info("serve: {} is scenario data, not a task file: left in the spool", f.name);
+        continue;
+      }
+      const int seq = journal_.nextSeq();
+      const fs::path taken = spool_ / takenName(seq, f.name);
+      std::error_code ec;
+      fs::rename(f.path, taken, ec);
+      if (ec) continue;  // gone meanwhile
+      syncPath(spool_);
+      journal_.reserveSeq(seq);
+      queueFile(seq, f.name, taken);
+    }
+  }
+
+  std::optional<int> nextPending() const {
+    for (const auto& [seq, r] : journal_.tasks())
+      if (r.status == TaskStatus::Queued) return seq;
+    return std::nullopt;
+  }
+
+  bool generatorLeft() const {
+    return settings_.generate < 0 || journal_.generatorCount() < std::min<long long>(settings_.generate, generator_->size());
+  }
+
+  int queueGeneratorTask() {
+    TaskRecord r;
+    r.seq = journal_.nextSeq();
+    r.source = "generator";
+    r.generator_index = journal_.generatorCount();
+    r.name = "generator-" + std::to_string(r.generator_index);
+    r.kind = config::enumName(settings_.config.scenario.kind);
+    journal_.queued(r);
+    return r.seq;
+  }
+
+  // ---- one task -------------------------------------------------------------------------
+  env::TaskInstance loadTask(const TaskRecord& r) {
+    if (r.source == "generator") {
+      env::TaskInstance t = generator_->task(r.generator_index);
+      t.description["generator_index"] = r.generator_index;
+      return t;
+    }
+    TaskFileContext c;
+    c.config = &settings_.config;
+    c.file = r.file;
+    c.name = r.name;
+    c.folder = spool_;
+    c.work = state_ / "work" / seqName(r.seq, "").substr(0, 6);
+    c.seq = r.seq;
+    c.progress = o_.progress;
+    c.stop = o_.stop;
+    std::error_code ec;
+    fs::remove_all(c.work, ec);
+    if (!fs::exists(r.file)) throw ConfigError(r.name, "", "the task file is gone from the spool (" + r.file + ")");
+    return kinds_.load(c);
+  }
+
+  void runTask(int seq) {
+    const TaskRecord rec = *journal_.find(seq);
+    const int index = journal_.doneCount();
+    const std::string attempt = journal_.started(seq, index);
+    const auto t0 = Clock::now();
+    const int N = settings_.config.experiment.episodes;
+    Phase phase = Phase::Prepare;
+    try {
+      env::TaskInstance task = loadTask(rec);
+      task.index = index;
+      if (task.id.empty()) task.id = rec.name;
+      const auto traffic = task.traffic->make();
+      env::UabsEnv env(task.params, *traffic);
+      phase = Phase::Run;
+      const LineContext context{config::enumName(settings_.method), settings_.seed, attempt};
+      EpisodeLog episodes(state_ / "logs" / "episodes.jsonl", context, settings_.config.log.trajectories, N);
+      episodes.beginTask(task);
+      std::unique_ptr<StepLog> steps;
+      if (o_.log_steps || settings_.config.log.steps) {
+        steps = std::make_unique<StepLog>(state_ / "logs" / "steps.jsonl", context);
+        steps->beginTask(task);
+      }
+      std::unique_ptr<Pacer> pacer;
+      if (o_.realtime > 0) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
+      ObserverList observers;
+      observers.add(steps.get());
+      observers.add(pacer.get());
+      std::unique_ptr<Progress> progress;
+      if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
+      const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
+      ServeSink sink(episodes, progress.get(), label, N);
+      spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, task.description.value("G", Json()).dump(),
+                   rec.source);
+
+      learn::TaskRun run;
+      run.index = index;
+      run.env = &env;
+      run.encoder = encoder_.get();
+      run.episodes = N;
+      run.seed = settings_.seed;
+      run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
+      run.sink = &sink;
+      run.observer = observers.empty() ? nullptr : &observers;
+      run.stop = o_.stop;
+      run.initial_rollout = settings_.config.log.initial_rollout;
+      const learn::TaskOutcome outcome = method_->runTask(run);
+      if (outcome.aborted) {
+        journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets.size()) +
+                                  "; the task runs again from its start",
+                        "signal");
+        spdlog::warn("serve: {} stopped after {} of {} episodes; it runs again on restart", label,
+                     outcome.packets.size(), N);
+        return;
+      }
+      phase = Phase::Commit;
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (settings_.config.log.save_initialisations && outcome.theta0) {
+        makeDirectories(state_ / "init");
+        char name[32];
+        std::snprintf(name, sizeof name, "task_%06d.vec", index);
+        writeVectorFile(state_ / "init" / name, *outcome.theta0);
+      }
+      Json line = taskLine(context, task, outcome);
+      line["seq"] = seq;
+      line["source"] = rec.source;
+      line["file"] = rec.source == "spool" ? (spool_ / rec.name).string() : std::string();
+      line["G"] = task.description.value("G", Json());
+      line["uabs_start"] = task.params.uabs.start;
+      line["first_episode_packets"] = outcome.packets.empty() ? 0.0 : outcome.packets.front();
+      line["episodes_to_90pct"] = episodesToFraction(outcome.packets, 0.9);
+      line["wall_seconds"] = round3(wall);
+      tasks_log_.write(line);
+      tasks_log_.sync();
+
+      CheckpointInfo next;
+      next.version = ckpt_.version + 1;
+      next.tasks_done = index + 1;
+      next.last_seq = seq;
+      next.last_attempt = attempt;
+      writeCheckpoint(state_, *method_, next);  // the commit point
+      ckpt_ = next;
+      pruneCheckpoints(state_, ckpt_.version);
+      journal_.done(seq, attempt, index,
+                    {{"mean_packets", round3(outcome.meanPackets())},
+                     {"best_episode", outcome.best_episode},
+                     {"wall_seconds", round3(wall)},
+                     {"checkpoint", ckpt_.version}});
+      if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "tasks" / seqName(seq, rec.name));
+      ++result_.done;
+      spdlog::info("serve: {} done: mean packets {:.1f}, best episode {} ({:.0f}), {:.1f} s; checkpoint v{}", label,
+                   outcome.meanPackets(), outcome.best_episode,
+                   outcome.packets.empty() ? 0.0 : outcome.packets[static_cast<std::size_t>(outcome.best_episode)], wall,
+                   ckpt_.version);
+    } catch (const ConfigError& e) {
+      if (phase == Phase::Commit) throw;
+      failTask(seq, reasonOf(rec, "config", e.what(), e.key()));
+    } catch (const SimulationError& e) {
+      if (phase == Phase::Commit) throw;
+      const TaskRecord* r = journal_.find(seq);
+      if (r->simulation_failures < o_.retries) {
+        journal_.aborted(seq, std::string("simulation failed, will retry: ") + e.what(), "simulation");
+        spdlog::warn("serve: task {} ({}): simulation failed ({}); retrying with a fresh simulation", seq, rec.name,
+                     e.what());
+        ++result_.retried;
+        buildMethod();
+      } else {
+        failTask(seq, reasonOf(rec, "simulation", e.what(), ""));
+      }
+    } catch (const std::exception& e) {
+      if (phase == Phase::Commit) throw;
+      failTask(seq, reasonOf(rec, "error", e.what(), ""));
+    }
+  }
+
+  Json reasonOf(const TaskRecord& r, const std::string& type, const std::string& message, const std::string& field) {
+    Json j{{"seq", r.seq}, {"source", r.source}, {"name", r.name}};
+    j["file"] = r.source == "spool" ? (spool_ / r.name).string() : std::string();
+    if (r.generator_index >= 0) j["generator_index"] = r.generator_index;
+    j["kind"] = r.kind;
+    j["error"] = type;
+    j["field"] = field;
+    j["message"] = message;
+    return j;
+  }
+
+  void failTask(int seq, Json reason) {
+    const TaskRecord rec = *journal_.find(seq);
+    reason["attempts"] = rec.attempts;
+    reason["time"] = utcNow();
+    const std::string base = seqName(seq, rec.name);
+    if (!rec.file.empty()) reason["kept_as"] = (state_ / "failed" / base).string();
+    writeFileAtomic(state_ / "failed" / (base + ".reason.json"), reason.dump(2) + "\n");
+    if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "failed" / base);
+    journal_.failed(seq, reason);
+    ++result_.failed;
+    spdlog::error("serve: task {} ({}) failed: {}", seq, rec.name, reason.value("message", ""));
+    buildMethod();  // whatever the attempt changed in memory is dropped
+  }
+
+  const ServeOptions& o_;
+  fs::path state_;
+  fs::path spool_;
+  StateLock lock_;
+  Settings settings_;
+  Journal journal_;
+  const TaskKinds& kinds_;
+  TaskKinds scratch_kinds_;
+  std::unique_ptr<env::StateEncoder> encoder_;
+  std::unique_ptr<env::TaskStream> generator_;
+  std::unique_ptr<learn::Method> method_;
+  CheckpointInfo ckpt_;
+  JsonlWriter tasks_log_;
+  std::set<std::string> ignored_;
+  ServeResult result_;
+};
+
+}  // namespace
+
+std::optional<Json> serviceSettings(const fs::path& state) {
+  const fs::path f = state / "service.json";
+  if (!fs::exists(f)) return std::nullopt;
+  Json j = config::loadJsonFile(f.string());
+  if (j.value("format", "") != kSettingsFormat) throw ConfigError(f.string(), "format", "not a uabs service settings file");
+  return j;
+}
+
+StoredService loadStoredService(const fs::path& state) {
+  const auto j = serviceSettings(state);
+  const fs::path f = state / "service.json";
+  if (!j) throw ConfigError(f.string(), "", "no service settings: not a uabs serve state folder");
+  StoredService s;
+  config::readConfig((*j)["config"], s.config, f.string(), "config");
+  const auto m = config::enumFromName<learn::MethodKind>(j->value("method", "comps"));
+  if (!m) throw ConfigError(f.string(), "method", "unknown method");
+  s.method = *m;
+  s.seed = j->value("seed", std::uint64_t{0});
+  return s;
+}
+
+std::unique_ptr<learn::Method> loadServiceMethod(const fs::path& state) {
+  const StoredService s = loadStoredService(state);
+  const auto ckpt = currentCheckpoint(state);
+  if (!ckpt) throw IoError((state / "checkpoint.json").string() + ": no checkpoint");
+  verifyCheckpoint(*ckpt);
+  const auto encoder = makeConfiguredEncoder(s.config);
+  // Built on the checkpoint's own store (read only): the state folder is not changed.
+  auto method = learn::makeMethod(methodSetup(s.config, s.method, s.seed, encoder->dim(), ckpt->folder / "store"));
+  loadCheckpoint(*ckpt, *method);
+  return method;
+}
+
+ServeResult runService(const ServeOptions& options) {
+  Service service(options);
+  return service.run();
+}
+
+}  // namespace uabs::service
