@@ -187,8 +187,7 @@ InspectData inspect(const fs::path& path) {
   Json failed = Json::array();
   for (const auto& [seq, r] : journal) {
     counts[statusName(r.status)] = counts[statusName(r.status)].get<int>() + 1;
-    aborted_attempts += std::max(0, r.attempts - (r.status == TaskStatus::Done ? 1 : 0) -
-                                        (r.status == TaskStatus::Running ? 1 : 0));
+    aborted_attempts += std::max(0, r.attempts - (r.status == TaskStatus::Queued ? 0 : 1));
     if (r.status == TaskStatus::Failed)
       failed.push_back({{"seq", seq}, {"name", r.name}, {"error", r.failure.value("error", "")},
                         {"field", r.failure.value("field", "")}, {"message", r.failure.value("message", "")}});

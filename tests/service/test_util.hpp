@@ -1,0 +1,76 @@
+#pragma once
+// Helpers of the service tests: scratch folders, JSON Lines checks, task files.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace uabs::test {
+
+inline std::filesystem::path freshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("uabs_service_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Every line of a JSON Lines file parses (and the file ends with a newline).
+inline bool everyLineParses(const std::filesystem::path& file, std::string* bad = nullptr) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!text.empty() && text.back() != '\n') {
+    if (bad) *bad = "no newline at the end of " + file.string();
+    return false;
+  }
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const auto end = text.find('\n', start);
+    const std::string line = text.substr(start, end - start);
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      if (bad) *bad = file.string() + ": " + line.substr(0, 200);
+      return false;
+    }
+    start = end + 1;
+  }
+  return true;
+}
+
+inline std::vector<nlohmann::json> readJsonl(const std::filesystem::path& file) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+/// Writes `text` to folder/name by the spool protocol: a hidden temporary, then rename.
+inline void dropFile(const std::filesystem::path& folder, const std::string& name, const std::string& text) {
+  const auto tmp = folder / ("." + name + ".part");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+  }
+  std::filesystem::rename(tmp, folder / name);
+}
+
+/// A scripted task on the toy area [-20, 20] x [0, 40] with `g` vehicles.
+inline std::string scriptedTask(const std::string& id, int g, double speed = 1.0) {
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (int k = 0; k < g; ++k) {
+    std::string name = "v";
+    name.append(std::to_string(k));
+    vehicles.push_back({{"name", name},
+                        {"path", {{-20.0 + 5.0 * k, 0.0}, {-20.0 + 5.0 * k, 40.0}, {20.0, 40.0}}},
+                        {"speed_mps", speed},
+                        {"start_step", 1 + k}});
+  }
+  return nlohmann::json{{"kind", "scripted"}, {"id", id}, {"vehicles", vehicles}}.dump();
+}
+
+}  // namespace uabs::test
