@@ -158,9 +158,10 @@ class Service {
     for (const char* d : {"logs", "tasks", "failed", "work", "checkpoints", "store"}) makeDirectories(state_ / d);
     makeDirectories(spool_);
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
-    if (!settings_.scenario.empty() && !registerSumoTaskKinds(scratch_kinds_))
-      throw ConfigError("--scenario", "", "a scenario generator needs the SUMO task kinds, which this build lacks");
-    if (settings_.generate != 0) {
+    if (!settings_.scenario.empty() && settings_.generate != 0) {
+      generator_ = makeScenarioGenerator(settings_.config, settings_.scenario, settings_.generate, settings_.seed,
+                                         state_ / "work" / "generator");
+    } else if (settings_.generate != 0) {
       ExperimentConfig c = settings_.config;
       c.experiment.tasks = settings_.generate > 0 ? static_cast<int>(std::min<long long>(settings_.generate, 1000000))
                                                   : 1000000;
@@ -318,7 +319,7 @@ class Service {
     r.source = "generator";
     r.generator_index = journal_.generatorCount();
     r.name = "generator-" + std::to_string(r.generator_index);
-    r.kind = config::enumName(settings_.config.scenario.kind);
+    r.kind = settings_.scenario.empty() ? config::enumName(settings_.config.scenario.kind) : std::string("sumo");
     journal_.queued(r);
     return r.seq;
   }
@@ -339,6 +340,8 @@ class Service {
     c.seq = r.seq;
     c.progress = o_.progress;
     c.stop = o_.stop;
+    c.gui = o_.gui;
+    c.realtime = o_.realtime;
     std::error_code ec;
     fs::remove_all(c.work, ec);
     if (!fs::exists(r.file)) throw ConfigError(r.name, "", "the task file is gone from the spool (" + r.file + ")");
@@ -367,11 +370,14 @@ class Service {
         steps = std::make_unique<StepLog>(state_ / "logs" / "steps.jsonl", context);
         steps->beginTask(task);
       }
-      std::unique_ptr<Pacer> pacer;
-      if (o_.realtime > 0) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
+      std::unique_ptr<Pacer> pacer;  // sumo-gui paces itself
+      if (o_.realtime > 0 && !o_.gui) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
+      std::unique_ptr<env::StepObserver> live;
+      if (o_.gui) live = makeLiveViewObserver(env);
       ObserverList observers;
       observers.add(steps.get());
       observers.add(pacer.get());
+      observers.add(live.get());
       std::unique_ptr<Progress> progress;
       if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
       const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
@@ -491,7 +497,6 @@ class Service {
   Settings settings_;
   Journal journal_;
   const TaskKinds& kinds_;
-  TaskKinds scratch_kinds_;
   std::unique_ptr<env::StateEncoder> encoder_;
   std::unique_ptr<env::TaskStream> generator_;
   std::unique_ptr<learn::Method> method_;

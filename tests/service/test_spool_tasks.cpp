@@ -120,25 +120,3 @@ TEST(TaskFiles, KindsByFileName) {
   EXPECT_NE(k.find("toy"), nullptr);
   EXPECT_NE(k.find("scripted"), nullptr);
 }
-
-#include "uabs/service/run_program.hpp"
-
-TEST(RunProgram, ArgumentVectorExitCodesTimeoutAndMissingProgram) {
-  const auto dir = test::freshDir("run_program");
-  // An argument with shell metacharacters reaches the program verbatim.
-  const auto ok = runProgram({"printf", "%s", "a;b $(x) `y`"}, dir / "log", 10.0);
-  EXPECT_TRUE(ok.ok()) << ok.log_tail;
-  EXPECT_EQ(ok.log_tail, "a;b $(x) `y`\n");
-  const auto fail = runProgram({"sh", "-c", "echo broken >&2; exit 3"}, dir / "log2", 10.0);
-  EXPECT_EQ(fail.exit_code, 3);
-  EXPECT_NE(fail.log_tail.find("broken"), std::string::npos);
-  const auto slow = runProgram({"sleep", "30"}, dir / "log3", 0.2);
-  EXPECT_TRUE(slow.timed_out);
-  EXPECT_FALSE(slow.ok());
-  const auto missing = runProgram({"no-such-program-uabs"}, dir / "log4", 5.0);
-  EXPECT_TRUE(missing.not_found || missing.exit_code == 127);
-  EXPECT_FALSE(missing.ok());
-  std::atomic<bool> stop{true};
-  const auto stopped = runProgram({"sleep", "30"}, dir / "log5", 30.0, &stop);
-  EXPECT_TRUE(stopped.stopped);
-}

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "uabs/core/config_fields.hpp"
+#include "uabs/env/experience.hpp"
 #include "uabs/env/task_stream.hpp"
 #include "uabs/service/experiment_config.hpp"
 
@@ -42,6 +43,8 @@ struct TaskFileContext {
   std::ostream* progress = nullptr;          ///< for long preparation (netconvert); may be null
   /// For loaders that start programs: the stop flag of the service.
   const std::atomic<bool>* stop = nullptr;
+  bool gui = false;        ///< --gui: SUMO tasks run in sumo-gui
+  double realtime = 0.0;   ///< --realtime: pacing factor (the GUI paces itself)
 };
 
 /// A task JSON's parsed body (null for files that are not JSON) and the context.
@@ -82,6 +85,17 @@ env::TaskParams taskParamsFrom(const env::TaskParams& base, const config::Json& 
 /// Registers the SUMO kinds into `kinds` (task_files_sumo.cpp); a no-op in a build
 /// without SUMO traffic sources. Returns whether SUMO kinds exist.
 bool registerSumoTaskKinds(TaskKinds& kinds);
+
+/// A step observer that drives the traffic's live view (sumo-gui: UABS marker, coverage
+/// disc, covered vehicles) whenever the traffic has one; null in a build without SUMO.
+std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env);
+
+/// The generator stream of `--scenario` (a .sumocfg or net) over the configuration's task
+/// parameters: the urban task distribution, `tasks` tasks (-1: endless) from `seed`.
+/// Throws ConfigError in a build without SUMO task kinds.
+std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig& config, const std::string& scenario,
+                                                       long long tasks, std::uint64_t seed,
+                                                       const std::filesystem::path& work);
 
 /// True if `name` ends with `suffix` (ASCII case-insensitive).
 bool endsWith(const std::string& name, const std::string& suffix);

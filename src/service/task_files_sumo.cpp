@@ -1,0 +1,257 @@
+// The SUMO task kinds (built when the sumo traffic layer, target uabs_sumo, is present):
+//   sumo      a task JSON: a scenario (.sumocfg or net) and the task's traffic parameters
+//   sumocfg   a .sumocfg dropped as is: one task of the urban distribution on it
+//   osm       an OpenStreetMap extract (.osm, .osm.xml, .osm.xml.gz): netconvert makes a
+//             net in the task's work folder, the urban task generator makes the demand
+// and the live view and the --scenario generator. docs/service.md has the file formats.
+
+#include <cmath>
+
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/core/rng.hpp"
+#include "uabs/service/task_files.hpp"
+#include "uabs/traffic/sumo_config.hpp"
+#include "uabs/traffic/sumo_traffic.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+using config::Json;
+
+namespace {
+
+/// The paper's operating area: 1500 m x 900 m of the city (Section IV-B).
+constexpr std::array<double, 2> kPaperArea{1500.0, 900.0};
+
+class SumoFactory final : public env::TrafficFactory {
+ public:
+  SumoFactory(traffic::SumoTrafficConfig c, int horizon) : config_(std::move(c)), horizon_(horizon) {}
+  std::unique_ptr<traffic::TrafficSource> make() const override { return traffic::makeSumoTraffic(config_, horizon_); }
+
+ private:
+  traffic::SumoTrafficConfig config_;
+  int horizon_;
+};
+
+/// A task JSON of kind "sumo": the fields of a one-task SumoTaskStreamConfig plus the
+/// scenario, an id and task parameters.
+struct SumoTaskFile {
+  std::string kind;
+  std::string id;
+  Json task;
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  traffic::SumoTaskStreamConfig stream;
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("kind", kind, any(), "sumo");
+    v("id", id, any(), "task name in the logs");
+    v("task", task, any(), "partial task parameters over the service's (a uabs.start given here wins)");
+    v("scenario", scenario, any(), "a .sumocfg or a net (.net.xml[.gz]); relative to the spool folder");
+    v("seed", seed, any(), "the task's seed (synthetic demand, UABS start); null = derived from its arrival number");
+    v("traffic", stream.traffic, any(), "SUMO settings and the task's traffic parameters (penetration_rate, sumo_seed, ...)");
+    v("ground_users", stream.ground_users, any(), "synthetic: G generated vehicles; scenario: its own at penetration_rate");
+    v("demand", stream.demand, any(), "the synthetic task distribution (G range, speeds, departures, p_msg)");
+    v("area_size", stream.area_size, positive(), "[w, h] of an operating area centred in the net; null = [1500, 900]");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    if (scenario.empty() && stream.traffic.sumo.sumocfg.empty() && stream.traffic.sumo.net_file.empty())
+      r.failField("scenario", "name the scenario: a .sumocfg or a net file");
+    if (!task.is_null() && !task.is_object()) r.failField("task", "expected a JSON object");
+  }
+};
+
+bool isNet(const std::string& f) { return endsWith(f, ".net.xml") || endsWith(f, ".net.xml.gz"); }
+
+/// Builds the task from a one-task stream configuration.
+env::TaskInstance sumoTask(const TaskFileContext& c, traffic::SumoTaskStreamConfig stream, const Json& task_overrides,
+                           const std::string& id, const std::string& kind, const std::string& scenario_label) {
+  const env::TaskParams overridden = taskParamsFrom(c.config->task, task_overrides, c.name);
+  stream.k = 1;
+  if (!stream.area_size && !stream.traffic.area) stream.area_size = kPaperArea;
+  stream.traffic.name = c.name;
+  stream.traffic.sumo.step_length_s = overridden.step_s;
+  if (c.gui) {
+    stream.traffic.sumo.gui.enabled = true;
+    stream.traffic.sumo.gui.realtime = c.realtime > 0 ? c.realtime : 1.0;
+  }
+  if (stream.traffic.sumo.output_dir.empty()) stream.traffic.sumo.output_dir = (c.work / "sumo").string();
+  std::vector<traffic::SumoTask> tasks;
+  try {
+    tasks = traffic::makeSumoTaskStream(stream);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const SimulationError& e) {
+    // SUMO could not load or route the scenario: bad input, not a transient failure.
+    throw ConfigError(c.name, "scenario", std::string("SUMO rejected ") + scenario_label + ": " + e.what());
+  } catch (const Error& e) {
+    throw ConfigError(c.name, "scenario", e.what());  // e.g. no routable edges for the demand
+  }
+  if (tasks.empty()) throw ConfigError(c.name, "scenario", "the task generator made no task");
+  const traffic::SumoTask& st = tasks.front();
+  env::TaskInstance t;
+  t.params = overridden;
+  t.params.area = st.task.area;
+  const bool start_given = task_overrides.is_object() && task_overrides.contains("uabs") &&
+                           task_overrides["uabs"].is_object() && task_overrides["uabs"].contains("start");
+  if (!start_given) t.params.uabs.start = st.task.uabs_start;
+  if (!(task_overrides.is_object() && task_overrides.contains("p_msg"))) t.params.p_msg = st.task.p_msg;
+  if (!t.params.area.contains(t.params.uabs.startPosition()))
+    throw ConfigError(c.name, "task.uabs.start", "lies outside the operating area of the scenario");
+  t.id = id.empty() ? c.name : id;
+  t.traffic = std::make_shared<SumoFactory>(st.traffic, t.params.horizon_steps);
+  t.fixed_traffic = st.traffic.seed_policy == traffic::SumoSeedPolicy::Fixed;
+  t.traffic_seed = st.task.seed;
+  Json d{{"kind", kind}, {"scenario", scenario_label}, {"seed", st.task.seed},
+         {"area", {st.task.area.x_min, st.task.area.y_min, st.task.area.x_max, st.task.area.y_max}},
+         {"uabs_start", t.params.uabs.start}, {"p_msg", t.params.p_msg},
+         {"backend", config::enumName(st.traffic.sumo.backend)}};
+  if (stream.ground_users == traffic::GroundUsers::Synthetic)
+    d["G"] = st.task.demand.vehicles.size();
+  else
+    d["penetration_rate"] = st.traffic.penetration();
+  t.description = std::move(d);
+  return t;
+}
+
+std::uint64_t taskSeed(const TaskFileContext& c) { return deriveSeed(0x5E9, static_cast<std::uint64_t>(c.seq)); }
+
+env::TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
+  if (body == nullptr) throw ConfigError(c.file.string(), "", "a sumo task is a JSON file");
+  SumoTaskFile f;
+  config::readConfig(*body, f, c.name);
+  auto& sumo = f.stream.traffic.sumo;
+  if (!f.scenario.empty()) {
+    const fs::path p = fs::path(f.scenario).is_absolute() ? fs::path(f.scenario) : c.folder / f.scenario;
+    if (!fs::exists(p)) throw ConfigError(c.name, "scenario", "no such file: " + p.string());
+    (isNet(f.scenario) ? sumo.net_file : sumo.sumocfg) = p.string();
+  }
+  traffic::resolvePaths(sumo, c.folder);
+  f.stream.seed = f.seed.value_or(taskSeed(c));
+  const std::string label = !sumo.sumocfg.empty() ? sumo.sumocfg : sumo.net_file;
+  return sumoTask(c, f.stream, f.task, f.id, "sumo", label);
+}
+
+env::TaskInstance loadSumocfg(const TaskFileContext& c, const Json*) {
+  traffic::SumoTaskStreamConfig stream;
+  stream.traffic.sumo.sumocfg = c.file.string();
+  stream.seed = taskSeed(c);
+  return sumoTask(c, stream, Json(), "", "sumocfg", c.name);
+}
+
+env::TaskInstance loadOsm(const TaskFileContext& c, const Json*) {
+  const fs::path net = c.work / "net.net.xml.gz";
+  try {
+    traffic::convertOsm(c.file.string(), net.string(), 600.0);
+  } catch (const SimulationError& e) {
+    throw ConfigError(c.name, "", std::string("netconvert rejected this OpenStreetMap file: ") + e.what());
+  }
+  traffic::SumoTaskStreamConfig stream;
+  stream.traffic.sumo.net_file = net.string();
+  stream.seed = taskSeed(c);
+  env::TaskInstance t = sumoTask(c, stream, Json(), "", "osm", c.name);
+  t.description["net"] = net.string();
+  return t;
+}
+
+/// Drives sumo-gui: the UABS, its coverage disc and the covered vehicles, at every step.
+class LiveViewObserver final : public env::StepObserver {
+ public:
+  explicit LiveViewObserver(double radius) : radius_(radius) {}
+  void onReset(const env::UabsEnv& env) override { show(env); }
+  void onStep(const env::UabsEnv& env, int, int, int) override { show(env); }
+
+ private:
+  void show(const env::UabsEnv& env) {
+    auto* view = const_cast<env::UabsEnv&>(env).traffic().liveView();
+    if (view == nullptr) return;
+    covered_.clear();
+    const auto& frame = env.traffic().vehicles();
+    const auto& links = env.links();
+    for (std::size_t g = 0; g < frame.size() && g < links.size(); ++g)
+      if (links[g].covered) covered_.push_back(frame[g].id);
+    view->show(env.uabsPosition(), radius_, covered_);
+  }
+  double radius_;
+  std::vector<traffic::VehicleId> covered_;
+};
+
+/// The --scenario generator: the urban distribution on one scenario, in chunks of 50
+/// tasks (task g is task g % 50 of chunk g / 50, seeded deriveSeed(seed, chunk)), each
+/// chunk generated once and kept in the work folder.
+class ScenarioGenerator final : public env::TaskStream {
+ public:
+  ScenarioGenerator(const ExperimentConfig& config, std::string scenario, long long tasks, std::uint64_t seed,
+                    fs::path work)
+      : config_(config), scenario_(std::move(scenario)), tasks_(tasks), seed_(seed), work_(std::move(work)) {}
+  int size() const override { return tasks_ < 0 ? 1000000000 : static_cast<int>(tasks_); }
+  env::TaskInstance task(int g) const override {
+    constexpr int kChunk = 50;
+    const int chunk = g / kChunk;
+    TaskFileContext c;
+    c.config = &config_;
+    c.name = "generator-" + std::to_string(g);
+    c.work = work_ / ("generator-" + std::to_string(g));
+    traffic::SumoTaskStreamConfig stream;
+    (isNet(scenario_) ? stream.traffic.sumo.net_file : stream.traffic.sumo.sumocfg) = scenario_;
+    stream.k = kChunk;
+    stream.seed = deriveSeed(seed_, static_cast<std::uint64_t>(chunk));
+    stream.area_size = kPaperArea;
+    stream.tasks_file = (work_ / ("generator-chunk-" + std::to_string(chunk) + ".json")).string();
+    makeDirectories(work_);
+    auto all = traffic::makeSumoTaskStream(stream);
+    const auto& st = all.at(static_cast<std::size_t>(g % kChunk));
+    env::TaskInstance t;
+    t.params = config_.task;
+    t.params.area = st.task.area;
+    t.params.uabs.start = st.task.uabs_start;
+    t.params.p_msg = st.task.p_msg;
+    t.id = fs::path(scenario_).filename().string() + "-" + std::to_string(g);
+    t.traffic = std::make_shared<SumoFactory>(st.traffic, t.params.horizon_steps);
+    t.fixed_traffic = st.traffic.seed_policy == traffic::SumoSeedPolicy::Fixed;
+    t.traffic_seed = st.task.seed;
+    t.description = {{"kind", "sumo"},
+                     {"scenario", scenario_},
+                     {"seed", st.task.seed},
+                     {"G", st.task.demand.vehicles.size()},
+                     {"uabs_start", t.params.uabs.start},
+                     {"p_msg", t.params.p_msg}};
+    return t;
+  }
+
+ private:
+  ExperimentConfig config_;
+  std::string scenario_;
+  long long tasks_;
+  std::uint64_t seed_;
+  fs::path work_;
+};
+
+}  // namespace
+
+bool registerSumoTaskKinds(TaskKinds& kinds) {
+  kinds.add({"sumo", "a SUMO scenario (.sumocfg or net) with the task's traffic parameters (JSON)", {}, loadSumoJson});
+  kinds.add({"sumocfg", "a .sumocfg: one task of the urban distribution on it", {".sumocfg"}, loadSumocfg});
+  kinds.add({"osm", "an OpenStreetMap extract: netconvert makes the net, the task generator the demand",
+             {".osm", ".osm.xml", ".osm.xml.gz", ".osm.gz"}, loadOsm});
+  return true;
+}
+
+std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env) {
+  const auto& p = env.params();
+  const double d = env.channel().maxCoveredDistance(env.channel().propagation().eta_los_db);
+  const double radius = d > p.uabs.altitude_m ? std::sqrt(d * d - p.uabs.altitude_m * p.uabs.altitude_m) : 0.0;
+  return std::make_unique<LiveViewObserver>(radius);
+}
+
+std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig& config, const std::string& scenario,
+                                                       long long tasks, std::uint64_t seed, const fs::path& work) {
+  if (!fs::exists(scenario)) throw ConfigError("--scenario", "", "no such file: " + scenario);
+  return std::make_unique<ScenarioGenerator>(config, fs::absolute(scenario).string(), tasks, seed, work);
+}
+
+}  // namespace uabs::service

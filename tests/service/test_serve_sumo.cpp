@@ -1,0 +1,160 @@
+// `uabs serve` on SUMO: the end-to-end test of issue 5 on the default scenario (and on
+// Bologna `joined` when ../shared/scenarios is there): three valid tasks (a task JSON on
+// the scenario, an OSM extract turned into a net by netconvert, a .sumocfg) and two broken
+// ones (a field out of range, an OSM file netconvert rejects); kill -9 during the second
+// valid task; restart; every valid task done exactly once, both broken ones in failed/
+// with reasons, every log line parses, the final checkpoint loads.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "service/process_util.hpp"
+#include "service/test_util.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/service/checkpoint.hpp"
+#include "uabs/service/inspect.hpp"
+#include "uabs/service/journal.hpp"
+#include "uabs/service/serve.hpp"
+
+namespace fs = std::filesystem;
+using namespace uabs;
+using namespace uabs::service;
+using nlohmann::json;
+
+namespace {
+
+const fs::path kSource = UABS_SOURCE_DIR;
+const fs::path kDefault = kSource / "sumo_scenarios" / "default" / "default.sumocfg";
+const fs::path kShared = kSource / ".." / "shared" / "scenarios";
+
+std::vector<std::string> serveArgs(const fs::path& state, const fs::path& spool, double realtime, bool exit_when_idle) {
+  std::vector<std::string> a = {"serve", "--state", state.string(), "--spool", spool.string(), "-N", "4", "--settle",
+                                "0", "--poll", "0.05", "--set", "task.horizon_steps=30", "--set",
+                                "comps.meta_iterations=2", "--set", "task.uabs.altitude_m=50", "--set",
+                                "task.uabs.speed_mps=15"};
+  if (realtime > 0) a.insert(a.end(), {"--realtime", std::to_string(realtime)});
+  if (exit_when_idle) a.push_back("--exit-when-idle");
+  return a;
+}
+
+int episodeLines(const fs::path& state, const std::string& attempt) {
+  const fs::path f = state / "logs" / "episodes.jsonl";
+  if (!fs::exists(f)) return 0;
+  int n = 0;
+  for (const auto& j : test::readJsonl(f)) n += j.value("attempt", "") == attempt ? 1 : 0;
+  return n;
+}
+
+/// A small OpenStreetMap extract: a 3 x 3 grid of residential streets (~400 m).
+std::string smallOsm() {
+  std::string s = "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' generator='uabs-test'>\n";
+  int id = 1;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      s += "<node id='" + std::to_string(id++) + "' lat='" + std::to_string(50.8700 + 0.0018 * r) + "' lon='" +
+           std::to_string(9.7000 + 0.0028 * c) + "' version='1'/>\n";
+  int way = 100;
+  auto street = [&](std::initializer_list<int> nodes) {
+    s += "<way id='" + std::to_string(way++) + "' version='1'>";
+    for (int n : nodes) s += "<nd ref='" + std::to_string(n) + "'/>";
+    s += "<tag k='highway' v='residential'/></way>\n";
+  };
+  street({1, 2, 3});
+  street({4, 5, 6});
+  street({7, 8, 9});
+  street({1, 4, 7});
+  street({2, 5, 8});
+  street({3, 6, 9});
+  return s + "</osm>\n";
+}
+
+struct Scenario {
+  std::string name;
+  fs::path sumocfg;
+};
+
+void endToEnd(const Scenario& sc) {
+  const auto root = test::freshDir("sumo_e2e_" + sc.name);
+  const fs::path state = root / "state", spool = root / "spool";
+  fs::create_directories(spool);
+  // Task 1: a task JSON on the scenario (synthetic demand of 5-8 ground users departing early).
+  const json valid1 = {{"kind", "sumo"},
+                       {"id", "json-task"},
+                       {"scenario", sc.sumocfg.string()},
+                       {"demand", {{"g_min", 5}, {"g_max", 8}, {"depart_max_step", 5}}}};
+  // Broken: a field out of range.
+  const json broken1 = {{"kind", "sumo"}, {"scenario", sc.sumocfg.string()}, {"demand", {{"g_min", 0}}}};
+  // Task 2: an OSM extract (the shared Bad Hersfeld one, else our small grid).
+  const fs::path shared_osm = kShared / "osm" / "badhersfeld_bbox.osm.xml.gz";
+  // Broken: OSM that netconvert rejects.
+  const std::string broken2 = "<?xml version='1.0'?><osm version='0.6'><node id='1' lat='x'";
+  // Task 3: a .sumocfg dropped as is, next to its net and routes (scenario data stays put).
+  const fs::path cfg_folder = sc.sumocfg.parent_path();
+
+  test::dropFile(spool, "1-task.json", valid1.dump());
+  test::dropFile(spool, "2-broken.json", broken1.dump());
+  if (fs::exists(shared_osm)) {
+    fs::copy_file(shared_osm, spool / ".3-city.osm.xml.gz.part");
+    fs::rename(spool / ".3-city.osm.xml.gz.part", spool / "3-city.osm.xml.gz");
+  } else {
+    test::dropFile(spool, "3-city.osm", smallOsm());
+  }
+  test::dropFile(spool, "4-broken.osm", broken2);
+  // The .sumocfg: as a task JSON naming it would be, but dropped directly; its files are
+  // absolute (the scenario folder may be read only).
+  std::string cfg = readFile(sc.sumocfg);
+  for (const auto& e : fs::directory_iterator(cfg_folder)) {
+    const std::string n = e.path().filename().string();
+    for (std::size_t pos = 0; (pos = cfg.find("\"" + n, pos)) != std::string::npos; pos += n.size())
+      cfg.replace(pos + 1, n.size(), e.path().string());
+    for (std::size_t pos = 0; (pos = cfg.find("," + n, pos)) != std::string::npos; pos += n.size())
+      cfg.replace(pos + 1, n.size(), e.path().string());
+  }
+  test::dropFile(spool, "5-scenario.sumocfg", cfg);
+
+  auto first = test::spawnUabs(serveArgs(state, spool, 100.0, false), root / "run1.log");
+  const bool mid = test::waitUntil([&] { return episodeLines(state, "2.1") >= 1; }, 240.0);
+  ::kill(first.pid, SIGKILL);
+  EXPECT_EQ(test::waitExit(first, 20.0), 128 + SIGKILL);
+  ASSERT_TRUE(mid) << first.output();
+  auto second = test::spawnUabs(serveArgs(state, spool, 0.0, true), root / "run2.log");
+  ASSERT_EQ(test::waitExit(second, 600.0), 0) << second.output();
+
+  std::map<int, int> done;
+  for (const auto& j : test::readJsonl(state / "journal.jsonl"))
+    if (j.value("event", "") == "done") ++done[j.value("seq", -1)];
+  EXPECT_EQ(done, (std::map<int, int>{{0, 1}, {2, 1}, {4, 1}})) << second.output();
+  const auto journal = replayJournal(state / "journal.jsonl");
+  EXPECT_EQ(journal.at(2).completed_attempt, "2.2");
+  const json r1 = json::parse(readFile(state / "failed" / "000001-2-broken.json.reason.json"));
+  EXPECT_EQ(r1["field"], "demand.g_min") << r1.dump();
+  const json r3 = json::parse(readFile(state / "failed" / "000003-4-broken.osm.reason.json"));
+  EXPECT_NE(r3["message"].get<std::string>().find("netconvert"), std::string::npos) << r3.dump();
+  EXPECT_EQ(r3["file"], (spool / "4-broken.osm").string());
+  for (const auto& f : {state / "journal.jsonl", state / "logs" / "tasks.jsonl", state / "logs" / "episodes.jsonl"}) {
+    std::string bad;
+    EXPECT_TRUE(test::everyLineParses(f, &bad)) << bad;
+  }
+  const auto data = inspect(state);
+  ASSERT_EQ(data.tasks.size(), 3u);
+  EXPECT_EQ(data.tasks[1]["description"]["kind"], "osm");
+  EXPECT_GT(data.tasks[1]["G"].get<int>(), 0);
+  EXPECT_EQ(data.tasks[2]["description"]["kind"], "sumocfg");
+  const auto ckpt = currentCheckpoint(state);
+  ASSERT_TRUE(ckpt);
+  EXPECT_EQ(ckpt->tasks_done, 3);
+  EXPECT_NO_THROW(verifyCheckpoint(*ckpt));
+  EXPECT_NO_THROW(loadServiceMethod(state));
+}
+
+}  // namespace
+
+TEST(ServeSumo, DefaultScenarioEndToEndWithKillNine) { endToEnd({"default", kDefault}); }
+
+TEST(ServeSumo, BolognaJoinedEndToEndWithKillNine) {
+  const fs::path joined = kShared / "bologna" / "joined" / "run.sumocfg";
+  if (!fs::exists(joined)) GTEST_SKIP() << "Bologna scenario not found at " << joined;
+  endToEnd({"joined", joined});
+}
