@@ -160,7 +160,7 @@ class Service {
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
     if (!settings_.scenario.empty() && settings_.generate != 0) {
       generator_ = makeScenarioGenerator(settings_.config, settings_.scenario, settings_.generate, settings_.seed,
-                                         state_ / "work" / "generator");
+                                         state_ / "work" / "generator", o.gui, o.realtime);
     } else if (settings_.generate != 0) {
       ExperimentConfig c = settings_.config;
       c.experiment.tasks = settings_.generate > 0 ? static_cast<int>(std::min<long long>(settings_.generate, 1000000))

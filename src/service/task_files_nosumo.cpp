@@ -10,7 +10,7 @@ bool registerSumoTaskKinds(TaskKinds&) { return false; }
 std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv&) { return nullptr; }
 
 std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig&, const std::string& scenario, long long,
-                                                       std::uint64_t, const std::filesystem::path&) {
+                                                       std::uint64_t, const std::filesystem::path&, bool, double) {
   throw ConfigError("--scenario", "", "a scenario generator (" + scenario +
                                           ") needs the SUMO task kinds, which this build lacks");
 }

@@ -122,8 +122,17 @@ std::uint64_t taskSeed(const TaskFileContext& c) { return deriveSeed(0x5E9, stat
 
 env::TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
   if (body == nullptr) throw ConfigError(c.file.string(), "", "a sumo task is a JSON file");
+  // The scenario goes into traffic.sumo before parsing, so that SumoConfig's own checks
+  // (which need a scenario) see it.
+  Json j = *body;
+  if (j.contains("scenario") && j["scenario"].is_string() && (!j.contains("traffic") || j["traffic"].is_object())) {
+    const std::string sc = j["scenario"].get<std::string>();
+    Json& sumo = j["traffic"]["sumo"];
+    if (sumo.is_null()) sumo = Json::object();
+    if (sumo.is_object() && !sumo.contains("sumocfg") && !sumo.contains("net_file")) sumo[isNet(sc) ? "net_file" : "sumocfg"] = sc;
+  }
   SumoTaskFile f;
-  config::readConfig(*body, f, c.name);
+  config::readConfig(j, f, c.name);
   auto& sumo = f.stream.traffic.sumo;
   if (!f.scenario.empty()) {
     const fs::path p = fs::path(f.scenario).is_absolute() ? fs::path(f.scenario) : c.folder / f.scenario;
@@ -186,8 +195,14 @@ class LiveViewObserver final : public env::StepObserver {
 class ScenarioGenerator final : public env::TaskStream {
  public:
   ScenarioGenerator(const ExperimentConfig& config, std::string scenario, long long tasks, std::uint64_t seed,
-                    fs::path work)
-      : config_(config), scenario_(std::move(scenario)), tasks_(tasks), seed_(seed), work_(std::move(work)) {}
+                    fs::path work, bool gui, double realtime)
+      : config_(config),
+        scenario_(std::move(scenario)),
+        tasks_(tasks),
+        seed_(seed),
+        work_(std::move(work)),
+        gui_(gui),
+        realtime_(realtime) {}
   int size() const override { return tasks_ < 0 ? 1000000000 : static_cast<int>(tasks_); }
   env::TaskInstance task(int g) const override {
     constexpr int kChunk = 50;
@@ -211,7 +226,13 @@ class ScenarioGenerator final : public env::TaskStream {
     t.params.uabs.start = st.task.uabs_start;
     t.params.p_msg = st.task.p_msg;
     t.id = fs::path(scenario_).filename().string() + "-" + std::to_string(g);
-    t.traffic = std::make_shared<SumoFactory>(st.traffic, t.params.horizon_steps);
+    traffic::SumoTrafficConfig tc = st.traffic;
+    tc.sumo.step_length_s = t.params.step_s;
+    if (gui_) {
+      tc.sumo.gui.enabled = true;
+      tc.sumo.gui.realtime = realtime_ > 0 ? realtime_ : 1.0;
+    }
+    t.traffic = std::make_shared<SumoFactory>(tc, t.params.horizon_steps);
     t.fixed_traffic = st.traffic.seed_policy == traffic::SumoSeedPolicy::Fixed;
     t.traffic_seed = st.task.seed;
     t.description = {{"kind", "sumo"},
@@ -229,6 +250,8 @@ class ScenarioGenerator final : public env::TaskStream {
   long long tasks_;
   std::uint64_t seed_;
   fs::path work_;
+  bool gui_;
+  double realtime_;
 };
 
 }  // namespace
@@ -249,9 +272,10 @@ std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env)
 }
 
 std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig& config, const std::string& scenario,
-                                                       long long tasks, std::uint64_t seed, const fs::path& work) {
+                                                       long long tasks, std::uint64_t seed, const fs::path& work, bool gui,
+                                                       double realtime) {
   if (!fs::exists(scenario)) throw ConfigError("--scenario", "", "no such file: " + scenario);
-  return std::make_unique<ScenarioGenerator>(config, fs::absolute(scenario).string(), tasks, seed, work);
+  return std::make_unique<ScenarioGenerator>(config, fs::absolute(scenario).string(), tasks, seed, work, gui, realtime);
 }
 
 }  // namespace uabs::service

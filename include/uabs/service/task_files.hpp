@@ -95,7 +95,8 @@ std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env)
 /// Throws ConfigError in a build without SUMO task kinds.
 std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig& config, const std::string& scenario,
                                                        long long tasks, std::uint64_t seed,
-                                                       const std::filesystem::path& work);
+                                                       const std::filesystem::path& work, bool gui = false,
+                                                       double realtime = 0.0);
 
 /// True if `name` ends with `suffix` (ASCII case-insensitive).
 bool endsWith(const std::string& name, const std::string& suffix);
