@@ -38,11 +38,14 @@ double slope(const std::vector<double>& y) {
 
 namespace {
 
+/// Complete lines only: a running service may be in the middle of writing the last one.
 std::vector<Json> readLines(const fs::path& file, int& unparsable) {
   std::vector<Json> out;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string line = text.substr(start, end - start);
     if (line.empty()) continue;
     Json j = Json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {

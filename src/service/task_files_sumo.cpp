@@ -85,9 +85,8 @@ env::TaskInstance sumoTask(const TaskFileContext& c, traffic::SumoTaskStreamConf
     tasks = traffic::makeSumoTaskStream(stream);
   } catch (const ConfigError&) {
     throw;
-  } catch (const SimulationError& e) {
-    // SUMO could not load or route the scenario: bad input, not a transient failure.
-    throw ConfigError(c.name, "scenario", std::string("SUMO rejected ") + scenario_label + ": " + e.what());
+  } catch (const SimulationError&) {
+    throw;  // SUMO failed while reading or routing: retried with a fresh SUMO, then failed
   } catch (const Error& e) {
     throw ConfigError(c.name, "scenario", e.what());  // e.g. no routable edges for the demand
   }

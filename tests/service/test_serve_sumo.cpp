@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 #include "service/process_util.hpp"
 #include "service/test_util.hpp"
@@ -158,3 +160,77 @@ TEST(ServeSumo, BolognaJoinedEndToEndWithKillNine) {
   if (!fs::exists(joined)) GTEST_SKIP() << "Bologna scenario not found at " << joined;
   endToEnd({"joined", joined});
 }
+
+namespace {
+
+/// Pids of the processes whose parent is `parent` and whose command name is `name`.
+std::vector<pid_t> childrenNamed(pid_t parent, const std::string& name) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string d = e.path().filename().string();
+    if (d.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    const auto open = line.find('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    const std::string comm = line.substr(open + 1, close - open - 1);
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && comm == name) out.push_back(static_cast<pid_t>(std::stoi(d)));
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+/// A TraCI task whose SUMO server gets `signal` during the task (SIGKILL: it dies;
+/// SIGSTOP: it hangs until the step watchdog gives up on it): the attempt is aborted as a
+/// simulation failure, the task runs again with a fresh server and completes, and the
+/// next task runs as usual.
+void serverFault(int signal, const std::string& name) {
+  const auto root = test::freshDir("sumo_server_" + name);
+  const fs::path state = root / "state", spool = root / "spool";
+  fs::create_directories(spool);
+  const json task = {{"kind", "sumo"},
+                     {"id", "traci-task"},
+                     {"scenario", kDefault.string()},
+                     {"traffic", {{"sumo", {{"backend", "traci"}, {"step_timeout_s", 2}}}}},
+                     {"demand", {{"g_min", 5}, {"g_max", 8}, {"depart_max_step", 5}}}};
+  test::dropFile(spool, "1-traci.json", task.dump());
+  test::dropFile(spool, "2-after.json", json{{"kind", "sumo"}, {"scenario", kDefault.string()},
+                                           {"demand", {{"g_min", 5}, {"g_max", 6}}}}.dump());
+  auto child = test::spawnUabs(serveArgs(state, spool, 100.0, true), root / "run.log");
+  std::vector<pid_t> servers;
+  ASSERT_TRUE(test::waitUntil(
+      [&] {
+        servers = childrenNamed(child.pid, "sumo");
+        return !servers.empty() && episodeLines(state, "0.1") >= 1;
+      },
+      120.0))
+      << child.output();
+  for (pid_t p : servers) ::kill(p, signal);  // the SUMO server dies or hangs during the task
+  ASSERT_EQ(test::waitExit(child, 300.0), 0) << child.output();
+  const auto journal = replayJournal(state / "journal.jsonl");
+  ASSERT_EQ(journal.size(), 2u);
+  EXPECT_EQ(journal.at(0).status, TaskStatus::Done) << child.output();
+  EXPECT_EQ(journal.at(0).simulation_failures, 1);
+  EXPECT_EQ(journal.at(0).completed_attempt, "0.2");
+  EXPECT_EQ(journal.at(1).status, TaskStatus::Done);
+  EXPECT_NE(child.output().find("simulation failed"), std::string::npos);
+  const auto data = inspect(state);
+  EXPECT_EQ(data.tasks.size(), 2u);
+  EXPECT_GE(data.dropped_episode_lines, 1);
+  EXPECT_NO_THROW(loadServiceMethod(state));
+  for (pid_t p : servers) ::kill(p, SIGKILL);  // a stopped server, should the source have left it
+}
+
+}  // namespace
+
+TEST(ServeSumo, TraciServerThatDiesDuringATaskIsRestarted) { serverFault(SIGKILL, "dies"); }
+
+TEST(ServeSumo, TraciServerThatHangsDuringATaskIsRestarted) { serverFault(SIGSTOP, "hangs"); }

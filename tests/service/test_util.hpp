@@ -40,12 +40,15 @@ inline bool everyLineParses(const std::filesystem::path& file, std::string* bad 
   return true;
 }
 
+/// The complete lines of a JSON Lines file. A line still being written by a running
+/// process (no newline yet) is left out: a reader may see part of a write(2) in progress.
 inline std::vector<nlohmann::json> readJsonl(const std::filesystem::path& file) {
   std::vector<nlohmann::json> out;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+    if (end > start) out.push_back(nlohmann::json::parse(text.substr(start, end - start)));
   return out;
 }
 
