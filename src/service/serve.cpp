@@ -79,7 +79,8 @@ Settings resolveSettings(const ServeOptions& o) {
   if (!learn::isLearner(s.method))
     throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
   s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
-  s.scenario = !o.scenario.empty() ? o.scenario : (stored ? (*stored).value("scenario", "") : "");
+  s.scenario = !o.scenario.empty() ? fs::absolute(o.scenario).lexically_normal().string()
+                                   : (stored ? (*stored).value("scenario", "") : "");
   if (o.generate)
     s.generate = *o.generate;
   else if (stored)
@@ -240,6 +241,13 @@ class Service {
         journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
       }
     }
+    // A failure whose reason was written but not journaled (stopped in between): finish it.
+    for (const auto& [seq, r] : journal_.tasks()) {
+      const fs::path reason = state_ / "failed" / (seqName(seq, r.name) + ".reason.json");
+      if (r.status == TaskStatus::Done || r.status == TaskStatus::Failed || !fs::exists(reason)) continue;
+      if (!r.file.empty() && fs::exists(r.file)) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
+      journal_.failed(seq, config::loadJsonFile(reason.string()));
+    }
     // Files of finished tasks still in the spool (stopped between the journal line and the move).
     for (const auto& [seq, r] : journal_.tasks()) {
       if (r.file.empty() || !fs::exists(r.file)) continue;
@@ -361,6 +369,10 @@ class Service {
       if (task.id.empty()) task.id = rec.name;
       const auto traffic = task.traffic->make();
       env::UabsEnv env(task.params, *traffic);
+      if (stopRequested()) {
+        journal_.aborted(seq, "stopped by a signal before the first episode", "signal");
+        return;
+      }
       phase = Phase::Run;
       const LineContext context{config::enumName(settings_.method), settings_.seed, attempt};
       EpisodeLog episodes(state_ / "logs" / "episodes.jsonl", context, settings_.config.log.trajectories, N);

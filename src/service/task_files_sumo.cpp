@@ -67,6 +67,37 @@ struct SumoTaskFile {
 
 bool isNet(const std::string& f) { return endsWith(f, ".net.xml") || endsWith(f, ".net.xml.gz"); }
 
+/// A TaskInstance from one task of a SUMO stream: the task's area, UABS start (unless
+/// `keep_start`) and p_msg (unless `keep_p_msg`) over `params`; its traffic (with the
+/// step length of `params`, and sumo-gui when `gui`).
+env::TaskInstance instanceOf(const traffic::SumoTask& st, env::TaskParams params, bool keep_start, bool keep_p_msg,
+                             bool gui, double realtime) {
+  env::TaskInstance t;
+  t.params = std::move(params);
+  t.params.area = st.task.area;
+  if (!keep_start) t.params.uabs.start = st.task.uabs_start;
+  if (!keep_p_msg) t.params.p_msg = st.task.p_msg;
+  traffic::SumoTrafficConfig tc = st.traffic;
+  tc.sumo.step_length_s = t.params.step_s;
+  if (gui) {
+    tc.sumo.gui.enabled = true;
+    tc.sumo.gui.realtime = realtime > 0 ? realtime : 1.0;
+  }
+  t.traffic = std::make_shared<SumoFactory>(tc, t.params.horizon_steps);
+  t.fixed_traffic = tc.seed_policy == traffic::SumoSeedPolicy::Fixed;
+  t.traffic_seed = st.task.seed;
+  t.description = {{"seed", st.task.seed},
+                   {"area", {st.task.area.x_min, st.task.area.y_min, st.task.area.x_max, st.task.area.y_max}},
+                   {"uabs_start", t.params.uabs.start},
+                   {"p_msg", t.params.p_msg},
+                   {"backend", config::enumName(tc.sumo.backend)}};
+  if (st.task.demand.vehicles.empty())
+    t.description["penetration_rate"] = tc.penetration();
+  else
+    t.description["G"] = st.task.demand.vehicles.size();
+  return t;
+}
+
 /// Builds the task from a one-task stream configuration.
 env::TaskInstance sumoTask(const TaskFileContext& c, traffic::SumoTaskStreamConfig stream, const Json& task_overrides,
                            const std::string& id, const std::string& kind, const std::string& scenario_label) {
@@ -74,11 +105,6 @@ env::TaskInstance sumoTask(const TaskFileContext& c, traffic::SumoTaskStreamConf
   stream.k = 1;
   if (!stream.area_size && !stream.traffic.area) stream.area_size = kPaperArea;
   stream.traffic.name = c.name;
-  stream.traffic.sumo.step_length_s = overridden.step_s;
-  if (c.gui) {
-    stream.traffic.sumo.gui.enabled = true;
-    stream.traffic.sumo.gui.realtime = c.realtime > 0 ? c.realtime : 1.0;
-  }
   if (stream.traffic.sumo.output_dir.empty()) stream.traffic.sumo.output_dir = (c.work / "sumo").string();
   std::vector<traffic::SumoTask> tasks;
   try {
@@ -91,29 +117,15 @@ env::TaskInstance sumoTask(const TaskFileContext& c, traffic::SumoTaskStreamConf
     throw ConfigError(c.name, "scenario", e.what());  // e.g. no routable edges for the demand
   }
   if (tasks.empty()) throw ConfigError(c.name, "scenario", "the task generator made no task");
-  const traffic::SumoTask& st = tasks.front();
-  env::TaskInstance t;
-  t.params = overridden;
-  t.params.area = st.task.area;
-  const bool start_given = task_overrides.is_object() && task_overrides.contains("uabs") &&
-                           task_overrides["uabs"].is_object() && task_overrides["uabs"].contains("start");
-  if (!start_given) t.params.uabs.start = st.task.uabs_start;
-  if (!(task_overrides.is_object() && task_overrides.contains("p_msg"))) t.params.p_msg = st.task.p_msg;
+  const bool keep_start = task_overrides.is_object() && task_overrides.contains("uabs") &&
+                          task_overrides["uabs"].is_object() && task_overrides["uabs"].contains("start");
+  const bool keep_p_msg = task_overrides.is_object() && task_overrides.contains("p_msg");
+  env::TaskInstance t = instanceOf(tasks.front(), overridden, keep_start, keep_p_msg, c.gui, c.realtime);
   if (!t.params.area.contains(t.params.uabs.startPosition()))
     throw ConfigError(c.name, "task.uabs.start", "lies outside the operating area of the scenario");
   t.id = id.empty() ? c.name : id;
-  t.traffic = std::make_shared<SumoFactory>(st.traffic, t.params.horizon_steps);
-  t.fixed_traffic = st.traffic.seed_policy == traffic::SumoSeedPolicy::Fixed;
-  t.traffic_seed = st.task.seed;
-  Json d{{"kind", kind}, {"scenario", scenario_label}, {"seed", st.task.seed},
-         {"area", {st.task.area.x_min, st.task.area.y_min, st.task.area.x_max, st.task.area.y_max}},
-         {"uabs_start", t.params.uabs.start}, {"p_msg", t.params.p_msg},
-         {"backend", config::enumName(st.traffic.sumo.backend)}};
-  if (stream.ground_users == traffic::GroundUsers::Synthetic)
-    d["G"] = st.task.demand.vehicles.size();
-  else
-    d["penetration_rate"] = st.traffic.penetration();
-  t.description = std::move(d);
+  t.description["kind"] = kind;
+  t.description["scenario"] = scenario_label;
   return t;
 }
 
@@ -206,40 +218,20 @@ class ScenarioGenerator final : public env::TaskStream {
   env::TaskInstance task(int g) const override {
     constexpr int kChunk = 50;
     const int chunk = g / kChunk;
-    TaskFileContext c;
-    c.config = &config_;
-    c.name = "generator-" + std::to_string(g);
-    c.work = work_ / ("generator-" + std::to_string(g));
     traffic::SumoTaskStreamConfig stream;
     (isNet(scenario_) ? stream.traffic.sumo.net_file : stream.traffic.sumo.sumocfg) = scenario_;
     stream.k = kChunk;
     stream.seed = deriveSeed(seed_, static_cast<std::uint64_t>(chunk));
     stream.area_size = kPaperArea;
     stream.tasks_file = (work_ / ("generator-chunk-" + std::to_string(chunk) + ".json")).string();
+    stream.traffic.sumo.output_dir = (work_ / "sumo").string();
     makeDirectories(work_);
     auto all = traffic::makeSumoTaskStream(stream);
-    const auto& st = all.at(static_cast<std::size_t>(g % kChunk));
-    env::TaskInstance t;
-    t.params = config_.task;
-    t.params.area = st.task.area;
-    t.params.uabs.start = st.task.uabs_start;
-    t.params.p_msg = st.task.p_msg;
+    env::TaskInstance t = instanceOf(all.at(static_cast<std::size_t>(g % kChunk)), config_.task, false, false, gui_,
+                                     realtime_);
     t.id = fs::path(scenario_).filename().string() + "-" + std::to_string(g);
-    traffic::SumoTrafficConfig tc = st.traffic;
-    tc.sumo.step_length_s = t.params.step_s;
-    if (gui_) {
-      tc.sumo.gui.enabled = true;
-      tc.sumo.gui.realtime = realtime_ > 0 ? realtime_ : 1.0;
-    }
-    t.traffic = std::make_shared<SumoFactory>(tc, t.params.horizon_steps);
-    t.fixed_traffic = st.traffic.seed_policy == traffic::SumoSeedPolicy::Fixed;
-    t.traffic_seed = st.task.seed;
-    t.description = {{"kind", "sumo"},
-                     {"scenario", scenario_},
-                     {"seed", st.task.seed},
-                     {"G", st.task.demand.vehicles.size()},
-                     {"uabs_start", t.params.uabs.start},
-                     {"p_msg", t.params.p_msg}};
+    t.description["kind"] = "sumo";
+    t.description["scenario"] = scenario_;
     return t;
   }
 

@@ -26,8 +26,11 @@ struct Child {
   }
 };
 
-inline Child spawnUabs(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  const std::string exe = std::string(UABS_BINARY_DIR) + "/uabs";
+/// The built uabs binary.
+inline std::string uabsBinary() { return std::string(UABS_BINARY_DIR) + "/uabs"; }
+
+/// Starts `argv[0]` (a path, or a name looked up in PATH) with `argv`.
+inline Child spawnProgram(const std::vector<std::string>& argv, const std::filesystem::path& log) {
   Child c;
   c.log = log;
   c.pid = ::fork();
@@ -38,14 +41,19 @@ inline Child spawnUabs(const std::vector<std::string>& args, const std::filesyst
       ::dup2(fd, 2);
       ::close(fd);
     }
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execvp(args[0], args.data());
     ::_exit(127);
   }
   return c;
+}
+
+inline Child spawnUabs(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> argv{uabsBinary()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return spawnProgram(argv, log);
 }
 
 /// Exit code, 128 + signal if killed, -1 on timeout (the child is then killed).

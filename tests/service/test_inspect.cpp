@@ -119,3 +119,77 @@ TEST(Serve, GeneratorTasksAndTheMethodSetting) {
     EXPECT_EQ(runService(o).done, 0);
   }
 }
+
+// The crash windows of the service, made deterministically: the state a kill between two
+// writes leaves, then a restart.
+
+#include "uabs/service/checkpoint.hpp"
+#include "uabs/service/journal.hpp"
+#include "uabs/service/spool.hpp"
+
+namespace {
+
+std::vector<std::string> journalLines(const fs::path& state) {
+  std::ifstream in(state / "journal.jsonl");
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+void writeLines(const fs::path& file, const std::vector<std::string>& lines) {
+  std::ofstream out(file, std::ios::trunc);
+  for (const auto& l : lines) out << l << "\n";
+}
+
+}  // namespace
+
+TEST(ServeRecovery, CheckpointWrittenButJournalNotYet) {
+  const auto state = test::freshDir("recover_commit");
+  fs::create_directories(state / "spool");
+  test::dropFile(state / "spool", "a.json", test::scriptedTask("a", 2));
+  ASSERT_EQ(runService(batch(state)).done, 1);
+  // Killed after the checkpoint, before the journal's "done" and the file's move.
+  auto lines = journalLines(state);
+  while (!lines.empty() && lines.back().find("\"event\":\"done\"") == std::string::npos) lines.pop_back();
+  ASSERT_FALSE(lines.empty());
+  lines.pop_back();
+  writeLines(state / "journal.jsonl", lines);
+  fs::rename(state / "tasks" / "000000-a.json", state / "spool" / takenName(0, "a.json"));
+  const auto r = runService(batch(state));
+  EXPECT_EQ(r.done, 0);  // not run again
+  const auto j = replayJournal(state / "journal.jsonl");
+  EXPECT_EQ(j.at(0).status, TaskStatus::Done);
+  EXPECT_EQ(j.at(0).completed_attempt, "0.1");
+  EXPECT_TRUE(fs::exists(state / "tasks" / "000000-a.json"));
+  EXPECT_EQ(inspect(state).tasks.size(), 1u);
+}
+
+TEST(ServeRecovery, FileTakenButNotJournaled) {
+  const auto state = test::freshDir("recover_taken");
+  fs::create_directories(state / "spool");
+  test::dropFile(state / "spool", takenName(0, "a.json"), test::scriptedTask("a", 2));
+  const auto r = runService(batch(state));
+  EXPECT_EQ(r.done, 1);
+  const auto j = replayJournal(state / "journal.jsonl");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j.at(0).name, "a.json");
+  EXPECT_EQ(j.at(0).status, TaskStatus::Done);
+}
+
+TEST(ServeRecovery, FailureReasonWrittenButNotJournaled) {
+  const auto state = test::freshDir("recover_failed");
+  fs::create_directories(state / "spool");
+  test::dropFile(state / "spool", "bad.json", R"({"kind": "scripted"})");
+  ASSERT_EQ(runService(batch(state)).failed, 1);
+  // Killed after the reason file and the move, before the journal's "failed".
+  auto lines = journalLines(state);
+  while (!lines.empty() && lines.back().find("\"event\":\"failed\"") == std::string::npos) lines.pop_back();
+  lines.pop_back();
+  writeLines(state / "journal.jsonl", lines);
+  const auto r = runService(batch(state));
+  EXPECT_EQ(r.failed, 0);
+  const auto j = replayJournal(state / "journal.jsonl");
+  EXPECT_EQ(j.at(0).status, TaskStatus::Failed);
+  EXPECT_EQ(j.at(0).failure.value("field", ""), "vehicles");  // the original reason, not "file gone"
+  EXPECT_TRUE(fs::exists(state / "failed" / "000000-bad.json"));
+}

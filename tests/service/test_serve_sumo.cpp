@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -234,3 +235,27 @@ void serverFault(int signal, const std::string& name) {
 TEST(ServeSumo, TraciServerThatDiesDuringATaskIsRestarted) { serverFault(SIGKILL, "dies"); }
 
 TEST(ServeSumo, TraciServerThatHangsDuringATaskIsRestarted) { serverFault(SIGSTOP, "hangs"); }
+
+TEST(ServeSumo, GuiLiveViewOfARunningService) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1 && command -v sumo-gui > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run or sumo-gui missing";
+  const auto root = test::freshDir("sumo_gui");
+  const fs::path state = root / "state", spool = root / "spool", shots = root / "shots";
+  fs::create_directories(spool);
+  const json task = {{"kind", "sumo"},
+                     {"id", "watched"},
+                     {"scenario", kDefault.string()},
+                     {"demand", {{"g_min", 15}, {"g_max", 20}, {"depart_max_step", 3}}},
+                     {"traffic", {{"sumo", {{"gui", {{"screenshot_dir", shots.string()}, {"screenshot_every", 10}}}}}}}};
+  test::dropFile(spool, "watched.json", task.dump());
+  std::vector<std::string> argv = {"xvfb-run", "-a", test::uabsBinary()};
+  for (auto& a : serveArgs(state, spool, 50.0, true)) argv.push_back(a);
+  argv.push_back("--gui");
+  auto child = test::spawnProgram(argv, root / "run.log");
+  ASSERT_EQ(test::waitExit(child, 300.0), 0) << child.output();
+  EXPECT_EQ(replayJournal(state / "journal.jsonl").at(0).status, TaskStatus::Done) << child.output();
+  int pngs = 0;
+  if (fs::exists(shots))
+    for (const auto& e : fs::recursive_directory_iterator(shots)) pngs += e.path().extension() == ".png" ? 1 : 0;
+  EXPECT_GE(pngs, 4);  // 4 episodes x (t = 0, 10, 20, 30)
+}
