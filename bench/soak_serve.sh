@@ -4,6 +4,7 @@
 # the first task and at the end (it must stay flat), and tasks per minute.
 #   bash bench/soak_serve.sh                 # 200 tasks, N = 10, T = 60, 50 meta-iterations
 #   TASKS=500 N=10 bash bench/soak_serve.sh
+#   KIND=sumo bash bench/soak_serve.sh       # SUMO tasks on the default scenario (embedded libsumo)
 # Environment: UABS (binary, default build/uabs), TASKS, N, T, META (CoMPS meta-iterations),
 # WORK (folder; default a new temporary one), RSS_SLACK_KB (allowed growth, default 8192).
 set -euo pipefail
@@ -14,15 +15,20 @@ N="${N:-10}"
 T="${T:-60}"
 META="${META:-50}"
 RSS_SLACK_KB="${RSS_SLACK_KB:-8192}"
+KIND="${KIND:-toy}"
 WORK="${WORK:-$(mktemp -d /tmp/uabs-soak.XXXXXX)}"
 state="$WORK/state"; spool="$WORK/spool"
 mkdir -p "$spool"
 [ -x "$UABS" ] || { echo "soak: $UABS not built (cmake --build build --target uabs)" >&2; exit 2; }
 
-# Task files: alternately a toy task (either direction) and a scripted task with 1..6 vehicles.
+# Task files: alternately a toy task (either direction) and a scripted task with 1..6
+# vehicles; KIND=sumo: synthetic tasks of 3..8 ground users on the default SUMO scenario.
 for ((i = 0; i < TASKS; i++)); do
   name=$(printf 'soak-%04d.json' "$i")
-  if (( i % 2 == 0 )); then
+  if [ "$KIND" = sumo ]; then
+    printf '{"kind":"sumo","id":"sumo-%d","scenario":"%s","seed":%d,"demand":{"g_min":3,"g_max":8,"depart_max_step":10}}\n' \
+      "$i" "$ROOT/sumo_scenarios/default/default.sumocfg" "$i" > "$spool/.$name.part"
+  elif (( i % 2 == 0 )); then
     cw=$([ $(( (i / 2) % 2 )) -eq 0 ] && echo true || echo false)
     printf '{"kind":"toy","id":"toy-%d","clockwise":%s}\n' "$i" "$cw" > "$spool/.$name.part"
   else
@@ -61,7 +67,7 @@ echo >&2
 d=$(done_tasks)
 secs=$(echo "$end - $start" | bc -l)
 rate=$(echo "$d * 60 / $secs" | bc -l)
-echo "soak: exit $code, $d of $TASKS tasks done in $(printf '%.1f' "$secs") s: $(printf '%.1f' "$rate") tasks/min (N=$N, T=$T, I_meta=$META)"
+echo "soak: exit $code, $d of $TASKS $KIND tasks done in $(printf '%.1f' "$secs") s: $(printf '%.1f' "$rate") tasks/min (N=$N, T=$T, I_meta=$META)"
 echo "soak: RSS after the first task ${rss_first:-?} kB, at the end ${rss_last:-?} kB, max $rss_max kB (samples: $WORK/rss.tsv)"
 "$UABS" inspect "$state" | sed -n '1,4p'
 if [ -n "$rss_first" ] && [ -n "$rss_last" ] && (( rss_last > rss_first + RSS_SLACK_KB )); then
