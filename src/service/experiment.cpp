@@ -26,7 +26,7 @@ std::unique_ptr<env::TaskStream> makeTaskStream(const ExperimentConfig& config, 
     case ScenarioKind::Toy:
       return std::make_unique<env::ToyTaskStream>(config.scenario.toy, config.task, config.experiment.tasks);
     case ScenarioKind::Sumo:
-      return std::make_unique<env::SumoTaskStream>(withRunFolder(config, work.string()).scenario.sumo, config.task);
+      return std::make_unique<env::SumoTaskStream>(*withRunFolder(config, work.string()).scenario.sumo, config.task);
   }
   throw Error("unknown scenario kind");
 }
@@ -94,7 +94,7 @@ bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, cons
   env::LiveViewObserver live_view;
   ObserverList observers;
   observers.add(steps.get());
-  if (config.scenario.kind == ScenarioKind::Sumo && config.scenario.sumo.traffic.sumo.gui.enabled) observers.add(&live_view);
+  if (config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled) observers.add(&live_view);
   if (config.log.save_initialisations && learn::isLearner(pair.method)) makeDirectories(folder / "init");
   const std::string label = method->name() + " s" + std::to_string(pair.seed);
   ProgressSink sink(episodes, progress, label, stream.size(), config.experiment.episodes);
@@ -204,8 +204,8 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
   }
   int workers = config.experiment.workers > 0 ? config.experiment.workers
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto& sumo = config.scenario.sumo.traffic;
-  if (config.scenario.kind == ScenarioKind::Sumo && (sumo.mode == traffic::TrafficMode::Live || sumo.sumo.gui.enabled)) {
+  if (config.scenario.kind == ScenarioKind::Sumo &&
+      (config.scenario.sumo->traffic.mode == traffic::TrafficMode::Live || config.scenario.sumo->traffic.sumo.gui.enabled)) {
     if (workers > 1 && options.progress != nullptr)
       *options.progress << "[" << config.name << "] live SUMO traffic: one (seed, method) pair at a time\n";
     workers = 1;  // one live simulation per process (libsumo) and a libtraci used from one thread

@@ -77,19 +77,22 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
   config::readConfig(j, c, file);
   // Relative scenario paths: relative to the configuration file, or for a preset to the
   // uabs source tree (where sumo_scenarios/ lives).
-  const fs::path base = file.rfind("preset:", 0) == 0 ? fs::path(UABS_SOURCE_DIR) : fs::absolute(source).parent_path();
-  traffic::resolvePaths(c.scenario.sumo.traffic.sumo, base);
-  auto& tf = c.scenario.sumo.tasks_file;
-  if (!tf.empty() && fs::path(tf).is_relative()) tf = (base / tf).lexically_normal().string();
-  auto& td = c.scenario.sumo.traffic.trace_dir;
-  if (!td.empty() && fs::path(td).is_relative()) td = (base / td).lexically_normal().string();
+  if (c.scenario.sumo) {
+    const fs::path base = file.rfind("preset:", 0) == 0 ? fs::path(UABS_SOURCE_DIR) : fs::absolute(source).parent_path();
+    auto& s = *c.scenario.sumo;
+    traffic::resolvePaths(s.traffic.sumo, base);
+    if (!s.tasks_file.empty() && fs::path(s.tasks_file).is_relative())
+      s.tasks_file = (base / s.tasks_file).lexically_normal().string();
+    auto& td = s.traffic.trace_dir;
+    if (!td.empty() && fs::path(td).is_relative()) td = (base / td).lexically_normal().string();
+  }
   return c;
 }
 
 ExperimentConfig withRunFolder(ExperimentConfig c, const std::string& out) {
-  if (c.scenario.kind == ScenarioKind::Sumo) {
+  if (c.scenario.kind == ScenarioKind::Sumo && c.scenario.sumo) {
     const fs::path folder = fs::absolute(out);
-    auto& s = c.scenario.sumo;
+    auto& s = *c.scenario.sumo;
     s.k = c.experiment.tasks;
     if (s.tasks_file.empty() && s.ground_users == traffic::GroundUsers::Synthetic)
       s.tasks_file = (folder / "sumo_tasks.json").string();

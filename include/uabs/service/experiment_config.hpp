@@ -23,18 +23,16 @@ namespace uabs::service {
 
 enum class ScenarioKind { Toy, Sumo };
 
-/// The SUMO stream's defaults for experiments: record each task's traffic once and
-/// replay it for every (seed, method) pair.
-inline traffic::SumoTaskStreamConfig defaultSumoStream() {
-  traffic::SumoTaskStreamConfig c;
-  c.traffic.mode = traffic::TrafficMode::Replay;
-  return c;
-}
+/// A SUMO task stream with the experiments' default: record each task's traffic once
+/// and replay it for every (seed, method) pair.
+struct ExperimentSumoStream : traffic::SumoTaskStreamConfig {
+  ExperimentSumoStream() { traffic.mode = traffic::TrafficMode::Replay; }
+};
 
 struct ScenarioConfig {
   ScenarioKind kind = ScenarioKind::Toy;
   env::ToyConfig toy;
-  traffic::SumoTaskStreamConfig sumo = defaultSumoStream();
+  std::optional<ExperimentSumoStream> sumo;  ///< kind = sumo
 
   template <class V>
   void fields(V& v) {
@@ -43,6 +41,10 @@ struct ScenarioConfig {
     v("toy", toy, any(), "toy scenario (kind = toy)");
     v("sumo", sumo, any(),
       "SUMO task stream (kind = sumo); its k is experiment.tasks, relative paths are relative to the configuration file");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    if (kind == ScenarioKind::Sumo && !sumo) r.failField("sumo", "required when kind is \"sumo\"");
   }
 };
 
