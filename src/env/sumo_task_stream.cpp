@@ -4,19 +4,6 @@
 
 namespace uabs::env {
 
-namespace {
-
-class SumoFactory final : public TrafficFactory {
- public:
-  SumoFactory(const traffic::SumoTrafficConfig& config, int horizon) : inner_(config, horizon) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override { return inner_.make(); }
-
- private:
-  traffic::SumoTrafficFactory inner_;
-};
-
-}  // namespace
-
 SumoTaskStream::SumoTaskStream(traffic::SumoTaskStreamConfig config, TaskParams base)
     : config_(std::move(config)), base_(std::move(base)) {
   // The stream decides each episode's SUMO seed (TaskInstance::trafficSeed) and hands it
@@ -27,7 +14,7 @@ SumoTaskStream::SumoTaskStream(traffic::SumoTaskStreamConfig config, TaskParams 
     throw ConfigError("", "scenario.sumo.traffic.sumo.step_length_s",
                       "must equal task.step_s (" + std::to_string(base_.step_s) + " s)");
   tasks_ = traffic::makeSumoTaskStream(c);
-  for (const auto& t : tasks_) factories_.push_back(std::make_shared<SumoFactory>(t.traffic, base_.horizon_steps));
+  for (const auto& t : tasks_) factories_.push_back(std::make_shared<SumoTaskTraffic>(t.traffic, base_.horizon_steps));
 }
 
 TaskInstance SumoTaskStream::task(int i) const {

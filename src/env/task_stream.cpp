@@ -9,25 +9,12 @@ std::uint64_t TaskInstance::trafficSeed(int episode) const {
   return fixed_traffic ? traffic_seed : deriveSeed(traffic_seed, static_cast<std::uint64_t>(episode));
 }
 
-namespace {
-class ScriptedFactory final : public TrafficFactory {
- public:
-  explicit ScriptedFactory(std::vector<traffic::ScriptedVehicle> v) : vehicles_(std::move(v)) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override {
-    return std::make_unique<traffic::ScriptedTraffic>(vehicles_);
-  }
-
- private:
-  std::vector<traffic::ScriptedVehicle> vehicles_;
-};
-}  // namespace
-
 ToyTaskStream::ToyTaskStream(ToyConfig toy, TaskParams params, int tasks)
     : toy_(std::move(toy)),
       params_(std::move(params)),
       tasks_(tasks),
-      clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, params_.area, true))),
-      counter_clockwise_(std::make_shared<ScriptedFactory>(toyVehicles(toy_, params_.area, false))) {}
+      clockwise_(std::make_shared<ScriptedTrafficFactory>(toyVehicles(toy_, params_.area, true), params_.step_s)),
+      counter_clockwise_(std::make_shared<ScriptedTrafficFactory>(toyVehicles(toy_, params_.area, false), params_.step_s)) {}
 
 TaskInstance ToyTaskStream::task(int i) const {
   TaskInstance t;

@@ -14,6 +14,7 @@
 #include "uabs/core/progress.hpp"
 #include "uabs/env/live_view_observer.hpp"
 #include "uabs/env/sumo_task_stream.hpp"
+#include "uabs/service/method_factory.hpp"
 #include "uabs/service/run_logs.hpp"
 #include "uabs/service/summary.hpp"
 
@@ -46,28 +47,6 @@ struct Pair {
   std::uint64_t seed;
 };
 
-/// Progress detail shared by the workers: "comps s3 task 12/50 ep 30/50 | ...".
-class ProgressSink final : public learn::EpisodeSink {
- public:
-  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int tasks, int episodes)
-      : inner_(inner), progress_(progress), label_(std::move(label)), tasks_(tasks), episodes_(episodes) {}
-  void onEpisode(const learn::EpisodeRecord& r) override {
-    inner_.onEpisode(r);
-    if (progress_ == nullptr) return;
-    char detail[160];
-    std::snprintf(detail, sizeof detail, "%s task %d/%d episode %d/%d packets %.0f", label_.c_str(), r.task + 1, tasks_,
-                  r.episode + 1, episodes_, r.experience->packets());
-    progress_->advance(1, detail);
-  }
-
- private:
-  learn::EpisodeSink& inner_;
-  Progress* progress_;
-  std::string label_;
-  int tasks_;
-  int episodes_;
-};
-
 /// Runs all K tasks of one (seed, method) pair into its folder.
 bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, const Pair& pair, const fs::path& folder,
              Progress* progress, const std::atomic<bool>* stop) {
@@ -76,15 +55,7 @@ bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, cons
   fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
   makeDirectories(folder);
   const auto encoder = makeConfiguredEncoder(config);
-  learn::MethodSetup setup;
-  setup.kind = pair.method;
-  setup.input_dim = encoder->dim();
-  setup.policy = config.policy;
-  setup.reinforce = config.reinforce;
-  setup.comps = config.comps;
-  setup.seed = pair.seed;
-  setup.store_folder = folder / "store";
-  auto method = learn::makeMethod(setup);
+  auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
 
   const LineContext context{method->name(), pair.seed, {}};
   EpisodeLog episodes(folder / "episodes.jsonl", context, config.log.trajectories, config.experiment.episodes);
@@ -97,13 +68,14 @@ bool runPair(const ExperimentConfig& config, const env::TaskStream& stream, cons
   if (config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled) observers.add(&live_view);
   if (config.log.save_initialisations && learn::isLearner(pair.method)) makeDirectories(folder / "init");
   const std::string label = method->name() + " s" + std::to_string(pair.seed);
-  ProgressSink sink(episodes, progress, label, stream.size(), config.experiment.episodes);
+  ProgressSink sink(episodes, progress, label, config.experiment.episodes);
 
   for (int i = 0; i < stream.size(); ++i) {
     const env::TaskInstance task = stream.task(i);
     const auto traffic = task.traffic->make();
     env::UabsEnv env(task.params, *traffic);
     episodes.beginTask(task);
+    sink.setLabel(label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size()));
     if (steps) steps->beginTask(task);
     learn::TaskRun run;
     run.index = i;

@@ -1,6 +1,7 @@
 #include "uabs/service/run_logs.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "uabs/env/action.hpp"
 
@@ -49,6 +50,15 @@ void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
                                (trajectories_ == TrajectoryLog::FirstLast && (r.episode == 0 || r.episode == episodes_ - 1));
   if (with_trajectory) j["trajectory"] = trajectoryJson(e.trajectory);
   out_.write(j);
+}
+
+void ProgressSink::onEpisode(const learn::EpisodeRecord& r) {
+  inner_.onEpisode(r);
+  if (progress_ == nullptr) return;
+  char detail[200];
+  std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
+                r.experience->packets());
+  progress_->advance(1, detail);
 }
 
 StepLog::StepLog(const std::filesystem::path& file, LineContext context) : out_(file), context_(std::move(context)) {}

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "uabs/core/binary_io.hpp"
+#include "uabs/env/live_view_observer.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
@@ -97,27 +98,6 @@ Settings resolveSettings(const ServeOptions& o) {
   }
   return s;
 }
-
-/// Progress per episode, and the inner episode log.
-class ServeSink final : public learn::EpisodeSink {
- public:
-  ServeSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
-      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes) {}
-  void onEpisode(const learn::EpisodeRecord& r) override {
-    inner_.onEpisode(r);
-    if (progress_ == nullptr) return;
-    char detail[200];
-    std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
-                  r.experience->packets());
-    progress_->advance(1, detail);
-  }
-
- private:
-  learn::EpisodeSink& inner_;
-  Progress* progress_;
-  std::string label_;
-  int episodes_;
-};
 
 /// Paces steps at `factor` times wall clock (--realtime).
 class Pacer final : public env::StepObserver {
@@ -385,7 +365,7 @@ class Service {
       std::unique_ptr<Pacer> pacer;  // sumo-gui paces itself
       if (o_.realtime > 0 && !o_.gui) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
       std::unique_ptr<env::StepObserver> live;
-      if (o_.gui) live = makeLiveViewObserver(env);
+      if (o_.gui) live = std::make_unique<env::LiveViewObserver>();
       ObserverList observers;
       observers.add(steps.get());
       observers.add(pacer.get());
@@ -393,7 +373,7 @@ class Service {
       std::unique_ptr<Progress> progress;
       if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
       const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
-      ServeSink sink(episodes, progress.get(), label, N);
+      ProgressSink sink(episodes, progress.get(), label, N);
       spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, task.description.value("G", Json()).dump(),
                    rec.source);
 

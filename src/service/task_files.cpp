@@ -28,18 +28,6 @@ env::TaskParams taskParamsFrom(const env::TaskParams& base, const Json& override
 
 namespace {
 
-class ScriptedFactory final : public env::TrafficFactory {
- public:
-  ScriptedFactory(std::vector<traffic::ScriptedVehicle> v, double step_s) : vehicles_(std::move(v)), step_s_(step_s) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override {
-    return std::make_unique<traffic::ScriptedTraffic>(vehicles_, step_s_);
-  }
-
- private:
-  std::vector<traffic::ScriptedVehicle> vehicles_;
-  double step_s_;
-};
-
 struct VehicleSpec {
   std::string name;
   std::vector<std::array<double, 2>> path;
@@ -129,7 +117,7 @@ env::TaskInstance loadScripted(const TaskFileContext& c, const Json* body) {
     vehicles.push_back(std::move(v));
   }
   t.id = defaultId(c, f.id);
-  t.traffic = std::make_shared<ScriptedFactory>(vehicles, t.params.step_s);
+  t.traffic = std::make_shared<env::ScriptedTrafficFactory>(vehicles, t.params.step_s);
   t.fixed_traffic = true;
   t.description = {{"kind", "scripted"}, {"G", vehicles.size()}, {"uabs_start", t.params.uabs.start}};
   return t;
@@ -143,7 +131,7 @@ env::TaskInstance loadToy(const TaskFileContext& c, const Json* body) {
   env::TaskInstance t;
   t.params = taskParamsFrom(c.config->task, f.task, c.name);
   t.id = defaultId(c, f.id);
-  t.traffic = std::make_shared<ScriptedFactory>(env::toyVehicles(toy, t.params.area, f.clockwise), t.params.step_s);
+  t.traffic = std::make_shared<env::ScriptedTrafficFactory>(env::toyVehicles(toy, t.params.area, f.clockwise), t.params.step_s);
   t.fixed_traffic = true;
   t.description = {{"kind", "toy"},
                    {"direction", f.clockwise ? "clockwise" : "counterclockwise"},

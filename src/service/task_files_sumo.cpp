@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "uabs/core/error.hpp"
+#include "uabs/env/sumo_task_stream.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/service/task_files.hpp"
@@ -23,16 +24,6 @@ namespace {
 
 /// The paper's operating area: 1500 m x 900 m of the city (Section IV-B).
 constexpr std::array<double, 2> kPaperArea{1500.0, 900.0};
-
-class SumoFactory final : public env::TrafficFactory {
- public:
-  SumoFactory(traffic::SumoTrafficConfig c, int horizon) : config_(std::move(c)), horizon_(horizon) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override { return traffic::makeSumoTraffic(config_, horizon_); }
-
- private:
-  traffic::SumoTrafficConfig config_;
-  int horizon_;
-};
 
 /// A task JSON of kind "sumo": the fields of a one-task SumoTaskStreamConfig plus the
 /// scenario, an id and task parameters.
@@ -83,7 +74,7 @@ env::TaskInstance instanceOf(const traffic::SumoTask& st, env::TaskParams params
     tc.sumo.gui.enabled = true;
     tc.sumo.gui.realtime = realtime > 0 ? realtime : 1.0;
   }
-  t.traffic = std::make_shared<SumoFactory>(tc, t.params.horizon_steps);
+  t.traffic = std::make_shared<env::SumoTaskTraffic>(tc, t.params.horizon_steps);
   t.fixed_traffic = tc.seed_policy == traffic::SumoSeedPolicy::Fixed;
   t.traffic_seed = st.task.seed;
   t.description = {{"seed", st.task.seed},
@@ -178,28 +169,6 @@ env::TaskInstance loadOsm(const TaskFileContext& c, const Json*) {
   return t;
 }
 
-/// Drives sumo-gui: the UABS, its coverage disc and the covered vehicles, at every step.
-class LiveViewObserver final : public env::StepObserver {
- public:
-  explicit LiveViewObserver(double radius) : radius_(radius) {}
-  void onReset(const env::UabsEnv& env) override { show(env); }
-  void onStep(const env::UabsEnv& env, int, int, int) override { show(env); }
-
- private:
-  void show(const env::UabsEnv& env) {
-    auto* view = const_cast<env::UabsEnv&>(env).traffic().liveView();
-    if (view == nullptr) return;
-    covered_.clear();
-    const auto& frame = env.traffic().vehicles();
-    const auto& links = env.links();
-    for (std::size_t g = 0; g < frame.size() && g < links.size(); ++g)
-      if (links[g].covered) covered_.push_back(frame[g].id);
-    view->show(env.uabsPosition(), radius_, covered_);
-  }
-  double radius_;
-  std::vector<traffic::VehicleId> covered_;
-};
-
 /// The --scenario generator: the urban distribution on one scenario, in chunks of 50
 /// tasks (task g is task g % 50 of chunk g / 50, seeded deriveSeed(seed, chunk)), each
 /// chunk generated once and kept in the work folder.
@@ -253,13 +222,6 @@ bool registerSumoTaskKinds(TaskKinds& kinds) {
   kinds.add({"osm", "an OpenStreetMap extract: netconvert makes the net, the task generator the demand",
              {".osm", ".osm.xml", ".osm.xml.gz", ".osm.gz"}, loadOsm});
   return true;
-}
-
-std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env) {
-  const auto& p = env.params();
-  const double d = env.channel().maxCoveredDistance(env.channel().propagation().eta_los_db);
-  const double radius = d > p.uabs.altitude_m ? std::sqrt(d * d - p.uabs.altitude_m * p.uabs.altitude_m) : 0.0;
-  return std::make_unique<LiveViewObserver>(radius);
 }
 
 std::unique_ptr<env::TaskStream> makeScenarioGenerator(const ExperimentConfig& config, const std::string& scenario,

@@ -20,6 +20,16 @@
 
 namespace uabs::env {
 
+/// A task's SUMO traffic (traffic::SumoTrafficFactory) as the env's TrafficFactory.
+class SumoTaskTraffic final : public TrafficFactory {
+ public:
+  SumoTaskTraffic(const traffic::SumoTrafficConfig& config, int horizon_steps) : inner_(config, horizon_steps) {}
+  std::unique_ptr<traffic::TrafficSource> make() const override { return inner_.make(); }
+
+ private:
+  traffic::SumoTrafficFactory inner_;
+};
+
 class SumoTaskStream final : public TaskStream {
  public:
   /// `base` gives every task parameter the stream does not set. `config.k` is the

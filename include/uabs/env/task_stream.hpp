@@ -12,6 +12,7 @@
 
 #include "uabs/env/task.hpp"
 #include "uabs/env/toy.hpp"
+#include "uabs/traffic/scripted_traffic.hpp"
 #include "uabs/traffic/traffic_source.hpp"
 
 namespace uabs::env {
@@ -21,6 +22,21 @@ class TrafficFactory {
  public:
   virtual ~TrafficFactory() = default;
   virtual std::unique_ptr<traffic::TrafficSource> make() const = 0;
+};
+
+/// Scripted traffic (the toy, a scripted task file): every make() is a new ScriptedTraffic
+/// over the same pattern.
+class ScriptedTrafficFactory final : public TrafficFactory {
+ public:
+  explicit ScriptedTrafficFactory(std::vector<traffic::ScriptedVehicle> vehicles, double step_s = 1.0)
+      : vehicles_(std::move(vehicles)), step_s_(step_s) {}
+  std::unique_ptr<traffic::TrafficSource> make() const override {
+    return std::make_unique<traffic::ScriptedTraffic>(vehicles_, step_s_);
+  }
+
+ private:
+  std::vector<traffic::ScriptedVehicle> vehicles_;
+  double step_s_;
 };
 
 /// Task i of a stream.

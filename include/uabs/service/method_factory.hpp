@@ -1,7 +1,6 @@
 #pragma once
 /// \file method_factory.hpp
-/// Building a learner from an ExperimentConfig (shared helper; experiment.cpp builds the
-/// same MethodSetup inline).
+/// Building a method from an ExperimentConfig (used by experiments and the service).
 
 #include <filesystem>
 #include <memory>

@@ -12,6 +12,7 @@
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/files.hpp"
+#include "uabs/core/progress.hpp"
 #include "uabs/env/experience.hpp"
 #include "uabs/env/task_stream.hpp"
 #include "uabs/learn/method.hpp"
@@ -46,6 +47,22 @@ class EpisodeLog final : public learn::EpisodeSink {
   int episodes_;
   int task_ = 0;
   std::string task_id_;
+};
+
+/// Passes every episode on to `inner` and reports it on the progress line as
+/// "<label> episode n/N packets P" (label e.g. "comps s3 task 12/50").
+class ProgressSink final : public learn::EpisodeSink {
+ public:
+  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
+      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes) {}
+  void setLabel(std::string label) { label_ = std::move(label); }
+  void onEpisode(const learn::EpisodeRecord& record) override;
+
+ private:
+  learn::EpisodeSink& inner_;
+  Progress* progress_;
+  std::string label_;
+  int episodes_;
 };
 
 /// steps.jsonl.

@@ -86,9 +86,6 @@ env::TaskParams taskParamsFrom(const env::TaskParams& base, const config::Json& 
 /// without SUMO traffic sources. Returns whether SUMO kinds exist.
 bool registerSumoTaskKinds(TaskKinds& kinds);
 
-/// A step observer that drives the traffic's live view (sumo-gui: UABS marker, coverage
-/// disc, covered vehicles) whenever the traffic has one; null in a build without SUMO.
-std::unique_ptr<env::StepObserver> makeLiveViewObserver(const env::UabsEnv& env);
 
 /// The generator stream of `--scenario` (a .sumocfg or net) over the configuration's task
 /// parameters: the urban task distribution, `tasks` tasks (-1: endless) from `seed`.
