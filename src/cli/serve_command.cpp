@@ -30,7 +30,7 @@ void addServeCommands(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
       "serve", "long-running learner: take tasks from a generator and a spool folder, adapt, meta-update, checkpoint");
   cmd->add_option("config", a->o.config_source,
-                  "a preset name or JSON configuration (default: the state folder's, else toy)");
+                  "a preset name or JSON configuration (default: the state folder's, else urban)");
   cmd->add_option("--state,-s", a->state, "state folder (journal, checkpoints, logs; created if missing)")->required();
   cmd->add_option("--spool", a->spool, "folder users drop task files into (default: <state>/spool)");
   cmd->add_option("--scenario", a->o.scenario, "generator scenario: a .sumocfg or a net (SUMO builds)");

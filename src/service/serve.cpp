@@ -69,7 +69,7 @@ Settings resolveSettings(const ServeOptions& o) {
   if (o.config_source.empty() && o.overrides.empty() && stored) {
     config::readConfig((*stored)["config"], s.config, settings_file.string(), "config");
   } else {
-    s.config = loadExperimentConfig(o.config_source.empty() ? "toy" : o.config_source, o.overrides);
+    s.config = loadExperimentConfig(o.config_source.empty() ? "urban" : o.config_source, o.overrides);
   }
   if (o.episodes > 0) s.config.experiment.episodes = o.episodes;
   auto stored_enum = [&](const char* key) -> std::optional<learn::MethodKind> {

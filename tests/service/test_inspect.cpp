@@ -20,6 +20,7 @@ namespace {
 ServeOptions batch(const fs::path& state) {
   ServeOptions o;
   o.state = state;
+  o.config_source = "toy";
   o.overrides = {"task.horizon_steps=20", "comps.meta_iterations=2"};
   o.episodes = 3;
   o.settle_s = 0;

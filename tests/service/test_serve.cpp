@@ -26,7 +26,7 @@ const std::vector<std::string> kSettings = {"--set", "task.horizon_steps=20", "-
 
 std::vector<std::string> serveArgs(const fs::path& state, const fs::path& spool, int episodes, double realtime,
                                    bool exit_when_idle) {
-  std::vector<std::string> a = {"serve", "--state", state.string(), "--spool", spool.string(), "-N",
+  std::vector<std::string> a = {"serve", "toy", "--state", state.string(), "--spool", spool.string(), "-N",
                                 std::to_string(episodes), "--settle", "0", "--poll", "0.05"};
   a.insert(a.end(), kSettings.begin(), kSettings.end());
   if (realtime > 0) a.insert(a.end(), {"--realtime", std::to_string(realtime)});

@@ -37,7 +37,7 @@ namespace uabs::service {
 struct ServeOptions {
   std::filesystem::path state;
   std::filesystem::path spool;               ///< empty = <state>/spool
-  std::string config_source;                 ///< preset or JSON file; empty = the state's, else "toy"
+  std::string config_source;                 ///< preset or JSON file; empty = the state's, else "urban"
   std::vector<std::string> overrides;        ///< --set key=value
   std::string scenario;                      ///< generator scenario (.sumocfg or net; SUMO builds)
   std::optional<long long> generate;         ///< generator tasks: -1 endless, 0 none; null = default
