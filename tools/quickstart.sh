@@ -21,7 +21,7 @@ cmake --build "$BUILD" -j "$(nproc)"
 case "$what" in
   run)
     shift || true
-    exec "$BUILD/uabs" experiment "${UABS_PRESET:-toy}" --out "${UABS_RUN_DIR:-$ROOT/runs/quickstart}" "$@"
+    exec "$BUILD/uabs" experiment "${UABS_PRESET:-urban}" --out "${UABS_RUN_DIR:-$ROOT/runs/quickstart}" "$@"
     ;;
   test)
     cd "$BUILD"
