@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "support/toy_fixture.hpp"
 #include "uabs/env/experience.hpp"
 #include "uabs/env/toy.hpp"
 #include "uabs/env/uabs_env.hpp"
@@ -13,17 +14,8 @@ using namespace uabs::env;
 // be computed by hand: at 10 m altitude, P_tx 0 dBm, noise -100 dBm, SNR_th 16 dB, the
 // LoS coverage radius is sqrt(11.23^2 - 10^2) = 5.11 m (docs/model.md).
 TaskParams toyParams() {
-  TaskParams p;
-  p.area = {-20.0, 0.0, 20.0, 40.0};
-  p.horizon_steps = 60;
-  p.c_max = 10;
-  p.p_msg = 1.0;
-  p.uabs.start = {20.0, 0.0};
-  p.uabs.altitude_m = 10.0;
-  p.uabs.speed_mps = 1.0;
+  TaskParams p = uabs::fixture::toyTaskParams();
   p.radio.los_mode = uabs::radio::LosMode::Mean;
-  p.radio.tx_power_dbm = 0.0;
-  p.radio.snr_threshold_db = 16.0;
   return p;
 }
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <map>
 
-#include "toy_fixture.hpp"
+#include "support/toy_fixture.hpp"
 #include "uabs/learn/method.hpp"
 #include "uabs/traffic/scripted_traffic.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <numeric>
 
-#include "toy_fixture.hpp"
+#include "support/toy_fixture.hpp"
 #include "uabs/learn/actors.hpp"
 #include "uabs/learn/method.hpp"
 #include "uabs/learn/reinforce.hpp"
