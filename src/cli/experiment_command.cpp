@@ -23,6 +23,9 @@ struct GridOptions {
   int episodes = 0;
   int workers = -1;
   bool log_steps = false;
+  bool gui = false;
+  double realtime = 0.0;
+  std::string screenshot_dir;
 };
 
 void addGridOptions(CLI::App* cmd, GridOptions& o) {
@@ -36,6 +39,9 @@ void addGridOptions(CLI::App* cmd, GridOptions& o) {
   cmd->add_option("--workers,-j", o.workers, "(seed, method) pairs in parallel (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--log-steps", o.log_steps, "also write steps.jsonl (per-step, per-vehicle link details)");
+  cmd->add_flag("--gui", o.gui, "watch in sumo-gui: the UABS, its coverage disc, covered vehicles (SUMO scenarios)");
+  cmd->add_option("--realtime", o.realtime, "with --gui: pace steps at F x wall clock")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--screenshot", o.screenshot_dir, "with --gui: save a PNG of the view per step into DIR");
 }
 
 std::filesystem::path defaultOut(const std::string& name) {
@@ -50,6 +56,13 @@ int runGrid(const GridOptions& o, service::ExperimentConfig config) {
   if (o.episodes > 0) config.experiment.episodes = o.episodes;
   if (o.workers >= 0) config.experiment.workers = o.workers;
   if (o.log_steps) config.log.steps = true;
+  if (o.gui || o.realtime > 0 || !o.screenshot_dir.empty()) {
+    if (!config.scenario.sumo) throw ConfigError(o.source, "scenario", "--gui, --realtime and --screenshot need a SUMO scenario");
+    auto& gui = config.scenario.sumo->traffic.sumo.gui;
+    gui.enabled = true;  // implies TraCI, a launched sumo-gui and live traffic
+    if (o.realtime > 0) gui.realtime = o.realtime;
+    if (!o.screenshot_dir.empty()) gui.screenshot_dir = std::filesystem::absolute(o.screenshot_dir).string();
+  }
   const std::filesystem::path out = o.out.empty() ? defaultOut(config.name) : std::filesystem::path(o.out);
   installStopHandlers();
   service::ExperimentOptions options;

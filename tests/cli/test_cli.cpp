@@ -121,3 +121,48 @@ TEST(Cli, DescribeListsTableOneParameters) {
 }
 
 }  // namespace
+
+namespace {
+
+// Conventional RL on a synthetic task stream over a SUMO scenario writes the same logs as
+// the toy (issue 3): the default scenario always, Bologna "joined" when present.
+void runUrbanConventional(const std::string& preset, const std::string& name) {
+  const fs::path out = scratch(name);
+  const auto r = runUabs({"run", preset, "--method", "conventional", "-K", "2", "-N", "3", "--set",
+                          "task.horizon_steps=40", "--log-steps", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path pair = out / "conventional" / "seed_0";
+  const auto episodes = readLines(pair / "episodes.jsonl");
+  ASSERT_EQ(episodes.size(), 6u);
+  for (const auto& e : episodes) {
+    EXPECT_TRUE(e.contains("packets") && e.contains("return") && e.contains("coverage"));
+    EXPECT_LE(e["packets"].get<double>(), 10.0 * 40.0);  // C_max per step
+  }
+  const auto tasks = readLines(pair / "tasks.jsonl");
+  ASSERT_EQ(tasks.size(), 2u);
+  const int g = tasks[0]["description"]["G"].get<int>();
+  EXPECT_GE(g, 15);
+  EXPECT_LE(g, 30);
+  const auto steps = readLines(pair / "steps.jsonl");
+  ASSERT_EQ(steps.size(), 6u * 40u);
+  std::size_t most = 0;
+  for (const auto& s : steps) most = std::max(most, s["vehicles"].size());
+  EXPECT_GT(most, 0u);
+  EXPECT_LE(most, static_cast<std::size_t>(30));  // only the ground users, not the background
+  EXPECT_TRUE(fs::exists(out / "sumo_tasks.json"));
+  // The same command again resumes: nothing to do.
+  const auto again = runUabs({"run", preset, "--method", "conventional", "-K", "2", "-N", "3", "--set",
+                              "task.horizon_steps=40", "--log-steps", "--out", out.string()});
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("1 already done"), std::string::npos) << again.output;
+}
+
+TEST(CliSumo, ConventionalRlOnTheDefaultScenario) { runUrbanConventional("urban", "urban_default"); }
+
+TEST(CliSumo, ConventionalRlOnBolognaJoined) {
+  if (!fs::exists(fs::path(UABS_SOURCE_DIR) / ".." / "shared" / "scenarios" / "bologna" / "joined" / "run.sumocfg"))
+    GTEST_SKIP() << "../shared/scenarios/bologna/joined is absent (fetch it with tools/fetch_bologna.sh)";
+  runUrbanConventional("urban-bologna", "urban_bologna");
+}
+
+}  // namespace
