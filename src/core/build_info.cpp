@@ -10,9 +10,7 @@
 #ifndef UABS_VERSION
 #define UABS_VERSION "unknown"
 #endif
-#ifndef UABS_GIT
-#define UABS_GIT "unknown"
-#endif
+#include "git_describe.hpp"  // UABS_GIT, written at build time
 #ifndef UABS_BUILD_TYPE
 #define UABS_BUILD_TYPE "unknown"
 #endif

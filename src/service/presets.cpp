@@ -20,9 +20,9 @@ constexpr const char* kToy = R"json({
     "radio": {"environment": "urban", "los_mode": "draw", "carrier_ghz": 30, "tx_power_dbm": 0,
               "tx_gain_db": 0, "rx_gain_db": 0, "noise_dbm": -100, "snr_threshold_db": 16}
   },
-  "encoder": {"kind": "occupancy_grid", "cells_x": 8, "cells_y": 8, "uabs_position": true},
+  "encoder": {"kind": "relative_grid", "cells_x": 9, "cells_y": 9, "uabs_position": true},
   "policy": {"hidden": [64, 64]},
-  "reinforce": {"learning_rate": 0.001, "discount": 0.8},
+  "reinforce": {"learning_rate": 0.001, "discount": 0.8, "returns": "raw"},
   "comps": {"meta_learning_rate": 0.0001},
   "experiment": {"tasks": 50, "episodes": 50}
 })json";
@@ -30,7 +30,9 @@ constexpr const char* kToy = R"json({
 // Section IV-B with Table I's urban column on the scenario that ships with uabs
 // (sumo_scenarios/default: an urban grid of 1513 m x 917 m with background traffic): K = 50
 // synthetic tasks with G in [15, 30] ground users between random edges, v_g around
-// 10 m/s, random UABS start in a 1500 m x 900 m area; UABS at 100 m (docs/model.md).
+// 10 m/s, random UABS start in a 1500 m x 900 m area; UABS at 100 m. REINFORCE weights
+// eq. (8) with standardised returns: with raw returns (up to 50 per step over 300 steps)
+// eta = 0.001 makes the policy deterministic after one episode (docs/model.md).
 constexpr const char* kUrban = R"json({
   "name": "urban",
   "scenario": {"kind": "sumo", "sumo": {
@@ -46,9 +48,9 @@ constexpr const char* kUrban = R"json({
     "radio": {"environment": "urban", "los_mode": "draw", "carrier_ghz": 30, "tx_power_dbm": 20,
               "tx_gain_db": 0, "rx_gain_db": 0, "noise_dbm": -100, "snr_threshold_db": -10}
   },
-  "encoder": {"kind": "occupancy_grid", "cells_x": 10, "cells_y": 6, "uabs_position": true},
+  "encoder": {"kind": "relative_grid", "cells_x": 12, "cells_y": 8, "uabs_position": true},
   "policy": {"hidden": [64, 64]},
-  "reinforce": {"learning_rate": 0.001, "discount": 0.8},
+  "reinforce": {"learning_rate": 0.001, "discount": 0.8, "returns": "normalized"},
   "comps": {"meta_learning_rate": 0.0001},
   "experiment": {"tasks": 50, "episodes": 50},
   "log": {"trajectories": "first_last"}

@@ -25,6 +25,7 @@ Observation obs(const VehicleFrame& frame, const uabs::Area& area, uabs::Vec2 ua
 TEST(GridEncoder, CountsVehiclesPerCellWithLog1p) {
   const uabs::Area area{0.0, 0.0, 40.0, 40.0};
   EncoderConfig c;
+  c.kind = EncoderKind::OccupancyGrid;
   c.cells_x = 4;
   c.cells_y = 2;
   GridEncoder enc(c);
@@ -86,6 +87,7 @@ TEST(GridEncoder, RelativeGridFollowsTheUabs) {
 TEST(GridEncoder, UabsCellIsOneHot) {
   const uabs::Area area{0.0, 0.0, 40.0, 40.0};
   EncoderConfig c;
+  c.kind = EncoderKind::OccupancyGrid;
   c.cells_x = 4;
   c.cells_y = 4;
   c.uabs_position = false;

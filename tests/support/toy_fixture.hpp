@@ -22,9 +22,10 @@ inline env::TaskParams toyTaskParams() {
 }
 
 inline env::EncoderConfig toyEncoder() {
-  env::EncoderConfig e;
-  e.cells_x = 8;
-  e.cells_y = 8;
+  env::EncoderConfig e;  // as the toy preset
+  e.kind = env::EncoderKind::RelativeGrid;
+  e.cells_x = 9;
+  e.cells_y = 9;
   return e;
 }
 

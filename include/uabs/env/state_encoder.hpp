@@ -25,7 +25,7 @@ namespace uabs::env {
 enum class EncoderKind { OccupancyGrid, RelativeGrid };
 
 struct EncoderConfig {
-  EncoderKind kind = EncoderKind::OccupancyGrid;
+  EncoderKind kind = EncoderKind::RelativeGrid;
   int cells_x = 8;
   int cells_y = 8;
   bool uabs_position = true;
