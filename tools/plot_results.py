@@ -49,32 +49,59 @@ def area_of(config):
 
 
 def net_file_of(run_dir, config):
-    scenario = config.get("scenario", {})
-    for key in ("net_file", "net"):
-        if scenario.get("sumo", {}).get(key):
-            return scenario["sumo"][key]
-    tasks = os.path.join(run_dir, "tasks.json")
-    if os.path.exists(tasks):
-        for t in load(tasks):
-            for key in ("net_file", "net"):
-                if t.get(key):
-                    return t[key]
+    """The road net of a SUMO run: scenario.sumo.traffic.sumo.net_file, else the sumocfg's net-file."""
+    sumo = ((config.get("scenario") or {}).get("sumo") or {}).get("traffic", {}).get("sumo", {})
+    if sumo.get("net_file"):
+        return sumo["net_file"]
+    cfg = sumo.get("sumocfg")
+    if cfg and os.path.exists(cfg):
+        for node in ET.parse(cfg).getroot().iter("net-file"):
+            return os.path.join(os.path.dirname(cfg), node.get("value").split(",")[0])
     return None
 
 
-def draw_net(ax, net_path):
+def read_net(net_path):
+    """Edge id -> first lane's shape [(x, y), ...], internal edges left out."""
     opener = gzip.open if net_path.endswith(".gz") else open
     with opener(net_path, "rb") as f:
         root = ET.parse(f).getroot()
+    shapes = {}
     for edge in root.iter("edge"):
         if edge.get("function") == "internal":
             continue
         for lane in edge.iter("lane"):
-            pts = [tuple(map(float, p.split(","))) for p in lane.get("shape", "").split()]
+            pts = [tuple(map(float, p.split(",")[:2])) for p in lane.get("shape", "").split()]
             if len(pts) >= 2:
-                xs, ys = zip(*[(p[0], p[1]) for p in pts])
-                ax.plot(xs, ys, color="0.8", linewidth=0.6, zorder=1)
+                shapes[edge.get("id")] = pts
             break  # one lane per edge is enough for a map
+    return shapes
+
+
+def draw_net(ax, shapes, routes=()):
+    for pts in shapes.values():
+        xs, ys = zip(*pts)
+        ax.plot(xs, ys, color="0.8", linewidth=0.6, zorder=1)
+    first = True
+    for route in routes:
+        for e in route:
+            if e in shapes:
+                xs, ys = zip(*shapes[e])
+                ax.plot(xs, ys, color="tab:blue", linewidth=1.4, alpha=0.45, zorder=2,
+                        label="ground users' routes" if first else None)
+                first = False
+
+
+def task_routes(run_dir, task):
+    """The ground users' routes of a synthetic task (sumo_tasks.json of the run)."""
+    path = os.path.join(run_dir, "sumo_tasks.json")
+    if not os.path.exists(path):
+        return []
+    doc = load(path)
+    tasks = doc["tasks"] if isinstance(doc, dict) else doc
+    for t in tasks:
+        if t.get("index") == task:
+            return [v.get("edges") or [v.get("from"), v.get("to")] for v in t.get("demand", {}).get("vehicles", [])]
+    return []
 
 
 def draw_area(ax, config):
@@ -147,7 +174,7 @@ def plot_trajectory(run_dir, out, spec, net, title):
     fig, ax = plt.subplots(figsize=(9, 6))
     net = net or net_file_of(run_dir, config)
     if net and os.path.exists(net):
-        draw_net(ax, net)
+        draw_net(ax, read_net(net), task_routes(run_dir, int(task)))
     draw_area(ax, config)
     first, last = episodes[0], episodes[-1]
     for e, color, label in ((first, "tab:gray", "episode %d" % first["episode"]),
