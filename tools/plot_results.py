@@ -43,8 +43,13 @@ def load(path):
         return json.load(f)
 
 
-def area_of(config):
+def area_of(config, run_dir=None, task=None):
+    """The operating area of a task (tasks.json of a SUMO run), else the configuration's."""
     a = config["task"]["area"]
+    if run_dir is not None and task is not None and os.path.exists(os.path.join(run_dir, "tasks.json")):
+        for t in load(os.path.join(run_dir, "tasks.json")):
+            if t.get("index") == task and isinstance(t.get("area"), dict):
+                a = t["area"]
     return a["x_min"], a["y_min"], a["x_max"], a["y_max"]
 
 
@@ -104,8 +109,8 @@ def task_routes(run_dir, task):
     return []
 
 
-def draw_area(ax, config):
-    x0, y0, x1, y1 = area_of(config)
+def draw_area(ax, config, run_dir=None, task=None):
+    x0, y0, x1, y1 = area_of(config, run_dir, task)
     ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], color="0.5", linewidth=0.8, linestyle=":")
     ax.set_xlim(x0 - 0.03 * (x1 - x0), x1 + 0.03 * (x1 - x0))
     ax.set_ylim(y0 - 0.03 * (y1 - y0), y1 + 0.03 * (y1 - y0))
@@ -128,7 +133,7 @@ def plot_packets(run_dir, out, title, rollouts):
         grid = fig.add_gridspec(2, n_top, height_ratios=[1, 1.6], hspace=0.35)
         for k, i in enumerate(rollouts):
             ax = fig.add_subplot(grid[0, k])
-            draw_area(ax, config)
+            draw_area(ax, config, run_dir, i)
             traj = comps_tasks[i]["initial_trajectory"]
             xs, ys = zip(*traj)
             ax.plot(xs, ys, color="black", linewidth=1.5)
@@ -175,7 +180,7 @@ def plot_trajectory(run_dir, out, spec, net, title):
     net = net or net_file_of(run_dir, config)
     if net and os.path.exists(net):
         draw_net(ax, read_net(net), task_routes(run_dir, int(task)))
-    draw_area(ax, config)
+    draw_area(ax, config, run_dir, int(task))
     first, last = episodes[0], episodes[-1]
     for e, color, label in ((first, "tab:gray", "episode %d" % first["episode"]),
                             (last, "tab:red", "episode %d" % last["episode"])):
