@@ -1,6 +1,9 @@
-# One static library per layer; dependencies point one way:
-# core -> traffic -> radio -> env -> policy -> learn -> service -> cli (the `uabs` binary).
-foreach(layer core traffic radio env policy learn service cli)
+# One static library per layer; dependencies point one way (docs/architecture.md):
+#   core -> traffic (positions: scripted, traces; sumo: SUMO embedded or over TraCI)
+#   core -> radio;  traffic + radio -> env -> policy -> learn
+#   env + sumo -> tasks;  tasks + learn -> runner -> experiment, service -> cli (`uabs`)
+# tools/check_layers.py checks the include graph against this order.
+foreach(layer core traffic radio env tasks policy learn runner experiment service cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -8,7 +11,7 @@ endforeach()
 
 # Everything, for tests and benchmarks that span layers.
 add_library(uabs_all INTERFACE)
-foreach(layer core traffic sumo radio env policy learn service)
+foreach(layer core traffic sumo radio env tasks policy learn runner experiment service)
   if(TARGET uabs_${layer})
     target_link_libraries(uabs_all INTERFACE uabs_${layer})
   endif()

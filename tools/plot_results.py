@@ -25,12 +25,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-LEARNERS = ["comps", "transfer", "conventional"]
-REFERENCES = ["greedy", "random", "hover"]
-COLORS = {"comps": "tab:red", "transfer": "tab:blue", "conventional": "tab:green",
-          "greedy": "black", "random": "tab:gray", "hover": "tab:brown"}
-LABELS = {"comps": "CoMPS (meta-RL)", "transfer": "transfer RL", "conventional": "conventional RL",
-          "greedy": "greedy (reference)", "random": "random (reference)", "hover": "hover (reference)"}
+# Run folders written before methods.json existed: the methods of that time.
+LEGACY_METHODS = [
+    {"name": "comps", "label": "CoMPS (meta-RL)", "colour": "tab:red", "learns": True},
+    {"name": "transfer", "label": "transfer RL", "colour": "tab:blue", "learns": True},
+    {"name": "conventional", "label": "conventional RL", "colour": "tab:green", "learns": True},
+    {"name": "greedy", "label": "greedy (reference)", "colour": "black", "learns": False},
+    {"name": "random", "label": "random (reference)", "colour": "tab:gray", "learns": False},
+    {"name": "hover", "label": "hover (reference)", "colour": "tab:brown", "learns": False},
+]
+
+
+def run_methods(run_dir):
+    """The run's methods (name, label, colour, learns) from its methods.json, learners first."""
+    path = os.path.join(run_dir, "methods.json")
+    methods = load(path) if os.path.exists(path) else LEGACY_METHODS
+    return [m for m in methods if m["learns"]] + [m for m in methods if not m["learns"]]
 
 
 def read_jsonl(path):
@@ -143,19 +153,20 @@ def plot_packets(run_dir, out, title, rollouts):
         ax_main = fig.add_subplot(grid[1, :])
     else:
         ax_main = fig.add_subplot(1, 1, 1)
-    for m in LEARNERS + REFERENCES:
+    for info in run_methods(run_dir):
+        m = info["name"]
         if m not in methods:
             continue
         mean = methods[m]["curve_mean"]
         std = methods[m]["curve_std"]
         xs = list(range(len(mean)))
-        dashed = m in REFERENCES
-        ax_main.plot(xs, mean, color=COLORS[m], linestyle="--" if dashed else "-", linewidth=1.2 if dashed else 1.8,
-                     label="%s (%d seeds)" % (LABELS[m], methods[m]["seeds"]))
+        dashed = not info["learns"]
+        ax_main.plot(xs, mean, color=info["colour"], linestyle="--" if dashed else "-",
+                     linewidth=1.2 if dashed else 1.8, label="%s (%d seeds)" % (info["label"], methods[m]["seeds"]))
         if not dashed:
             lo = [a - b for a, b in zip(mean, std)]
             hi = [a + b for a, b in zip(mean, std)]
-            ax_main.fill_between(xs, lo, hi, color=COLORS[m], alpha=0.18, linewidth=0)
+            ax_main.fill_between(xs, lo, hi, color=info["colour"], alpha=0.18, linewidth=0)
     ax_main.set_xlabel("task index i")
     ax_main.set_ylabel("packets per episode (mean over N = %d episodes)" % summary["episodes"])
     ax_main.grid(alpha=0.3)

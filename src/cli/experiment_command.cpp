@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "uabs/core/error.hpp"
-#include "uabs/service/experiment.hpp"
+#include "uabs/experiment/experiment.hpp"
 
 namespace uabs::cli {
 

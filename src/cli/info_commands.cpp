@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "uabs/service/experiment_config.hpp"
-#include "uabs/service/presets.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/runner/presets.hpp"
 
 namespace uabs::cli {
 

@@ -7,7 +7,8 @@
 #include "commands.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/serve.hpp"
-#include "uabs/service/task_files.hpp"
+#include "uabs/learn/method_registry.hpp"
+#include "uabs/tasks/task_kinds.hpp"
 
 namespace uabs::cli {
 
@@ -58,7 +59,7 @@ void addServeCommands(CLI::App& app, Action& action) {
   cmd->callback([&action, a]() {
     action = [a]() {
       if (a->list_kinds) {
-        for (const auto& k : service::TaskKinds::standard().kinds()) {
+        for (const auto& k : tasks::TaskKinds::standard().kinds()) {
           std::string suffixes;
           for (const auto& s : k.suffixes) suffixes += " " + s;
           std::cout << k.name << ": " << k.doc << (suffixes.empty() ? "" : " (files:" + suffixes + ")") << "\n";
@@ -84,9 +85,10 @@ void addServeCommands(CLI::App& app, Action& action) {
         }
       }
       if (!a->method.empty()) {
-        const auto m = config::enumFromName<learn::MethodKind>(a->method);
-        if (!m) throw ConfigError("--method", "", "unknown method \"" + a->method + "\"");
-        o.method = *m;
+        if (!learn::isLearner(a->method))
+          throw ConfigError("--method", "", "\"" + a->method + "\" is not a learner (the service runs one of the learners of: " +
+                                                learn::methodNames() + ")");
+        o.method = a->method;
       }
       if (a->seed >= 0) o.seed = static_cast<std::uint64_t>(a->seed);
       o.progress = &std::cerr;

@@ -1,3 +1,2 @@
-add_library(uabs_env STATIC action.cpp state_encoder.cpp uabs_env.cpp experience.cpp toy.cpp task_stream.cpp
-  sumo_task_stream.cpp live_view_observer.cpp)
-target_link_libraries(uabs_env PUBLIC uabs_traffic uabs_sumo uabs_radio PRIVATE uabs_warnings)
+add_library(uabs_env STATIC action.cpp state_encoder.cpp uabs_env.cpp experience.cpp toy.cpp)
+target_link_libraries(uabs_env PUBLIC uabs_traffic uabs_radio PRIVATE uabs_warnings)

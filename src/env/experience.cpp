@@ -4,10 +4,19 @@
 
 namespace uabs::env {
 
-double discountedReturn(const Eigen::VectorXd& rewards, double gamma) {
-  double g = 0.0;
-  for (Eigen::Index t = rewards.size() - 1; t >= 0; --t) g = rewards[t] + gamma * g;
+// eq. (8): G[t] = sum_{t'=t}^{T} gamma^{t'-t} r[t']
+Eigen::VectorXd discountedReturns(const Eigen::VectorXd& rewards, double gamma) {
+  Eigen::VectorXd g(rewards.size());
+  double acc = 0.0;
+  for (Eigen::Index t = rewards.size() - 1; t >= 0; --t) {
+    acc = rewards[t] + gamma * acc;
+    g[t] = acc;
+  }
   return g;
+}
+
+double discountedReturn(const Eigen::VectorXd& rewards, double gamma) {
+  return rewards.size() > 0 ? discountedReturns(rewards, gamma)[0] : 0.0;
 }
 
 Experience runEpisode(UabsEnv& env, const StateEncoder& encoder, Actor& actor, const EpisodeSeeds& seeds,

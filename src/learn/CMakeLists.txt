@@ -1,3 +1,4 @@
-add_library(uabs_learn STATIC returns.cpp optimizer.cpp reinforce.cpp actors.cpp experience_store.cpp comps.cpp
-  policy_learner.cpp comps_learner.cpp method.cpp)
+# A method is one source file plus one line in methods.def: the sources are globbed.
+file(GLOB UABS_LEARN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(uabs_learn STATIC ${UABS_LEARN_SOURCES})
 target_link_libraries(uabs_learn PUBLIC uabs_policy uabs_env PRIVATE uabs_warnings)

@@ -22,7 +22,6 @@ class CompsLearner final : public PolicyLearner {
         store_(setup.store_folder),
         meta_optimizer_(setup.comps.meta_optimizer, setup.comps.meta_learning_rate) {}
 
-  MethodKind kind() const override { return MethodKind::Comps; }
   std::optional<Eigen::VectorXd> nextInitialisation() const override {
     if (theta0_.size() == 0) return std::nullopt;
     return theta0_;
@@ -71,6 +70,9 @@ class CompsLearner final : public PolicyLearner {
 
 }  // namespace
 
-std::unique_ptr<Method> makeComps(const MethodSetup& s) { return std::make_unique<CompsLearner>(s); }
+MethodInfo compsMethod() {
+  return {"comps", "CoMPS (meta-RL)", "tab:red", true, "reinforce, comps",
+          [](const MethodSetup& s) { return std::make_unique<CompsLearner>(s); }};
+}
 
 }  // namespace uabs::learn

@@ -1,16 +1,18 @@
 #pragma once
-// Internal: the part shared by the three learners - N episodes of REINFORCE from
-// theta_i^0 - with the choice of theta_i^0 and what is kept afterwards left to each.
+// Internal: what the three learners share - N episodes of REINFORCE (eqs. (8)-(9)) from
+// theta_i^0 through the episode loop's hooks - with the choice of theta_i^0 and what is
+// kept afterwards left to each.
 
-#include "uabs/learn/method.hpp"
+#include <vector>
+
+#include "uabs/learn/actors.hpp"
+#include "uabs/learn/method_registry.hpp"
 
 namespace uabs::learn {
 
 class PolicyLearner : public Method {
  public:
   explicit PolicyLearner(const MethodSetup& setup);
-
-  TaskOutcome runTask(const TaskRun& run) final;
 
  protected:
   /// theta_i^0.
@@ -24,9 +26,19 @@ class PolicyLearner : public Method {
   /// A fresh initialisation for task i (conventional RL's, and everybody's at i = 0).
   Eigen::VectorXd freshInitialisation(int task) const;
 
-  MethodSetup setup_;
   policy::MlpPolicy policy_;
   Reinforce reinforce_;
+
+ private:
+  void beginTask(const TaskRun& run, TaskOutcome& out) final;
+  env::Actor& actor() final { return actor_; }
+  void afterEpisode(env::Experience&& episode) final;
+  void endTask(const TaskRun& run, TaskOutcome& out) final;
+
+  Eigen::VectorXd theta0_;
+  Eigen::VectorXd theta_;  ///< theta_{i,n}: the policy of the current episode
+  PolicyActor actor_;      ///< acts with theta_
+  std::vector<env::Experience> kept_;
 };
 
 }  // namespace uabs::learn

@@ -10,18 +10,17 @@
 #include <thread>
 
 #include "uabs/core/binary_io.hpp"
-#include "uabs/env/live_view_observer.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
 #include "uabs/service/checkpoint.hpp"
-#include "uabs/service/experiment.hpp"
+#include "uabs/runner/task_runner.hpp"
 #include "uabs/service/journal.hpp"
-#include "uabs/service/method_factory.hpp"
-#include "uabs/service/run_logs.hpp"
+#include "uabs/runner/setup.hpp"
+#include "uabs/runner/run_logs.hpp"
 #include "uabs/service/spool.hpp"
 #include "uabs/service/state_lock.hpp"
-#include "uabs/service/task_files.hpp"
+#include "uabs/tasks/task_kinds.hpp"
 
 namespace uabs::service {
 
@@ -35,13 +34,13 @@ constexpr const char* kSettingsFormat = "uabs-service-1";
 
 struct Settings {
   ExperimentConfig config;
-  learn::MethodKind method = learn::MethodKind::Comps;
+  std::string method = "comps";
   std::uint64_t seed = 0;
   std::string scenario;
   long long generate = 0;  ///< -1 endless, 0 none, else K
 
   Json json() const {
-    return Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", config::enumName(method)},
+    return Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", method},
                 {"seed", seed},              {"scenario", scenario},           {"generate", generate}};
   }
 };
@@ -72,11 +71,7 @@ Settings resolveSettings(const ServeOptions& o) {
     s.config = loadExperimentConfig(o.config_source.empty() ? "urban" : o.config_source, o.overrides);
   }
   if (o.episodes > 0) s.config.experiment.episodes = o.episodes;
-  auto stored_enum = [&](const char* key) -> std::optional<learn::MethodKind> {
-    if (!stored || !stored->contains(key)) return std::nullopt;
-    return config::enumFromName<learn::MethodKind>((*stored)[key].get<std::string>());
-  };
-  s.method = o.method ? *o.method : stored_enum("method").value_or(learn::MethodKind::Comps);
+  s.method = o.method ? *o.method : (stored ? stored->value("method", std::string("comps")) : std::string("comps"));
   if (!learn::isLearner(s.method))
     throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
   s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
@@ -99,21 +94,6 @@ Settings resolveSettings(const ServeOptions& o) {
   return s;
 }
 
-/// Paces steps at `factor` times wall clock (--realtime).
-class Pacer final : public env::StepObserver {
- public:
-  Pacer(double factor, double step_s) : period_(step_s / factor) {}
-  void onReset(const env::UabsEnv&) override { start_ = Clock::now(); }
-  void onStep(const env::UabsEnv&, int t, int, int) override {
-    std::this_thread::sleep_until(start_ + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(period_ * (t + 1))));
-  }
-
- private:
-  double period_;
-  Clock::time_point start_ = Clock::now();
-};
-
 /// episodes_to_90pct: the first episode reaching 90 % of the task's best packets.
 int episodesToFraction(const std::vector<double>& packets, double fraction) {
   double best = 0.0;
@@ -125,6 +105,9 @@ int episodesToFraction(const std::vector<double>& packets, double fraction) {
 
 enum class Phase { Prepare, Run, Commit };
 
+/// G of a task for the logs: null when the task does not fix it (penetration rate).
+Json groundUsersJson(const tasks::TaskInstance& t) { return t.ground_users ? Json(*t.ground_users) : Json(); }
+
 class Service {
  public:
   explicit Service(const ServeOptions& o)
@@ -134,13 +117,13 @@ class Service {
         lock_(state_),
         settings_(resolveSettings(o)),
         journal_(state_ / "journal.jsonl"),
-        kinds_(TaskKinds::standard()),
+        kinds_(tasks::TaskKinds::standard()),
         encoder_(makeConfiguredEncoder(settings_.config)) {
     for (const char* d : {"logs", "tasks", "failed", "work", "checkpoints", "store"}) makeDirectories(state_ / d);
     makeDirectories(spool_);
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
     if (!settings_.scenario.empty() && settings_.generate != 0) {
-      generator_ = makeScenarioGenerator(settings_.config, settings_.scenario, settings_.generate, settings_.seed,
+      generator_ = tasks::makeScenarioGenerator(settings_.config.task, settings_.scenario, settings_.generate, settings_.seed,
                                          state_ / "work" / "generator", o.gui, o.realtime);
     } else if (settings_.generate != 0) {
       ExperimentConfig c = settings_.config;
@@ -154,11 +137,11 @@ class Service {
     journal_.note({{"event", "service"},
                    {"action", "start"},
                    {"pid", ::getpid()},
-                   {"method", config::enumName(settings_.method)},
+                   {"method", settings_.method},
                    {"spool", spool_.string()}});
     recover();
     spdlog::info("serve: state {} spool {} method {} N={} | {} done, {} failed so far, checkpoint v{}", state_.string(),
-                 spool_.string(), config::enumName(settings_.method), settings_.config.experiment.episodes,
+                 spool_.string(), settings_.method, settings_.config.experiment.episodes,
                  journal_.doneCount(), journal_.failedCount(), ckpt_.version);
     tasks_log_ = JsonlWriter(state_ / "logs" / "tasks.jsonl");
     const auto started = Clock::now();
@@ -275,7 +258,7 @@ class Service {
 
   void queueSpoolFiles() {
     for (const auto& f : scanSpool(spool_, o_.settle_s)) {
-      if (!kinds_.kindOfFile(f.name) && TaskKinds::isScenarioData(f.name)) {
+      if (!kinds_.kindOfFile(f.name) && tasks::TaskKinds::isScenarioData(f.name)) {
         if (ignored_.insert(f.name).second)
           spdlog::info("serve: {} is scenario data, not a task file: left in the spool", f.name);
         continue;
@@ -307,20 +290,21 @@ class Service {
     r.source = "generator";
     r.generator_index = journal_.generatorCount();
     r.name = "generator-" + std::to_string(r.generator_index);
-    r.kind = settings_.scenario.empty() ? config::enumName(settings_.config.scenario.kind) : std::string("sumo");
+    r.kind = settings_.scenario.empty() ? settings_.config.scenario.kind : std::string("sumo");
     journal_.queued(r);
     return r.seq;
   }
 
   // ---- one task -------------------------------------------------------------------------
-  env::TaskInstance loadTask(const TaskRecord& r) {
+  tasks::TaskInstance loadTask(const TaskRecord& r) {
     if (r.source == "generator") {
-      env::TaskInstance t = generator_->task(r.generator_index);
-      t.description["generator_index"] = r.generator_index;
+      tasks::TaskInstance t = generator_->task(r.generator_index);
+      t.details["generator_index"] = r.generator_index;
       return t;
     }
-    TaskFileContext c;
-    c.config = &settings_.config;
+    tasks::TaskFileContext c;
+    c.task = &settings_.config.task;
+    c.scenario = &settings_.config.scenario;
     c.file = r.file;
     c.name = r.name;
     c.folder = spool_;
@@ -344,51 +328,32 @@ class Service {
     const int N = settings_.config.experiment.episodes;
     Phase phase = Phase::Prepare;
     try {
-      env::TaskInstance task = loadTask(rec);
+      tasks::TaskInstance task = loadTask(rec);
       task.index = index;
       if (task.id.empty()) task.id = rec.name;
-      const auto traffic = task.traffic->make();
-      env::UabsEnv env(task.params, *traffic);
-      if (stopRequested()) {
+      phase = Phase::Run;
+      const LineContext context{settings_.method, settings_.seed, attempt};
+      TaskRunnerOptions ro;
+      ro.episodes_file = state_ / "logs" / "episodes.jsonl";
+      if (o_.log_steps || settings_.config.log.steps) ro.steps_file = state_ / "logs" / "steps.jsonl";
+      ro.context = context;
+      ro.trajectories = settings_.config.log.trajectories;
+      ro.episodes = N;
+      ro.initial_rollout = settings_.config.log.initial_rollout;
+      ro.live_view = o_.gui;
+      ro.realtime = o_.realtime;
+      std::unique_ptr<Progress> progress;
+      if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
+      ro.progress = progress.get();
+      ro.stop = o_.stop;
+      TaskRunner runner(ro);
+      const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
+      spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, groundUsersJson(task).dump(), rec.source);
+      const learn::TaskOutcome outcome = runner.run(*method_, task, *encoder_, settings_.seed, label);
+      if (outcome.aborted && outcome.packets.empty()) {
         journal_.aborted(seq, "stopped by a signal before the first episode", "signal");
         return;
       }
-      phase = Phase::Run;
-      const LineContext context{config::enumName(settings_.method), settings_.seed, attempt};
-      EpisodeLog episodes(state_ / "logs" / "episodes.jsonl", context, settings_.config.log.trajectories, N);
-      episodes.beginTask(task);
-      std::unique_ptr<StepLog> steps;
-      if (o_.log_steps || settings_.config.log.steps) {
-        steps = std::make_unique<StepLog>(state_ / "logs" / "steps.jsonl", context);
-        steps->beginTask(task);
-      }
-      std::unique_ptr<Pacer> pacer;  // sumo-gui paces itself
-      if (o_.realtime > 0 && !o_.gui) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
-      std::unique_ptr<env::StepObserver> live;
-      if (o_.gui) live = std::make_unique<env::LiveViewObserver>();
-      ObserverList observers;
-      observers.add(steps.get());
-      observers.add(pacer.get());
-      observers.add(live.get());
-      std::unique_ptr<Progress> progress;
-      if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
-      const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
-      ProgressSink sink(episodes, progress.get(), label, N);
-      spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, task.description.value("G", Json()).dump(),
-                   rec.source);
-
-      learn::TaskRun run;
-      run.index = index;
-      run.env = &env;
-      run.encoder = encoder_.get();
-      run.episodes = N;
-      run.seed = settings_.seed;
-      run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
-      run.sink = &sink;
-      run.observer = observers.empty() ? nullptr : &observers;
-      run.stop = o_.stop;
-      run.initial_rollout = settings_.config.log.initial_rollout;
-      const learn::TaskOutcome outcome = method_->runTask(run);
       if (outcome.aborted) {
         journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets.size()) +
                                   "; the task runs again from its start",
@@ -409,7 +374,7 @@ class Service {
       line["seq"] = seq;
       line["source"] = rec.source;
       line["file"] = rec.source == "spool" ? (spool_ / rec.name).string() : std::string();
-      line["G"] = task.description.value("G", Json());
+      line["G"] = groundUsersJson(task);
       line["uabs_start"] = task.params.uabs.start;
       line["first_episode_packets"] = outcome.packets.empty() ? 0.0 : outcome.packets.front();
       line["episodes_to_90pct"] = episodesToFraction(outcome.packets, 0.9);
@@ -488,9 +453,9 @@ class Service {
   StateLock lock_;
   Settings settings_;
   Journal journal_;
-  const TaskKinds& kinds_;
+  const tasks::TaskKinds& kinds_;
   std::unique_ptr<env::StateEncoder> encoder_;
-  std::unique_ptr<env::TaskStream> generator_;
+  std::unique_ptr<tasks::TaskStream> generator_;
   std::unique_ptr<learn::Method> method_;
   CheckpointInfo ckpt_;
   JsonlWriter tasks_log_;
@@ -514,9 +479,8 @@ StoredService loadStoredService(const fs::path& state) {
   if (!j) throw ConfigError(f.string(), "", "no service settings: not a uabs serve state folder");
   StoredService s;
   config::readConfig((*j)["config"], s.config, f.string(), "config");
-  const auto m = config::enumFromName<learn::MethodKind>(j->value("method", "comps"));
-  if (!m) throw ConfigError(f.string(), "method", "unknown method");
-  s.method = *m;
+  s.method = j->value("method", std::string("comps"));
+  if (!learn::isLearner(s.method)) throw ConfigError(f.string(), "method", "not a learner: \"" + s.method + "\"");
   s.seed = j->value("seed", std::uint64_t{0});
   return s;
 }

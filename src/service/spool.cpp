@@ -11,7 +11,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/service/checkpoint.hpp"
-#include "uabs/service/task_files.hpp"
+#include "uabs/tasks/task_kinds.hpp"
 
 namespace uabs::service {
 
@@ -29,7 +29,7 @@ std::int64_t nowNs() {
 
 bool isInProgressName(const std::string& name) {
   if (name.empty() || name[0] == '.') return true;
-  return endsWith(name, ".tmp") || endsWith(name, ".part") || endsWith(name, ".partial") || name.back() == '~';
+  return tasks::endsWith(name, ".tmp") || tasks::endsWith(name, ".part") || tasks::endsWith(name, ".partial") || name.back() == '~';
 }
 
 std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s) {

@@ -5,7 +5,7 @@
 
 #include "process.hpp"
 #include "uabs/core/config_fields.hpp"
-#include "uabs/service/experiment_config.hpp"
+#include "uabs/runner/experiment_config.hpp"
 
 namespace {
 

@@ -51,7 +51,7 @@ TEST(CompsInnerStep, IsEquationThirteen) {
   const double eta = 0.05;
   const auto s = learn::innerStep(p.pol, p.theta0, p.episode, 0.8, eta, 0.0);
   // theta0 + eta sum_t rho_t G_t grad log pi_theta0(a_t|s_t), term by term.
-  const Eigen::VectorXd G = learn::discountedReturns(p.episode.rewards, 0.8);
+  const Eigen::VectorXd G = env::discountedReturns(p.episode.rewards, 0.8);
   Eigen::VectorXd expected = p.theta0;
   for (int t = 0; t < p.episode.states.rows(); ++t) {
     const Eigen::MatrixXd row = p.episode.states.row(t);
@@ -67,7 +67,7 @@ TEST(CompsInnerStep, IsEquationThirteen) {
 TEST(CompsInnerStep, TruncationCapsTheRatio) {
   const Problem p(2);
   const auto s = learn::innerStep(p.pol, p.theta0, p.episode, 0.8, 0.05, 0.5);
-  const Eigen::VectorXd G = learn::discountedReturns(p.episode.rewards, 0.8);
+  const Eigen::VectorXd G = env::discountedReturns(p.episode.rewards, 0.8);
   int truncated = 0;
   for (Eigen::Index t = 0; t < G.size(); ++t) {
     EXPECT_NEAR(s.weight[t], G[t] * std::min(s.rho[t], 0.5), 1e-12);

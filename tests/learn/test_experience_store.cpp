@@ -6,7 +6,7 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/learn/experience_store.hpp"
-#include "uabs/learn/method.hpp"
+#include "uabs/learn/method_registry.hpp"
 #include "uabs/traffic/scripted_traffic.hpp"
 
 namespace {
@@ -88,7 +88,7 @@ TEST(ExperienceStore, MemoryStaysFlatOver200Tasks) {
   ec.cells_y = 4;
   const auto encoder = env::makeEncoder(ec);
   learn::MethodSetup setup;
-  setup.kind = learn::MethodKind::Comps;
+  setup.method = std::string("comps");
   setup.input_dim = encoder->dim();
   setup.policy.hidden = {16};
   setup.comps.meta_iterations = 2;

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "support/toy_fixture.hpp"
-#include "uabs/learn/method.hpp"
+#include "uabs/learn/method_registry.hpp"
 #include "uabs/traffic/scripted_traffic.hpp"
 
 namespace {
@@ -45,9 +45,9 @@ class CountingTraffic final : public traffic::TrafficSource {
 struct Stream {
   env::TaskParams params = fixture::toyTaskParams();
   std::unique_ptr<env::StateEncoder> encoder = env::makeEncoder(fixture::toyEncoder());
-  learn::MethodSetup setup(learn::MethodKind kind, const fs::path& store) const {
+  learn::MethodSetup setup(const std::string& kind, const fs::path& store) const {
     learn::MethodSetup s;
-    s.kind = kind;
+    s.method = kind;
     s.input_dim = encoder->dim();
     s.seed = 5;
     s.store_folder = store;
@@ -70,7 +70,7 @@ struct Stream {
 
 TEST(Comps, NeverSimulatesAnOldTask) {
   Stream s;
-  auto comps = learn::makeMethod(s.setup(learn::MethodKind::Comps, scratch("store_old")));
+  auto comps = learn::makeMethod(s.setup(std::string("comps"), scratch("store_old")));
   std::map<int, long> calls;
   std::map<int, long> calls_when_done;
   std::vector<std::unique_ptr<CountingTraffic>> sources;
@@ -90,7 +90,7 @@ TEST(Comps, NeverSimulatesAnOldTask) {
 
 TEST(Transfer, InitialisationIsThePreviousTasksResult) {
   Stream s;
-  auto transfer = learn::makeMethod(s.setup(learn::MethodKind::Transfer, {}));
+  auto transfer = learn::makeMethod(s.setup(std::string("transfer"), {}));
   Eigen::VectorXd previous;
   for (int i = 0; i < 3; ++i) {
     traffic::ScriptedTraffic traffic(env::toyVehicles(env::ToyConfig{}, s.params.area, i % 2 == 0));
@@ -108,9 +108,9 @@ TEST(Transfer, InitialisationIsThePreviousTasksResult) {
 
 TEST(Conventional, FreshInitialisationPerTaskAndSharedTaskZero) {
   Stream s;
-  auto conventional = learn::makeMethod(s.setup(learn::MethodKind::Conventional, {}));
-  auto transfer = learn::makeMethod(s.setup(learn::MethodKind::Transfer, {}));
-  auto comps = learn::makeMethod(s.setup(learn::MethodKind::Comps, scratch("store_t0")));
+  auto conventional = learn::makeMethod(s.setup(std::string("conventional"), {}));
+  auto transfer = learn::makeMethod(s.setup(std::string("transfer"), {}));
+  auto comps = learn::makeMethod(s.setup(std::string("comps"), scratch("store_t0")));
   std::vector<Eigen::VectorXd> inits;
   std::vector<std::vector<double>> task0;
   for (auto* m : {conventional.get(), transfer.get(), comps.get()}) {
@@ -132,7 +132,7 @@ TEST(Conventional, FreshInitialisationPerTaskAndSharedTaskZero) {
 
 TEST(Methods, StopFlagAbortsAfterTheCurrentEpisode) {
   Stream s;
-  for (auto kind : {learn::MethodKind::Comps, learn::MethodKind::Greedy}) {
+  for (auto kind : {std::string("comps"), std::string("greedy")}) {
     auto m = learn::makeMethod(s.setup(kind, scratch("store_stop")));
     traffic::ScriptedTraffic traffic(env::toyVehicles(env::ToyConfig{}, s.params.area, true));
     env::UabsEnv e(s.params, traffic);
@@ -148,16 +148,16 @@ TEST(Methods, StopFlagAbortsAfterTheCurrentEpisode) {
 
 TEST(References, HoverAndGreedyBracketRandom) {
   Stream s;
-  std::map<learn::MethodKind, double> mean;
-  for (auto kind : {learn::MethodKind::Hover, learn::MethodKind::Random, learn::MethodKind::Greedy}) {
+  std::map<std::string, double> mean;
+  for (auto kind : {std::string("hover"), std::string("random"), std::string("greedy")}) {
     auto m = learn::makeMethod(s.setup(kind, {}));
     traffic::ScriptedTraffic traffic(env::toyVehicles(env::ToyConfig{}, s.params.area, true));
     env::UabsEnv e(s.params, traffic);
     mean[kind] = m->runTask(s.run(0, e, 20)).meanPackets();
   }
-  EXPECT_NEAR(mean[learn::MethodKind::Hover], 18.0, 1.0);  // hand count: 6 steps x 3 GUEs
-  EXPECT_GT(mean[learn::MethodKind::Greedy], 100.0);       // it follows the GUEs
-  EXPECT_GT(mean[learn::MethodKind::Greedy], mean[learn::MethodKind::Random]);
+  EXPECT_NEAR(mean[std::string("hover")], 18.0, 1.0);  // hand count: 6 steps x 3 GUEs
+  EXPECT_GT(mean[std::string("greedy")], 100.0);       // it follows the GUEs
+  EXPECT_GT(mean[std::string("greedy")], mean[std::string("random")]);
 }
 
 }  // namespace

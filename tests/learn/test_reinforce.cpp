@@ -4,7 +4,7 @@
 
 #include "support/toy_fixture.hpp"
 #include "uabs/learn/actors.hpp"
-#include "uabs/learn/method.hpp"
+#include "uabs/learn/method_registry.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/learn/returns.hpp"
 #include "uabs/traffic/scripted_traffic.hpp"
@@ -16,7 +16,7 @@ using namespace uabs;
 TEST(Returns, DiscountedReturnsByHand) {
   Eigen::VectorXd r(4);
   r << 1, 0, 2, 3;
-  const Eigen::VectorXd G = learn::discountedReturns(r, 0.5);
+  const Eigen::VectorXd G = env::discountedReturns(r, 0.5);
   // G[3] = 3, G[2] = 2 + 1.5 = 3.5, G[1] = 0 + 1.75, G[0] = 1 + 0.875
   EXPECT_DOUBLE_EQ(G[3], 3.0);
   EXPECT_DOUBLE_EQ(G[2], 3.5);
@@ -28,7 +28,7 @@ TEST(Returns, DiscountedReturnsByHand) {
 TEST(Returns, NormalizedWeightsAreStandardisedReturns) {
   Eigen::VectorXd r(5);
   r << 3, 0, 1, 4, 2;
-  const Eigen::VectorXd G = learn::discountedReturns(r, 0.8);
+  const Eigen::VectorXd G = env::discountedReturns(r, 0.8);
   const Eigen::VectorXd w = learn::returnWeights(r, 0.8, learn::ReturnWeights::Normalized);
   EXPECT_NEAR(w.mean(), 0.0, 1e-12);
   EXPECT_NEAR(std::sqrt(w.squaredNorm() / 5.0), 1.0, 1e-12);
@@ -49,7 +49,7 @@ TEST(Reinforce, GradientIsSumOfScoreTimesReturn) {
   e.states = Eigen::MatrixXd::Random(7, 4);
   e.actions = {0, 3, 8, 2, 2, 5, 1};
   e.rewards = Eigen::VectorXd::Random(7).cwiseAbs();
-  const Eigen::VectorXd G = learn::discountedReturns(e.rewards, 0.8);
+  const Eigen::VectorXd G = env::discountedReturns(e.rewards, 0.8);
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(theta.size());
   for (int t = 0; t < 7; ++t) {
     const Eigen::MatrixXd row = e.states.row(t);
@@ -84,7 +84,7 @@ TEST(Reinforce, LearnsTheToyTaskForEveryFixedSeed) {
   const auto encoder = env::makeEncoder(fixture::toyEncoder());
   for (std::uint64_t seed : {11, 12, 13, 14, 15}) {
     learn::MethodSetup setup;
-    setup.kind = learn::MethodKind::Conventional;
+    setup.method = std::string("conventional");
     setup.input_dim = encoder->dim();
     setup.seed = seed;
     const auto method = learn::makeMethod(setup);

@@ -1,8 +1,8 @@
 uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp test_spool_tasks.cpp test_inspect.cpp test_docker.cpp
-  LIBS uabs_service LABELS unit)
-uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service LABELS service)
+  LIBS uabs_service uabs_experiment LABELS unit)
+uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service uabs_experiment LABELS service)
 add_dependencies(test_serve uabs)
 if(TARGET uabs_sumo)
-  uabs_add_test(test_serve_sumo SOURCES test_serve_sumo.cpp LIBS uabs_service LABELS sumo)
+  uabs_add_test(test_serve_sumo SOURCES test_serve_sumo.cpp LIBS uabs_service uabs_experiment LABELS sumo)
   add_dependencies(test_serve_sumo uabs)
 endif()

@@ -10,8 +10,8 @@
 #include "uabs/core/error.hpp"
 #include "uabs/learn/experience_store.hpp"
 #include "uabs/service/checkpoint.hpp"
-#include "uabs/service/experiment.hpp"
-#include "uabs/service/method_factory.hpp"
+#include "uabs/experiment/experiment.hpp"
+#include "uabs/runner/setup.hpp"
 
 namespace fs = std::filesystem;
 using namespace uabs;
@@ -22,10 +22,10 @@ namespace {
 struct Fixture {
   ExperimentConfig config = loadExperimentConfig("toy", {"task.horizon_steps=20", "comps.meta_iterations=2"});
   std::unique_ptr<env::StateEncoder> encoder = makeConfiguredEncoder(config);
-  std::unique_ptr<env::TaskStream> stream = makeTaskStream(config, {});
+  std::unique_ptr<tasks::TaskStream> stream = makeTaskStream(config, {});
 
   std::unique_ptr<learn::Method> method(const fs::path& state) const {
-    return learn::makeMethod(methodSetup(config, learn::MethodKind::Comps, 0, encoder->dim(), state / "store"));
+    return learn::makeMethod(methodSetup(config, std::string("comps"), 0, encoder->dim(), state / "store"));
   }
   void runTask(learn::Method& m, int i) const {
     const auto task = stream->task(i);

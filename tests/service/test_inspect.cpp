@@ -86,7 +86,7 @@ TEST(Serve, SettingsOfAStateFolderAreKept) {
   const auto state = test::freshDir("serve_settings");
   runService(batch(state));
   auto o = batch(state);
-  o.method = learn::MethodKind::Transfer;
+  o.method = std::string("transfer");
   try {
     runService(o);
     FAIL() << "a state folder of comps accepted transfer";
@@ -99,12 +99,12 @@ TEST(Serve, SettingsOfAStateFolderAreKept) {
   EXPECT_NO_THROW(runService(same));
   const auto s = loadStoredService(state);
   EXPECT_EQ(s.config.experiment.episodes, 3);
-  EXPECT_EQ(s.method, learn::MethodKind::Comps);
+  EXPECT_EQ(s.method, std::string("comps"));
 }
 
 TEST(Serve, GeneratorTasksAndTheMethodSetting) {
-  for (auto kind : {learn::MethodKind::Comps, learn::MethodKind::Transfer, learn::MethodKind::Conventional}) {
-    const auto state = test::freshDir("serve_generator_" + config::enumName(kind));
+  for (auto kind : {std::string("comps"), std::string("transfer"), std::string("conventional")}) {
+    const auto state = test::freshDir("serve_generator_" + kind);
     auto o = batch(state);
     o.generate = 3;
     o.method = kind;
@@ -113,7 +113,7 @@ TEST(Serve, GeneratorTasksAndTheMethodSetting) {
     EXPECT_EQ(r.tasks_done_total, 3);
     const auto lines = test::readJsonl(state / "logs" / "tasks.jsonl");
     ASSERT_EQ(lines.size(), 3u);
-    EXPECT_EQ(lines[0]["method"], config::enumName(kind));
+    EXPECT_EQ(lines[0]["method"], kind);
     EXPECT_EQ(lines[2]["source"], "generator");
     EXPECT_NO_THROW(loadServiceMethod(state));
     // Running again: the generator is exhausted, nothing to do.

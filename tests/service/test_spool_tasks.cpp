@@ -10,11 +10,13 @@
 #include "service/test_util.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/spool.hpp"
-#include "uabs/service/task_files.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/tasks/task_kinds.hpp"
 
 namespace fs = std::filesystem;
 using namespace uabs;
 using namespace uabs::service;
+using namespace uabs::tasks;
 
 TEST(Spool, TakesReadyFilesInArrivalOrder) {
   const auto dir = test::freshDir("spool_order");
@@ -49,12 +51,13 @@ namespace {
 
 ExperimentConfig toyConfig() { return loadExperimentConfig("toy", {}); }
 
-env::TaskInstance loadText(const std::string& name, const std::string& text) {
+tasks::TaskInstance loadText(const std::string& name, const std::string& text) {
   static const ExperimentConfig config = toyConfig();
   const auto dir = test::freshDir("taskfile");
   test::dropFile(dir, name, text);
   TaskFileContext c;
-  c.config = &config;
+  c.task = &config.task;
+  c.scenario = &config.scenario;
   c.file = dir / name;
   c.name = name;
   c.folder = dir;
@@ -78,7 +81,7 @@ void expectError(const std::string& text, const std::string& field, const std::s
 TEST(TaskFiles, ScriptedAndToyTasksLoad) {
   const auto t = loadText("a.json", test::scriptedTask("three", 3));
   EXPECT_EQ(t.id, "three");
-  EXPECT_EQ(t.description["G"], 3);
+  EXPECT_EQ(t.description()["G"], 3);
   const auto traffic = t.traffic->make();
   traffic->reset(0);
   for (int k = 0; k < 3; ++k) traffic->step();
@@ -86,7 +89,7 @@ TEST(TaskFiles, ScriptedAndToyTasksLoad) {
 
   const auto toy = loadText("t.json", R"({"kind":"toy","clockwise":false,"task":{"uabs":{"start":[0,20]}}})");
   EXPECT_EQ(toy.id, "t.json");
-  EXPECT_EQ(toy.description["direction"], "counterclockwise");
+  EXPECT_EQ(toy.description()["direction"], "counterclockwise");
   EXPECT_DOUBLE_EQ(toy.params.uabs.start[0], 0.0);
   EXPECT_DOUBLE_EQ(toy.params.uabs.start[1], 20.0);
   EXPECT_EQ(toy.params.horizon_steps, 60);  // the rest from the service's configuration

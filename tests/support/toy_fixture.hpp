@@ -1,7 +1,7 @@
 #pragma once
 // The toy task of the `toy` preset, built directly (no configuration files).
 
-#include "uabs/env/task_stream.hpp"
+#include "uabs/env/task.hpp"
 #include "uabs/env/state_encoder.hpp"
 #include "uabs/env/toy.hpp"
 

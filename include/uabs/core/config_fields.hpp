@@ -148,6 +148,7 @@ class Reader {
 
   /// Fails on a field of this object (for cross-field checks in a struct's validate()).
   [[noreturn]] void failField(const char* key, const std::string& message) const { fail(join(key), message); }
+  [[noreturn]] void failField(const std::string& key, const std::string& message) const { failField(key.c_str(), message); }
 
   const std::string& file() const noexcept { return file_; }
 

@@ -34,7 +34,11 @@ struct Experience {
   }
 };
 
-/// sum_{t} gamma^t r[t]: the discounted return of eq. (4) for one episode.
+/// G[t] = sum_{t'=t}^{T} gamma^{t'-t} r[t'] for every t (eq. (8)), computed backwards in
+/// one pass: G[t] = r[t] + gamma G[t+1]. The one home of the return recursion.
+Eigen::VectorXd discountedReturns(const Eigen::VectorXd& rewards, double gamma);
+
+/// G[0] = sum_{t} gamma^t r[t]: the discounted return of eq. (4) for one episode.
 double discountedReturn(const Eigen::VectorXd& rewards, double gamma);
 
 /// A way of choosing actions: a policy network, or a reference policy.

@@ -1,13 +1,17 @@
 #pragma once
 /// \file method.hpp
 /// One interface for every method compared on a task stream, so that each sees the same
-/// tasks, seeds and traffic and they differ only in how task i's initialisation theta_i^0
-/// is chosen and what is kept afterwards:
+/// tasks, seeds and traffic and they differ only in how they act and what they learn:
 ///   conventional  a fresh theta_i^0 for every task (the same distribution each time)
 ///   transfer      theta_i^0 = theta*_{i-1}, the previous task's result
 ///   comps         theta_i^0 meta-learned from stored experience (comps.hpp)
-///   hover, random, greedy   reference policies (actors.hpp), no learning
+///   hover, random, greedy, centroid   reference policies (actors.hpp), no learning
 /// Learners run N episodes of REINFORCE (eqs. (8)-(9)) from theta_i^0 on each task.
+///
+/// The episode loop (Method::runTask, episode_loop.cpp) is written once, apart from the
+/// algorithms, as garage keeps its sampler apart from them: a method supplies the hooks
+/// beginTask (theta_i^0), actor, afterEpisode (the update) and endTask (what is kept).
+/// Methods are registered by name in method_registry.hpp (one line each).
 
 #include <atomic>
 #include <filesystem>
@@ -24,11 +28,6 @@
 #include "uabs/policy/mlp.hpp"
 
 namespace uabs::learn {
-
-enum class MethodKind { Conventional, Transfer, Comps, Hover, Random, Greedy };
-
-/// True for conventional, transfer and CoMPS.
-bool isLearner(MethodKind kind) noexcept;
 
 /// One finished episode, as a method reports it.
 struct EpisodeRecord {
@@ -77,24 +76,9 @@ struct TaskOutcome {
 /// The seeds of episode n of task i: the same for every method.
 env::EpisodeSeeds episodeSeeds(std::uint64_t seed, int task, int episode, std::uint64_t traffic_seed);
 
-class Method {
- public:
-  virtual ~Method() = default;
-  virtual MethodKind kind() const = 0;
-  std::string name() const;
-  /// Runs task `run.index` for `run.episodes` episodes.
-  virtual TaskOutcome runTask(const TaskRun& run) = 0;
-  /// The initialisation the next task will start from (learners), for checkpoints and logs.
-  virtual std::optional<Eigen::VectorXd> nextInitialisation() const { return std::nullopt; }
-  /// Checkpoint: what the method keeps between tasks (not the experience store, which is
-  /// on disk already). Both must be crash-safe (atomic files).
-  virtual void saveState(const std::filesystem::path& /*folder*/) const {}
-  virtual void loadState(const std::filesystem::path& /*folder*/) {}
-};
-
 /// What a method is built from.
 struct MethodSetup {
-  MethodKind kind = MethodKind::Conventional;
+  std::string method = "conventional";  ///< registered name (method_registry.hpp)
   int input_dim = 0;
   policy::MlpConfig policy;
   ReinforceConfig reinforce;
@@ -103,18 +87,34 @@ struct MethodSetup {
   std::filesystem::path store_folder;  ///< CoMPS's experience store
 };
 
-std::unique_ptr<Method> makeMethod(const MethodSetup& setup);
+class Method {
+ public:
+  explicit Method(MethodSetup setup) : setup_(std::move(setup)) {}
+  virtual ~Method() = default;
+  const std::string& name() const noexcept { return setup_.method; }
+  const MethodSetup& setup() const noexcept { return setup_; }
+
+  /// Runs task `run.index` for `run.episodes` episodes: the one episode loop.
+  TaskOutcome runTask(const TaskRun& run);
+
+  /// The initialisation the next task will start from (learners), for checkpoints and logs.
+  virtual std::optional<Eigen::VectorXd> nextInitialisation() const { return std::nullopt; }
+  /// Checkpoint: what the method keeps between tasks (not the experience store, which is
+  /// on disk already). Both must be crash-safe (atomic files).
+  virtual void saveState(const std::filesystem::path& /*folder*/) const {}
+  virtual void loadState(const std::filesystem::path& /*folder*/) {}
+
+ protected:
+  /// Before the first episode (learners: theta_i^0 into `out.theta0`, the initial rollout).
+  virtual void beginTask(const TaskRun& /*run*/, TaskOutcome& /*out*/) {}
+  /// Who acts in the next episode.
+  virtual env::Actor& actor() = 0;
+  /// After each episode, once it is logged (learners: eqs. (8)-(9)).
+  virtual void afterEpisode(env::Experience&& /*episode*/) {}
+  /// After the N-th episode (not when stopped early): what is kept for the next task.
+  virtual void endTask(const TaskRun& /*run*/, TaskOutcome& /*out*/) {}
+
+  MethodSetup setup_;
+};
 
 }  // namespace uabs::learn
-
-template <>
-struct uabs::config::EnumNames<uabs::learn::MethodKind> {
-  static constexpr std::array<std::pair<uabs::learn::MethodKind, const char*>, 6> values{{
-      {uabs::learn::MethodKind::Conventional, "conventional"},
-      {uabs::learn::MethodKind::Transfer, "transfer"},
-      {uabs::learn::MethodKind::Comps, "comps"},
-      {uabs::learn::MethodKind::Hover, "hover"},
-      {uabs::learn::MethodKind::Random, "random"},
-      {uabs::learn::MethodKind::Greedy, "greedy"},
-  }};
-};

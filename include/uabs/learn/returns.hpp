@@ -1,15 +1,14 @@
 #pragma once
 /// \file returns.hpp
-/// Discounted returns G[t] = sum_{t' >= t} gamma^{t'-t} r[t'] (eq. (8)).
+/// The weights that multiply grad log pi in eq. (8) and eq. (13): the returns G[t]
+/// (env::discountedReturns), raw or standardised within the episode.
 
 #include <Eigen/Core>
 
 #include "uabs/core/config_fields.hpp"
+#include "uabs/env/experience.hpp"
 
 namespace uabs::learn {
-
-/// G[t] for every t, computed backwards in one pass: G[t] = r[t] + gamma G[t+1].
-Eigen::VectorXd discountedReturns(const Eigen::VectorXd& rewards, double gamma);
 
 /// What multiplies grad log pi in eq. (8) and eq. (13).
 enum class ReturnWeights {

@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "uabs/learn/method.hpp"
-#include "uabs/service/experiment_config.hpp"
+#include "uabs/runner/experiment_config.hpp"
 
 namespace uabs::service {
 
@@ -41,7 +41,7 @@ struct ServeOptions {
   std::vector<std::string> overrides;        ///< --set key=value
   std::string scenario;                      ///< generator scenario (.sumocfg or net; SUMO builds)
   std::optional<long long> generate;         ///< generator tasks: -1 endless, 0 none; null = default
-  std::optional<learn::MethodKind> method;   ///< default comps
+  std::optional<std::string> method;        ///< a learner; default comps
   std::optional<std::uint64_t> seed;         ///< default 0
   int episodes = 0;                          ///< N (0 = the configuration's experiment.episodes)
   bool log_steps = false;
@@ -75,7 +75,7 @@ std::optional<config::Json> serviceSettings(const std::filesystem::path& state);
 /// The ExperimentConfig, method kind and seed of a state folder (from service.json).
 struct StoredService {
   ExperimentConfig config;
-  learn::MethodKind method = learn::MethodKind::Comps;
+  std::string method = "comps";
   std::uint64_t seed = 0;
 };
 StoredService loadStoredService(const std::filesystem::path& state);

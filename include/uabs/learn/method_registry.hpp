@@ -1,0 +1,38 @@
+#pragma once
+/// \file method_registry.hpp
+/// The registry of methods: a method is one file (src/learn/<name>.cpp, defining a
+/// function `MethodInfo <name>Method()`) plus one registration line in
+/// src/learn/methods.def. Everything that lists, builds, sorts or plots methods asks
+/// this registry: configuration checks, `uabs experiment`, `uabs serve`, the plot script
+/// (through the run folder's methods.json).
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "uabs/learn/method.hpp"
+
+namespace uabs::learn {
+
+struct MethodInfo {
+  std::string name;    ///< the name in configurations and run folders ("comps")
+  std::string label;   ///< for figures ("CoMPS (meta-RL)")
+  std::string colour;  ///< a matplotlib colour for figures ("tab:red")
+  bool learns = false;  ///< a learner (theta_i^0, checkpoints, `uabs serve`), or a reference policy
+  std::string config;  ///< the configuration sub-objects it reads ("reinforce, comps"; "" for none)
+  std::function<std::unique_ptr<Method>(const MethodSetup&)> make;
+};
+
+/// Every registered method, in registration order.
+const std::vector<MethodInfo>& methodRegistry();
+/// The method called `name`, or null.
+const MethodInfo* findMethod(const std::string& name);
+/// "conventional, transfer, ...": the registered names (for messages).
+std::string methodNames();
+/// True when `name` is a registered learner.
+bool isLearner(const std::string& name);
+/// Builds setup.method; throws ConfigError for an unknown name.
+std::unique_ptr<Method> makeMethod(const MethodSetup& setup);
+
+}  // namespace uabs::learn

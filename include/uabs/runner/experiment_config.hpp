@@ -1,0 +1,119 @@
+#pragma once
+/// \file experiment_config.hpp
+/// The whole configuration of a run: scenario (task stream), task parameters (Table I),
+/// state encoder, policy network, REINFORCE, CoMPS, the experiment grid (K tasks x N
+/// episodes x seeds x methods) and logging. Written back, fully resolved, as the run
+/// folder's config.json, from which the run can be repeated exactly.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "uabs/core/config_fields.hpp"
+#include "uabs/env/state_encoder.hpp"
+#include "uabs/env/task.hpp"
+#include "uabs/learn/comps.hpp"
+#include "uabs/learn/method_registry.hpp"
+#include "uabs/learn/reinforce.hpp"
+#include "uabs/policy/mlp.hpp"
+#include "uabs/tasks/scenario.hpp"
+
+namespace uabs::service {
+
+/// K tasks x N episodes x seeds x methods.
+struct GridConfig {
+  int tasks = 50;      ///< K
+  int episodes = 50;   ///< N
+  std::vector<std::uint64_t> seeds{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<std::string> methods{"conventional", "transfer", "comps", "hover", "random", "greedy"};
+  int workers = 0;     ///< parallel (seed, method) pairs; 0 = number of cores
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("tasks", tasks, between(1, 1000000), "K (Table I): tasks in the stream");
+    v("episodes", episodes, between(1, 1000000), "N (Table I): episodes per task");
+    v("seeds", seeds, any(), "experiment seeds (policy init, actions, packets, LoS draws)");
+    v("methods", methods, any(), "methods to compare (registered: learn/methods.def; `uabs config --methods`)");
+    v("workers", workers, between(0, 1024), "(seed, method) pairs run in parallel; 0 = all cores");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    if (seeds.empty()) r.failField("seeds", "needs at least one seed");
+    if (methods.empty()) r.failField("methods", "needs at least one method");
+    for (std::size_t k = 0; k < methods.size(); ++k)
+      if (!learn::findMethod(methods[k]))
+        r.failField("methods[" + std::to_string(k) + "]",
+                    "unknown method \"" + methods[k] + "\" (one of: " + learn::methodNames() + ")");
+  }
+};
+
+enum class TrajectoryLog { All, FirstLast, None };
+
+struct LogConfig {
+  bool steps = false;                       ///< one JSON line per step (--log-steps)
+  TrajectoryLog trajectories = TrajectoryLog::All;
+  bool initial_rollout = true;              ///< argmax trajectory of theta_i^0 per task
+  bool keep_experience = false;             ///< keep CoMPS's experience store after a pair finishes
+  bool save_initialisations = true;         ///< theta_i^0 of every task as init/task_<i>.vec
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("steps", steps, any(), "write steps.jsonl: one line per step with per-vehicle link details");
+    v("trajectories", trajectories, any(), "UABS trajectory in episodes.jsonl: all, first_last (episodes 0 and N-1), none");
+    v("initial_rollout", initial_rollout, any(), "record the argmax trajectory of theta_i^0 in tasks.jsonl");
+    v("keep_experience", keep_experience, any(), "keep CoMPS's experience store when a pair is done");
+    v("save_initialisations", save_initialisations, any(), "save theta_i^0 of every task (init/task_<i>.vec)");
+  }
+};
+
+struct ExperimentConfig {
+  std::string name = "toy";
+  tasks::ScenarioConfig scenario;
+  env::TaskParams task;
+  env::EncoderConfig encoder;
+  policy::MlpConfig policy;
+  learn::ReinforceConfig reinforce;
+  learn::CompsConfig comps;
+  GridConfig experiment;
+  LogConfig log;
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("name", name, any(), "name of the run");
+    v("scenario", scenario, any(), "where the tasks come from");
+    v("task", task, any(), "task parameters shared by every task (Table I)");
+    v("encoder", encoder, any(), "state encoder (docs/model.md)");
+    v("policy", policy, any(), "policy network");
+    v("reinforce", reinforce, any(), "conventional RL, eqs. (8)-(9)");
+    v("comps", comps, any(), "CoMPS, eqs. (13)-(15)");
+    v("experiment", experiment, any(), "the experiment grid");
+    v("log", log, any(), "what the run folder records");
+  }
+};
+
+/// Reads a configuration: `source` is a preset name (toy, urban, ...) or a JSON file.
+/// A file may start from a preset with "preset": "<name>" and override any key.
+/// `overrides` are "dotted.key=value" settings applied last (value parsed as JSON, else
+/// taken as a string), e.g. "reinforce.learning_rate=0.01".
+ExperimentConfig loadExperimentConfig(const std::string& source, const std::vector<std::string>& overrides = {});
+
+/// The fully resolved configuration as JSON (radio constants filled in).
+config::Json resolvedJson(const ExperimentConfig& config);
+
+/// Fills what a run folder decides: the SUMO task file and trace folder inside `out`
+/// (unless set), k = experiment.tasks.
+ExperimentConfig withRunFolder(ExperimentConfig config, const std::string& out);
+
+}  // namespace uabs::service
+
+template <>
+struct uabs::config::EnumNames<uabs::service::TrajectoryLog> {
+  static constexpr std::array<std::pair<uabs::service::TrajectoryLog, const char*>, 3> values{{
+      {uabs::service::TrajectoryLog::All, "all"},
+      {uabs::service::TrajectoryLog::FirstLast, "first_last"},
+      {uabs::service::TrajectoryLog::None, "none"},
+  }};
+};

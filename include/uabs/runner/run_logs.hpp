@@ -1,0 +1,104 @@
+#pragma once
+/// \file run_logs.hpp
+/// The JSON Lines a run writes (schema with examples in docs/logs.md):
+///   episodes.jsonl  one line per episode: packets, discounted return, coverage, trajectory
+///   tasks.jsonl     one line per task: packets per episode, best episode, initial rollout
+///   steps.jsonl     optional, one line per step: UABS position and every vehicle's link
+/// Every line is written with one write(2) and flushed at once (JsonlWriter), so a
+/// killed process leaves only whole lines.
+
+#include <filesystem>
+#include <string>
+
+#include "uabs/core/config_fields.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/core/progress.hpp"
+#include "uabs/env/experience.hpp"
+#include "uabs/tasks/task.hpp"
+#include "uabs/learn/method.hpp"
+#include "uabs/runner/experiment_config.hpp"
+
+namespace uabs::service {
+
+/// Rounds for logs (positions to mm, dB to 1/1000 dB): shorter lines, nothing lost that matters.
+double round3(double x);
+config::Json pointJson(const Vec2& p);
+config::Json trajectoryJson(const std::vector<Vec2>& trajectory);
+
+/// Fields that identify a line: method, seed, task index and id, plus `extra`.
+struct LineContext {
+  std::string method;
+  std::uint64_t seed = 0;
+  std::string attempt;  ///< service: the attempt id of a task run (empty in experiments)
+};
+
+/// episodes.jsonl.
+class EpisodeLog final : public learn::EpisodeSink {
+ public:
+  EpisodeLog(const std::filesystem::path& file, LineContext context, TrajectoryLog trajectories, int episodes);
+  void beginTask(const tasks::TaskInstance& task);
+  void onEpisode(const learn::EpisodeRecord& record) override;
+  JsonlWriter& writer() noexcept { return out_; }
+
+ private:
+  JsonlWriter out_;
+  LineContext context_;
+  TrajectoryLog trajectories_;
+  int episodes_;
+  int task_ = 0;
+  std::string task_id_;
+};
+
+/// Passes every episode on to `inner` and reports it on the progress line as
+/// "<label> episode n/N packets P" (label e.g. "comps s3 task 12/50").
+class ProgressSink final : public learn::EpisodeSink {
+ public:
+  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
+      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes) {}
+  void setLabel(std::string label) { label_ = std::move(label); }
+  void onEpisode(const learn::EpisodeRecord& record) override;
+
+ private:
+  learn::EpisodeSink& inner_;
+  Progress* progress_;
+  std::string label_;
+  int episodes_;
+};
+
+/// steps.jsonl.
+class StepLog final : public env::StepObserver {
+ public:
+  StepLog(const std::filesystem::path& file, LineContext context);
+  void beginTask(const tasks::TaskInstance& task);
+  void onReset(const env::UabsEnv& env) override;
+  void onStep(const env::UabsEnv& env, int t, int action, int reward) override;
+
+ private:
+  JsonlWriter out_;
+  LineContext context_;
+  int task_ = 0;
+  int episode_ = -1;
+};
+
+/// Several observers as one (step log and live view together).
+class ObserverList final : public env::StepObserver {
+ public:
+  void add(env::StepObserver* o) {
+    if (o != nullptr) list_.push_back(o);
+  }
+  bool empty() const noexcept { return list_.empty(); }
+  void onReset(const env::UabsEnv& env) override {
+    for (auto* o : list_) o->onReset(env);
+  }
+  void onStep(const env::UabsEnv& env, int t, int action, int reward) override {
+    for (auto* o : list_) o->onStep(env, t, action, reward);
+  }
+
+ private:
+  std::vector<env::StepObserver*> list_;
+};
+
+/// The tasks.jsonl line of a finished task.
+config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& outcome);
+
+}  // namespace uabs::service

@@ -1,0 +1,27 @@
+#pragma once
+/// \file setup.hpp
+/// Building a run's pieces from its configuration (used by experiments and the service):
+/// a method (by its registered name), the state encoder, the task stream.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "uabs/env/state_encoder.hpp"
+#include "uabs/learn/method_registry.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/tasks/task.hpp"
+
+namespace uabs::service {
+
+learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string& method, std::uint64_t seed,
+                               int input_dim, const std::filesystem::path& store_folder);
+
+/// The encoder of a configuration.
+std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config);
+
+/// The task stream of a configuration (its scenario kind's, from the task-kind registry).
+/// `work` is a folder for derived files (traces, the SUMO task file).
+std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config, const std::filesystem::path& work);
+
+}  // namespace uabs::service

@@ -1,0 +1,79 @@
+#pragma once
+/// \file task.hpp
+/// The one home of "a task": tau_0^i = [p_u[0], tau] (Section II-A), i.e. the UABS start
+/// and a traffic pattern, with every parameter its episodes share (env::TaskParams), a
+/// factory for its traffic and the SUMO seed of each episode. Every way of getting tasks
+/// (the experiment's streams, a spool file of `uabs serve`, the `--scenario` generator)
+/// ends in a TaskInstance; task kinds (task_kinds.hpp) are the ways.
+///
+/// The factory lets every (seed, method) pair running in parallel get its own traffic
+/// source over the same traffic (the same scripted pattern, or the same SUMO trace).
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uabs/env/task.hpp"
+#include "uabs/traffic/scripted_traffic.hpp"
+#include "uabs/traffic/traffic_source.hpp"
+
+namespace uabs::tasks {
+
+/// Makes traffic sources for one task (thread-safe: make() may be called concurrently).
+class TrafficFactory {
+ public:
+  virtual ~TrafficFactory() = default;
+  virtual std::unique_ptr<traffic::TrafficSource> make() const = 0;
+};
+
+/// Scripted traffic (the toy, a scripted task file): every make() is a new ScriptedTraffic
+/// over the same pattern.
+class ScriptedTrafficFactory final : public TrafficFactory {
+ public:
+  explicit ScriptedTrafficFactory(std::vector<traffic::ScriptedVehicle> vehicles, double step_s = 1.0)
+      : vehicles_(std::move(vehicles)), step_s_(step_s) {}
+  std::unique_ptr<traffic::TrafficSource> make() const override {
+    return std::make_unique<traffic::ScriptedTraffic>(vehicles_, step_s_);
+  }
+
+ private:
+  std::vector<traffic::ScriptedVehicle> vehicles_;
+  double step_s_;
+};
+
+/// Task i of a stream, or one task of the service.
+struct TaskInstance {
+  int index = 0;                           ///< i: its place in the learner's stream
+  std::string id;                          ///< stable name ("toy-clockwise", "scenario-0007", a spool file name)
+  std::string kind;                        ///< the task kind that made it (task_kinds.hpp)
+  std::optional<int> ground_users;         ///< G, when the task fixes its ground users
+  std::optional<double> penetration_rate;  ///< the scenario's own vehicles at this rate (G varies)
+  env::TaskParams params;                  ///< area, horizon T, p_u[0], p_msg, C_max, radio, UABS
+  std::shared_ptr<const TrafficFactory> traffic;
+  bool fixed_traffic = true;               ///< the same traffic in every episode (one SUMO seed)
+  std::uint64_t traffic_seed = 0;          ///< SUMO --seed of episode 0 (of every episode when fixed)
+  nlohmann::ordered_json details = nlohmann::ordered_json::object();  ///< kind-specific facts for the logs
+
+  /// The SUMO --seed that episode n really runs with (the value a user passes to `sumo --seed`).
+  std::uint64_t trafficSeed(int episode) const;
+  /// What the logs record about the task: kind, the details, G or the penetration rate,
+  /// p_u[0], p_msg.
+  nlohmann::ordered_json description() const;
+};
+
+class TaskStream {
+ public:
+  virtual ~TaskStream() = default;
+  /// Number of tasks K.
+  virtual int size() const = 0;
+  /// Task i, 0 <= i < size(). May be called from several threads.
+  virtual TaskInstance task(int i) const = 0;
+  /// Does the expensive work of task i's traffic ahead of time (a recorded stream
+  /// records the traces of its first `episodes` episodes). Optional; single-threaded.
+  virtual void prepare(int /*i*/, int /*episodes*/) const {}
+};
+
+}  // namespace uabs::tasks

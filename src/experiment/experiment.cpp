@@ -1,0 +1,217 @@
+#include "uabs/experiment/experiment.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/build_info.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/core/progress.hpp"
+#include "uabs/runner/setup.hpp"
+#include "uabs/runner/task_runner.hpp"
+#include "uabs/runner/run_logs.hpp"
+#include "uabs/experiment/summary.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+
+fs::path pairFolder(const fs::path& out, const std::string& method, std::uint64_t seed) {
+  return out / method / ("seed_" + std::to_string(seed));
+}
+
+namespace {
+
+struct Pair {
+  std::string method;
+  std::uint64_t seed;
+};
+
+/// Runs all K tasks of one (seed, method) pair into its folder.
+bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const Pair& pair, const fs::path& folder,
+             Progress* progress, const std::atomic<bool>* stop) {
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
+  makeDirectories(folder);
+  const auto encoder = makeConfiguredEncoder(config);
+  auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
+  const bool learns = learn::isLearner(pair.method);
+
+  TaskRunnerOptions o;
+  o.episodes_file = folder / "episodes.jsonl";
+  if (config.log.steps) o.steps_file = folder / "steps.jsonl";
+  o.context = LineContext{method->name(), pair.seed, {}};
+  o.trajectories = config.log.trajectories;
+  o.episodes = config.experiment.episodes;
+  o.initial_rollout = config.log.initial_rollout;
+  o.live_view = config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled;
+  o.progress = progress;
+  o.stop = stop;
+  TaskRunner runner(o);
+  JsonlWriter tasks(folder / "tasks.jsonl");
+  if (config.log.save_initialisations && learns) makeDirectories(folder / "init");
+  const std::string label = method->name() + " s" + std::to_string(pair.seed);
+
+  for (int i = 0; i < stream.size(); ++i) {
+    const tasks::TaskInstance task = stream.task(i);
+    const std::string task_label = label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size());
+    const learn::TaskOutcome outcome = runner.run(*method, task, *encoder, pair.seed, task_label);
+    if (outcome.aborted) return false;
+    if (config.log.save_initialisations && outcome.theta0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "task_%04d.vec", i);
+      writeVectorFile(folder / "init" / name, *outcome.theta0);
+    }
+    tasks.write(taskLine(o.context, task, outcome));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
+  writeFileAtomic(folder / "done.json",
+                  config::Json{{"method", method->name()}, {"seed", pair.seed}, {"seconds", round3(seconds)}}.dump(2));
+  return true;
+}
+
+config::Json comparable(config::Json j) {
+  j["experiment"].erase("workers");
+  return j;
+}
+
+}  // namespace
+
+ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
+  const ExperimentConfig config = withRunFolder(given, out.string());
+  const auto start = std::chrono::steady_clock::now();
+  const std::string started = nowIso8601();
+  makeDirectories(out);
+  const config::Json resolved = resolvedJson(config);
+  const fs::path config_file = out / "config.json";
+  if (fs::exists(config_file)) {
+    const config::Json previous = config::loadJsonFile(config_file.string());
+    if (comparable(previous) != comparable(resolved))
+      throw ConfigError(config_file.string(), "",
+                        "this folder holds an experiment with a different configuration; choose another --out");
+  } else {
+    writeFileAtomic(config_file, resolved.dump(2) + "\n");
+  }
+  {
+    // What the plot script needs to know about the methods (names, labels, colours).
+    config::Json methods = config::Json::array();
+    for (const auto& name : config.experiment.methods) {
+      const learn::MethodInfo& m = *learn::findMethod(name);
+      methods.push_back({{"name", m.name}, {"label", m.label}, {"colour", m.colour}, {"learns", m.learns}});
+    }
+    writeFileAtomic(out / "methods.json", methods.dump(2) + "\n");
+  }
+  const auto stream = makeTaskStream(config, out);
+  {
+    config::Json tasks = config::Json::array();
+    for (int i = 0; i < stream->size(); ++i) {
+      const auto t = stream->task(i);
+      config::Json d = t.description();
+      d["index"] = i;
+      d["id"] = t.id;
+      d["fixed_traffic"] = t.fixed_traffic;
+      d["traffic_seed"] = t.traffic_seed;
+      tasks.push_back(d);
+    }
+    writeFileAtomic(out / "tasks.json", tasks.dump(2) + "\n");
+  }
+
+  // Expensive traffic work first, in this thread (libsumo runs one simulation per process).
+  for (int i = 0; i < stream->size(); ++i) {
+    if (options.stop != nullptr && options.stop->load()) break;
+    if (options.progress != nullptr && config.scenario.kind == "sumo")
+      *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream->size() << "\n";
+    stream->prepare(i, config.experiment.episodes);
+  }
+
+  std::vector<Pair> todo;
+  ExperimentResult result;
+  for (auto m : config.experiment.methods) {
+    for (auto s : config.experiment.seeds) {
+      ++result.pairs_total;
+      if (fs::exists(pairFolder(out, m, s) / "done.json"))
+        ++result.pairs_skipped;
+      else
+        todo.push_back({m, s});
+    }
+  }
+  // The slow learners first, so that the cores stay busy to the end.
+  std::stable_sort(todo.begin(), todo.end(), [](const Pair& a, const Pair& b) {
+    return learn::isLearner(a.method) && !learn::isLearner(b.method);
+  });
+
+  const std::uint64_t total = static_cast<std::uint64_t>(todo.size()) * static_cast<std::uint64_t>(stream->size()) *
+                              static_cast<std::uint64_t>(config.experiment.episodes);
+  std::unique_ptr<Progress> progress;
+  if (options.progress != nullptr) {
+    progress = std::make_unique<Progress>(config.name, total, *options.progress, options.progress_interval_s);
+    *options.progress << "[" << config.name << "] " << todo.size() << " (seed, method) pairs to run, "
+                      << result.pairs_skipped << " already done; " << stream->size() << " tasks x "
+                      << config.experiment.episodes << " episodes each; output " << out.string() << "\n";
+  }
+  int workers = config.experiment.workers > 0 ? config.experiment.workers
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (config.scenario.kind == "sumo" &&
+      (config.scenario.sumo->traffic.mode == traffic::TrafficMode::Live || config.scenario.sumo->traffic.sumo.gui.enabled)) {
+    if (workers > 1 && options.progress != nullptr)
+      *options.progress << "[" << config.name << "] live SUMO traffic: one (seed, method) pair at a time\n";
+    workers = 1;  // one live simulation per process (libsumo) and a libtraci used from one thread
+  }
+  workers = std::max(1, std::min<int>(workers, static_cast<int>(todo.size())));
+
+  std::mutex mutex;
+  std::size_t next = 0;
+  std::exception_ptr failure;
+  bool stopped = false;
+  auto worker = [&]() {
+    for (;;) {
+      Pair pair{};
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next >= todo.size() || failure) return;
+        pair = todo[next++];
+      }
+      try {
+        const bool done = runPair(config, *stream, pair, pairFolder(out, pair.method, pair.seed), progress.get(), options.stop);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done)
+          ++result.pairs_run;
+        else
+          stopped = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      if (options.stop != nullptr && options.stop->load()) return;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int w = 0; w < workers; ++w) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.stopped = stopped || (options.stop != nullptr && options.stop->load());
+  if (progress) progress->finish();
+  if (!result.stopped) writeSummary(out);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // One line per invocation: when, on what, built how, how long, what it did.
+  JsonlWriter(out / "invocations.jsonl")
+      .write(config::Json{{"started", started},
+                          {"finished", nowIso8601()},
+                          {"wall_seconds", round3(result.seconds)},
+                          {"workers", workers},
+                          {"pairs_run", result.pairs_run},
+                          {"pairs_skipped", result.pairs_skipped},
+                          {"stopped", result.stopped},
+                          {"build", buildInfo()},
+                          {"machine", machineInfo()}});
+  return result;
+}
+
+}  // namespace uabs::service

@@ -1,0 +1,111 @@
+#include "uabs/runner/experiment_config.hpp"
+
+#include <filesystem>
+
+#include "uabs/core/error.hpp"
+#include "uabs/runner/presets.hpp"
+
+#ifndef UABS_SOURCE_DIR
+#define UABS_SOURCE_DIR "."
+#endif
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Applies `patch` onto `base` recursively (objects merge, everything else replaces).
+void mergeInto(config::Json& base, const config::Json& patch) {
+  for (auto it = patch.begin(); it != patch.end(); ++it) {
+    if (it.value().is_object() && base.contains(it.key()) && base[it.key()].is_object())
+      mergeInto(base[it.key()], it.value());
+    else
+      base[it.key()] = it.value();
+  }
+}
+
+}  // namespace
+
+ExperimentConfig loadExperimentConfig(const std::string& source, const std::vector<std::string>& overrides) {
+  config::Json j;
+  std::string file = source;
+  if (isPreset(source) && !std::filesystem::exists(source)) {
+    j = presetJson(source);
+    file = "preset:" + source;
+  } else {
+    j = config::loadJsonFile(source);
+    if (!j.is_object()) throw ConfigError(source, "", "expected a JSON object at the top level");
+    if (j.contains("preset")) {
+      if (!j["preset"].is_string()) throw ConfigError(source, "preset", "expected a preset name");
+      const std::string name = j["preset"].get<std::string>();
+      if (!isPreset(name)) throw ConfigError(source, "preset", "unknown preset \"" + name + "\"");
+      config::Json base = presetJson(name);
+      j.erase("preset");
+      mergeInto(base, j);
+      j = std::move(base);
+    }
+  }
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError("--set", o, "expected key=value");
+    const std::string key = o.substr(0, eq);
+    const std::string text = o.substr(eq + 1);
+    config::Json value;
+    try {
+      value = config::Json::parse(text);
+    } catch (const config::Json::parse_error&) {
+      value = text;
+    }
+    config::Json* node = &j;
+    std::size_t from = 0;
+    for (;;) {
+      const auto dot = key.find('.', from);
+      const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+      if (!node->is_object()) throw ConfigError("--set", key, "is not inside an object");
+      if (dot == std::string::npos) {
+        (*node)[part] = value;
+        break;
+      }
+      if (!node->contains(part)) (*node)[part] = config::Json::object();
+      node = &(*node)[part];
+      from = dot + 1;
+    }
+    file += " --set " + o;
+  }
+  ExperimentConfig c;
+  config::readConfig(j, c, file);
+  // Relative scenario paths: relative to the configuration file, or for a preset to the
+  // uabs source tree (where sumo_scenarios/ lives).
+  if (c.scenario.kind == "sumo" && c.scenario.sumo) {
+    const fs::path base = file.rfind("preset:", 0) == 0 ? fs::path(UABS_SOURCE_DIR) : fs::absolute(source).parent_path();
+    auto& s = *c.scenario.sumo;
+    traffic::resolvePaths(s.traffic.sumo, base);
+    if (!s.tasks_file.empty() && fs::path(s.tasks_file).is_relative())
+      s.tasks_file = (base / s.tasks_file).lexically_normal().string();
+    auto& td = s.traffic.trace_dir;
+    if (!td.empty() && fs::path(td).is_relative()) td = (base / td).lexically_normal().string();
+  }
+  return c;
+}
+
+ExperimentConfig withRunFolder(ExperimentConfig c, const std::string& out) {
+  if (c.scenario.kind == "sumo" && c.scenario.sumo) {
+    const fs::path folder = fs::absolute(out);
+    auto& s = *c.scenario.sumo;
+    s.k = c.experiment.tasks;
+    if (s.tasks_file.empty() && s.ground_users == traffic::GroundUsers::Synthetic)
+      s.tasks_file = (folder / "sumo_tasks.json").string();
+    if (s.traffic.trace_dir.empty() && s.traffic.mode == traffic::TrafficMode::Replay)
+      s.traffic.trace_dir = (folder / "traces").string();
+  }
+  return c;
+}
+
+config::Json resolvedJson(const ExperimentConfig& config) {
+  ExperimentConfig c = config;
+  c.task.radio.resolve();
+  return config::toJson(c);
+}
+
+}  // namespace uabs::service

@@ -1,0 +1,36 @@
+#include "uabs/runner/live_view_observer.hpp"
+
+#include "uabs/traffic/live_view.hpp"
+
+namespace uabs::service {
+
+double coverageRadius(const radio::Channel& channel, double altitude_m) {
+  double lo = 0.0;
+  double hi = channel.maxCoveredDistance(std::min(channel.propagation().eta_los_db, channel.propagation().eta_nlos_db));
+  if (channel.coverageProbability(lo, altitude_m) < 0.5) return 0.0;
+  for (int k = 0; k < 60; ++k) {  // coverage probability falls with distance: bisect
+    const double mid = 0.5 * (lo + hi);
+    (channel.coverageProbability(mid, altitude_m) >= 0.5 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+void LiveViewObserver::onReset(const env::UabsEnv& env) {
+  radius_ = coverageRadius(env.channel(), env.params().uabs.altitude_m);
+  show(env);
+}
+
+void LiveViewObserver::onStep(const env::UabsEnv& env, int, int, int) { show(env); }
+
+void LiveViewObserver::show(const env::UabsEnv& env) {
+  auto* view = env.traffic().liveView();
+  if (view == nullptr) return;
+  covered_.clear();
+  const auto& frame = env.traffic().vehicles();
+  const auto& links = env.links();
+  for (std::size_t g = 0; g < links.size() && g < frame.size(); ++g)
+    if (links[g].covered) covered_.push_back(frame[g].id);
+  view->show(env.uabsPosition(), radius_, covered_);
+}
+
+}  // namespace uabs::service

@@ -1,0 +1,131 @@
+#include "uabs/runner/run_logs.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "uabs/env/action.hpp"
+
+namespace uabs::service {
+
+double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
+
+config::Json pointJson(const Vec2& p) { return config::Json::array({round3(p.x()), round3(p.y())}); }
+
+config::Json trajectoryJson(const std::vector<Vec2>& trajectory) {
+  config::Json a = config::Json::array();
+  for (const auto& p : trajectory) a.push_back(pointJson(p));
+  return a;
+}
+
+namespace {
+void putContext(config::Json& j, const LineContext& c) {
+  j["method"] = c.method;
+  j["seed"] = c.seed;
+  if (!c.attempt.empty()) j["attempt"] = c.attempt;
+}
+}  // namespace
+
+EpisodeLog::EpisodeLog(const std::filesystem::path& file, LineContext context, TrajectoryLog trajectories, int episodes)
+    : out_(file), context_(std::move(context)), trajectories_(trajectories), episodes_(episodes) {}
+
+void EpisodeLog::beginTask(const tasks::TaskInstance& task) {
+  task_ = task.index;
+  task_id_ = task.id;
+}
+
+void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
+  const env::Experience& e = *r.experience;
+  config::Json j;
+  putContext(j, context_);
+  j["task"] = r.task;
+  j["task_id"] = task_id_;
+  j["episode"] = r.episode;
+  j["packets"] = e.packets();
+  j["return"] = round3(r.discounted_return);
+  j["coverage"] = round3(e.coverageRatio());
+  j["packets_made"] = e.packets_made;
+  j["packets_deliverable"] = e.packets_deliverable;
+  j["seeds"] = {{"env", r.seeds.env}, {"traffic", r.seeds.traffic}, {"actor", r.seeds.actor}};
+  const bool with_trajectory = trajectories_ == TrajectoryLog::All ||
+                               (trajectories_ == TrajectoryLog::FirstLast && (r.episode == 0 || r.episode == episodes_ - 1));
+  if (with_trajectory) j["trajectory"] = trajectoryJson(e.trajectory);
+  out_.write(j);
+}
+
+void ProgressSink::onEpisode(const learn::EpisodeRecord& r) {
+  inner_.onEpisode(r);
+  if (progress_ == nullptr) return;
+  char detail[200];
+  std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
+                r.experience->packets());
+  progress_->advance(1, detail);
+}
+
+StepLog::StepLog(const std::filesystem::path& file, LineContext context) : out_(file), context_(std::move(context)) {}
+
+void StepLog::beginTask(const tasks::TaskInstance& task) {
+  task_ = task.index;
+  episode_ = -1;
+}
+
+void StepLog::onReset(const env::UabsEnv&) { ++episode_; }
+
+void StepLog::onStep(const env::UabsEnv& env, int t, int action, int reward) {
+  config::Json j;
+  putContext(j, context_);
+  j["task"] = task_;
+  j["episode"] = episode_;
+  j["t"] = t + 1;  // the state s[t+1] the step led to
+  j["action"] = env::actionName(action);
+  j["uabs"] = pointJson(env.uabsPosition());
+  j["reward"] = reward;
+  config::Json vehicles = config::Json::array();
+  const auto& frame = env.traffic().vehicles();
+  const auto& links = env.links();
+  const auto& packets = env.packets();
+  for (std::size_t g = 0; g < frame.size(); ++g) {
+    const auto& l = links[g];
+    vehicles.push_back({{"id", env.traffic().name(frame[g].id)},
+                        {"pos", pointJson(frame[g].position)},
+                        {"distance_m", round3(l.distance_m)},
+                        {"elevation_deg", round3(l.elevation_deg)},
+                        {"p_los", round3(l.p_los)},
+                        {"los", l.los},
+                        {"path_loss_db", round3(l.path_loss_db)},
+                        {"snr_db", round3(l.snr_db)},
+                        {"covered", l.covered},
+                        {"packet_made", packets.made[g] != 0},
+                        {"packet_received", packets.received[g] != 0}});
+  }
+  j["vehicles"] = std::move(vehicles);
+  out_.write(j);
+}
+
+config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& o) {
+  config::Json j;
+  putContext(j, context);
+  j["task"] = task.index;
+  j["task_id"] = task.id;
+  j["episodes"] = o.packets.size();
+  j["mean_packets"] = round3(o.meanPackets());
+  j["packets"] = o.packets;
+  config::Json returns = config::Json::array();
+  for (double r : o.returns) returns.push_back(round3(r));
+  j["returns"] = returns;
+  config::Json coverage = config::Json::array();
+  for (double c : o.coverage) coverage.push_back(round3(c));
+  j["coverage"] = coverage;
+  j["best_episode"] = o.best_episode;
+  j["aborted"] = o.aborted;
+  if (!o.initial_trajectory.empty()) j["initial_trajectory"] = trajectoryJson(o.initial_trajectory);
+  if (o.meta)
+    j["meta_update"] = {{"iterations", o.meta->iterations},
+                        {"first_loss", round3(o.meta->first_loss)},
+                        {"last_loss", round3(o.meta->last_loss)},
+                        {"seconds", round3(o.meta->seconds)}};
+  j["seconds"] = round3(o.seconds);
+  j["description"] = task.description();
+  return j;
+}
+
+}  // namespace uabs::service

@@ -1,0 +1,35 @@
+// A run's method, encoder and task stream from its configuration.
+
+#include "uabs/runner/setup.hpp"
+
+#include "uabs/tasks/task_kinds.hpp"
+
+namespace uabs::service {
+
+learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string& method, std::uint64_t seed,
+                               int input_dim, const std::filesystem::path& store_folder) {
+  learn::MethodSetup setup;
+  setup.method = method;
+  setup.input_dim = input_dim;
+  setup.policy = config.policy;
+  setup.reinforce = config.reinforce;
+  setup.comps = config.comps;
+  setup.seed = seed;
+  setup.store_folder = store_folder;
+  return setup;
+}
+
+std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config) {
+  return env::makeEncoder(config.encoder);
+}
+
+std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config, const std::filesystem::path& work) {
+  const ExperimentConfig c = withRunFolder(config, work.string());
+  tasks::StreamContext context;
+  context.scenario = &c.scenario;
+  context.task = &c.task;
+  context.tasks = c.experiment.tasks;
+  return tasks::TaskKinds::standard().stream(context);
+}
+
+}  // namespace uabs::service

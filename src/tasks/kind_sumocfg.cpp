@@ -1,0 +1,23 @@
+// Task kind "sumocfg": a .sumocfg dropped into the spool as is becomes one task of the
+// urban distribution on it.
+
+#include "sumo_task.hpp"
+
+namespace uabs::tasks {
+
+namespace {
+
+TaskInstance loadSumocfg(const TaskFileContext& c, const config::Json*) {
+  traffic::SumoTaskStreamConfig stream;
+  stream.traffic.sumo.sumocfg = c.file.string();
+  stream.seed = sumoFileTaskSeed(c);
+  return sumoFileTask(c, stream, config::Json(), "", c.name);
+}
+
+}  // namespace
+
+TaskKind sumocfgKind() {
+  return {"sumocfg", "a .sumocfg: one task of the urban distribution on it", {".sumocfg"}, loadSumocfg, {}};
+}
+
+}  // namespace uabs::tasks

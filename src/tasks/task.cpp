@@ -1,0 +1,27 @@
+// TaskInstance: the SUMO seed of an episode and the task's description for the logs.
+
+#include "uabs/tasks/task.hpp"
+
+#include "uabs/core/rng.hpp"
+#include "uabs/traffic/sumo_config.hpp"
+
+namespace uabs::tasks {
+
+std::uint64_t TaskInstance::trafficSeed(int episode) const {
+  const std::uint64_t s = fixed_traffic ? traffic_seed : deriveSeed(traffic_seed, static_cast<std::uint64_t>(episode));
+  // The seed SUMO is started with (its --seed is an int); the factories pass it on as given.
+  return traffic::sumoSeedFor(traffic::SumoSeedPolicy::Given, 0, s);
+}
+
+nlohmann::ordered_json TaskInstance::description() const {
+  nlohmann::ordered_json j;
+  j["kind"] = kind;
+  for (auto it = details.begin(); it != details.end(); ++it) j[it.key()] = it.value();
+  if (ground_users) j["G"] = *ground_users;
+  if (penetration_rate) j["penetration_rate"] = *penetration_rate;
+  j["uabs_start"] = params.uabs.start;
+  j["p_msg"] = params.p_msg;
+  return j;
+}
+
+}  // namespace uabs::tasks
