@@ -1,3 +1,4 @@
+// Binary records: byte reader/writer, FNV-1a hash, parameter vector files.
 #include "uabs/core/binary_io.hpp"
 
 #include "uabs/core/error.hpp"
@@ -39,6 +40,14 @@ void ByteReader::expectHeader(std::string_view magic, std::uint32_t version) {
   if (v != version)
     throw IoError(source_ + ": format version " + std::to_string(v) + ", this build reads version " +
                   std::to_string(version));
+}
+
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) noexcept {
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
 }
 
 void writeVectorFile(const std::filesystem::path& path, const Eigen::VectorXd& v) {

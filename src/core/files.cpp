@@ -1,3 +1,4 @@
+// Crash-safe file output: atomic writes, fsync, moves, JSON Lines.
 #include "uabs/core/files.hpp"
 
 #include <fcntl.h>
@@ -77,6 +78,34 @@ void makeDirectories(const fs::path& path) {
   std::error_code ec;
   fs::create_directories(path, ec);
   if (ec) throw IoError(path.string() + ": cannot create folder: " + ec.message());
+}
+
+void syncPath(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+void moveFile(const fs::path& from, const fs::path& to) {
+  makeDirectories(to.parent_path());
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (!ec) {
+    syncPath(to.parent_path());
+    syncPath(from.parent_path());
+    return;
+  }
+  if (ec != std::errc::cross_device_link) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
+  const fs::path tmp = to.string() + ".tmp";
+  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw IoError(from.string() + ": cannot copy to " + tmp.string() + ": " + ec.message());
+  syncPath(tmp);
+  fs::rename(tmp, to, ec);
+  if (ec) throw IoError(tmp.string() + ": cannot rename to " + to.string() + ": " + ec.message());
+  syncPath(to.parent_path());
+  fs::remove(from, ec);
 }
 
 JsonlWriter::JsonlWriter(const fs::path& path) : path_(path) {

@@ -1,8 +1,6 @@
 #include "uabs/service/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -55,14 +53,6 @@ void linkOrCopy(const fs::path& from, const fs::path& to) {
 }
 
 }  // namespace
-
-void syncPath(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
 
 std::optional<CheckpointInfo> currentCheckpoint(const fs::path& state) {
   const fs::path manifest = state / "checkpoint.json";

@@ -10,7 +10,6 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
-#include "uabs/service/checkpoint.hpp"
 #include "uabs/service/task_files.hpp"
 
 namespace uabs::service {
@@ -71,26 +70,6 @@ std::optional<TakenName> parseTakenName(const std::string& f) {
   for (std::size_t k = 0; k < dash; ++k)
     if (!std::isdigit(static_cast<unsigned char>(rest[k]))) return std::nullopt;
   return TakenName{std::stoi(rest.substr(0, dash)), rest.substr(dash + 1)};
-}
-
-void moveFile(const fs::path& from, const fs::path& to) {
-  makeDirectories(to.parent_path());
-  std::error_code ec;
-  fs::rename(from, to, ec);
-  if (!ec) {
-    syncPath(to.parent_path());
-    syncPath(from.parent_path());
-    return;
-  }
-  if (ec != std::errc::cross_device_link) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
-  const fs::path tmp = to.string() + ".tmp";
-  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw IoError(from.string() + ": cannot copy to " + tmp.string() + ": " + ec.message());
-  syncPath(tmp);
-  fs::rename(tmp, to, ec);
-  if (ec) throw IoError(tmp.string() + ": cannot rename to " + to.string() + ": " + ec.message());
-  syncPath(to.parent_path());
-  fs::remove(from, ec);
 }
 
 }  // namespace uabs::service

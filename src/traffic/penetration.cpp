@@ -1,7 +1,8 @@
+// Penetration-rate selection of ground users by a hash of their SUMO id.
 #include "uabs/traffic/penetration.hpp"
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/rng.hpp"
-#include "uabs/traffic/trace.hpp"
 
 namespace uabs::traffic {
 

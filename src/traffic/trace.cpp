@@ -1,3 +1,4 @@
+// Traffic traces: the binary format, recording, replay and the record-once store.
 #include "uabs/traffic/trace.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <exception>
 #include <system_error>
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 
@@ -17,114 +19,83 @@ namespace {
 
 constexpr char kMagic[8] = {'U', 'A', 'B', 'S', 'T', 'R', 'C', '\0'};
 
-class Out {
- public:
-  void u32(std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) s_.push_back(static_cast<char>((v >> (8 * k)) & 0xFFU));
-  }
-  void u64(std::uint64_t v) {
-    for (int k = 0; k < 8; ++k) s_.push_back(static_cast<char>((v >> (8 * k)) & 0xFFU));
-  }
-  void f64(double x) { u64(std::bit_cast<std::uint64_t>(x)); }
-  void str(std::string_view v) {
-    u32(static_cast<std::uint32_t>(v.size()));
-    s_.append(v);
-  }
-  void raw(const char* p, std::size_t n) { s_.append(p, n); }
-  std::string& bytes() { return s_; }
+// The format is little-endian; core's ByteWriter/ByteReader use the host's byte order.
+static_assert(std::endian::native == std::endian::little, "uabs traces need a little-endian host");
 
- private:
-  std::string s_;
-};
-
+/// Reads the trace's fields with core's ByteReader; a short read is an Error that names
+/// the trace, the byte offset and the field being read.
 class In {
  public:
-  In(std::string_view b, const std::string& what) : b_(b), what_(what) {}
+  In(std::string_view b, const std::string& what) : r_(b, what), what_(what) {}
   void need(std::size_t n, const char* reading) const {
-    if (b_.size() - pos_ < n)
-      throw Error(what_ + ": trace truncated at byte " + std::to_string(pos_) + " (reading " + reading + ")");
+    if (r_.remaining() < n)
+      throw Error(what_ + ": trace truncated at byte " + std::to_string(r_.position()) + " (reading " + reading + ")");
   }
   std::uint32_t u32(const char* reading) {
     need(4, reading);
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(b_[pos_ + k])) << (8 * k);
-    pos_ += 4;
-    return v;
+    return r_.get<std::uint32_t>();
   }
   std::uint64_t u64(const char* reading) {
     need(8, reading);
-    std::uint64_t v = 0;
-    for (int k = 0; k < 8; ++k) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(b_[pos_ + k])) << (8 * k);
-    pos_ += 8;
-    return v;
+    return r_.get<std::uint64_t>();
   }
   double f64(const char* reading) { return std::bit_cast<double>(u64(reading)); }
   std::string str(const char* reading) {
     const std::uint32_t n = u32(reading);
     need(n, reading);
-    std::string s(b_.substr(pos_, n));
-    pos_ += n;
+    std::string s(n, '\0');
+    r_.getBytes(s.data(), n);
     return s;
   }
-  std::string_view raw(std::size_t n, const char* reading) {
+  void raw(char* out, std::size_t n, const char* reading) {
     need(n, reading);
-    auto v = b_.substr(pos_, n);
-    pos_ += n;
-    return v;
+    r_.getBytes(out, n);
   }
-  std::size_t pos() const noexcept { return pos_; }
-  std::size_t left() const noexcept { return b_.size() - pos_; }
+  std::size_t pos() const noexcept { return r_.position(); }
+  std::size_t left() const noexcept { return r_.remaining(); }
 
  private:
-  std::string_view b_;
+  ByteReader r_;
   const std::string& what_;
-  std::size_t pos_ = 0;
 };
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) noexcept {
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 std::string encodeTrace(const Trace& trace) {
-  Out o;
-  o.raw(kMagic, sizeof kMagic);
-  o.u32(Trace::kVersion);
-  o.u32(0);
-  o.f64(trace.step_length_s);
-  o.u64(trace.sumo_seed);
-  o.str(trace.key);
-  o.str(trace.source);
-  o.u32(static_cast<std::uint32_t>(trace.names.size()));
-  for (const auto& n : trace.names) o.str(n);
-  o.u32(static_cast<std::uint32_t>(trace.frames.size()));
+  ByteWriter o;
+  o.putBytes(kMagic, sizeof kMagic);
+  o.put<std::uint32_t>(Trace::kVersion);
+  o.put<std::uint32_t>(0);
+  o.put<double>(trace.step_length_s);
+  o.put<std::uint64_t>(trace.sumo_seed);
+  o.putString(trace.key);
+  o.putString(trace.source);
+  o.put(static_cast<std::uint32_t>(trace.names.size()));
+  for (const auto& n : trace.names) o.putString(n);
+  o.put(static_cast<std::uint32_t>(trace.frames.size()));
   std::size_t total = 0;
   for (const auto& f : trace.frames) total += f.size();
-  o.bytes().reserve(o.bytes().size() + 4 * trace.frames.size() + 20 * total + 8);
+  o.reserve(o.size() + 4 * trace.frames.size() + 20 * total + 8);
   for (const auto& f : trace.frames) {
-    o.u32(static_cast<std::uint32_t>(f.size()));
+    o.put(static_cast<std::uint32_t>(f.size()));
     for (const auto& v : f) {
       if (v.id >= trace.names.size())
         throw Error("trace: vehicle index " + std::to_string(v.id) + " outside the name table (" +
                     std::to_string(trace.names.size()) + " names)");
-      o.u32(v.id);
-      o.f64(v.position.x());
-      o.f64(v.position.y());
+      o.put<std::uint32_t>(v.id);
+      o.put<double>(v.position.x());
+      o.put<double>(v.position.y());
     }
   }
-  o.u64(fnv1a64(o.bytes()));
-  return std::move(o.bytes());
+  o.put<std::uint64_t>(fnv1a64(o.bytes()));
+  return o.release();
 }
 
 Trace decodeTrace(std::string_view bytes, const std::string& what) {
   In in(bytes, what);
-  const auto magic = in.raw(sizeof kMagic, "magic");
-  if (std::memcmp(magic.data(), kMagic, sizeof kMagic) != 0) throw Error(what + ": not a uabs trace (bad magic)");
+  char magic[sizeof kMagic];
+  in.raw(magic, sizeof kMagic, "magic");
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) throw Error(what + ": not a uabs trace (bad magic)");
   const std::uint32_t version = in.u32("version");
   if (version != Trace::kVersion)
     throw Error(what + ": trace format version " + std::to_string(version) + " is not supported (this build reads version " +
@@ -137,7 +108,8 @@ Trace decodeTrace(std::string_view bytes, const std::string& what) {
       throw Error(what + ": trace checksum mismatch (the file is damaged or truncated)");
   }
   In b(body, what);
-  b.raw(sizeof kMagic, "magic");
+  char magic_again[sizeof kMagic];
+  b.raw(magic_again, sizeof kMagic, "magic");
   b.u32("version");
   b.u32("flags");
   Trace t;

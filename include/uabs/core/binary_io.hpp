@@ -1,8 +1,9 @@
 #pragma once
 /// \file binary_io.hpp
 /// Little-endian binary records with a magic tag and a format version, for parameter
-/// vectors (checkpoints) and stored experience. Readers check the tag, the version and
-/// the length, and name the file when anything is off.
+/// vectors (checkpoints), stored experience and traffic traces. Readers check the tag,
+/// the version and the length, and name the file when anything is off. Values are written
+/// in the host's byte order: the formats assume a little-endian host.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 
 namespace uabs {
 
@@ -28,8 +30,11 @@ class ByteWriter {
     put(static_cast<std::uint32_t>(s.size()));
     bytes_.append(s.data(), s.size());
   }
+  void reserve(std::size_t n) { bytes_.reserve(n); }
   const std::string& bytes() const noexcept { return bytes_; }
   std::size_t size() const noexcept { return bytes_.size(); }
+  /// Hands the buffer over (the writer is empty afterwards).
+  std::string release() noexcept { return std::move(bytes_); }
 
  private:
   std::string bytes_;
@@ -60,6 +65,9 @@ class ByteReader {
   std::size_t pos_ = 0;
   std::string source_;
 };
+
+/// FNV-1a 64 hash (checksums and file names).
+std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept;
 
 /// A parameter vector theta on disk ("UABSVEC1", version 1, n, n doubles); atomic write.
 void writeVectorFile(const std::filesystem::path& path, const Eigen::VectorXd& v);

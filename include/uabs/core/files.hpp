@@ -1,6 +1,7 @@
 #pragma once
 /// \file files.hpp
-/// Crash-safe file output: atomic whole-file replacement and append-only JSON Lines.
+/// Crash-safe file output: atomic whole-file replacement, fsync and crash-safe moves, and
+/// append-only JSON Lines.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,13 @@ std::string readFile(const std::filesystem::path& path);
 
 /// Creates a folder and its parents; throws IoError naming it.
 void makeDirectories(const std::filesystem::path& path);
+
+/// fsyncs a file or folder (no error if it cannot be opened).
+void syncPath(const std::filesystem::path& path);
+
+/// Moves a file (rename; across file systems: copy, fsync, rename, unlink); creates the
+/// target's folder. Throws IoError naming the files.
+void moveFile(const std::filesystem::path& from, const std::filesystem::path& to);
 
 /// Appends JSON objects as lines. Each line goes to the kernel in one write(2), so a
 /// killed process never leaves half a line behind its last complete line; on open, a

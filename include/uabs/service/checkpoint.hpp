@@ -64,7 +64,4 @@ std::optional<Eigen::VectorXd> checkpointInitialisation(const CheckpointInfo& in
 /// Removes every version but the current one (and leftover .tmp folders).
 void pruneCheckpoints(const std::filesystem::path& state, int keep_version);
 
-/// fsyncs a file or folder (no error if it cannot be opened).
-void syncPath(const std::filesystem::path& path);
-
 }  // namespace uabs::service

@@ -35,7 +35,4 @@ std::optional<TakenName> parseTakenName(const std::string& file_name);
 /// "<seq>-<name>" with seq zero-padded to 6 digits (names in tasks/ and failed/).
 std::string seqName(int seq, const std::string& name);
 
-/// Moves a file (rename; across file systems: copy, fsync, rename, unlink).
-void moveFile(const std::filesystem::path& from, const std::filesystem::path& to);
-
 }  // namespace uabs::service

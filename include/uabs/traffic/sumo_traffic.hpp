@@ -25,6 +25,9 @@
 /// safe: a second embedded source that starts while one is live throws SimulationError
 /// (use backend traci for several simulations at once). libtraci is not thread safe
 /// either: use all TraCI sources of a process from one thread at a time.
+///
+/// The task streams over a scenario (makeSumoTaskStream, ...) are declared in
+/// sumo_task_stream.hpp, included here.
 
 #include <cstdint>
 #include <memory>
@@ -33,6 +36,7 @@
 
 #include "uabs/traffic/live_view.hpp"
 #include "uabs/traffic/sumo_config.hpp"
+#include "uabs/traffic/sumo_task_stream.hpp"
 #include "uabs/traffic/synthetic_demand.hpp"
 #include "uabs/traffic/trace.hpp"
 #include "uabs/traffic/traffic_source.hpp"
@@ -139,37 +143,5 @@ std::string trafficKey(const SumoTrafficConfig& config);
 /// next to it (<net_file>.log). Throws SimulationError with netconvert's errors, or after
 /// `timeout_s`.
 void convertOsm(const std::string& osm_file, const std::string& net_file, double timeout_s = 300.0);
-
-/// Reads the net of a scenario through SUMO (edges, boundary). Starts and closes its own
-/// simulation (with the configured backend).
-NetInfo readNetInfo(const SumoConfig& sumo);
-
-/// The paper's urban task stream on a scenario: K synthetic tasks from one seed, routed by
-/// SUMO (one short simulation is started for the routing and closed again).
-std::vector<SyntheticTask> generateSyntheticTasks(const SumoConfig& sumo, const SyntheticDemandConfig& demand, int k,
-                                                  std::uint64_t seed);
-
-/// One task of a stream: tau_0 (area, p_u[0], p_msg, ground users) and its traffic.
-struct SumoTask {
-  SyntheticTask task;         ///< area, uabs_start, p_msg; demand empty for GroundUsers::Scenario
-  SumoTrafficConfig traffic;  ///< what makeSumoTraffic(traffic, T) needs
-};
-
-/// The K tasks of a stream. Synthetic: read from `tasks_file` if it exists, else generated
-/// (routed by SUMO) and written there. Scenario: task i samples the scenario's vehicles at
-/// the penetration rate with selection seed deriveSeed(seed, i) and draws p_u[0] and p_msg.
-/// The area: traffic.area, else area_size centred in the net, else the net boundary.
-std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config);
-
-/// What a run's logs record about a task: index, seed, G, area, p_u[0], p_msg, scenario,
-/// penetration rate, seed policy and SUMO seed, mode, backend.
-config::Json taskDescription(const SumoTask& task);
-
-/// An area of size w x h centred in `net` (clipped to it).
-Area centredArea(const Area& net, double w, double h);
-
-/// The SumoTrafficConfig of one synthetic task over a scenario: demand, area, name; the
-/// rest from `base` (its penetration rate is left as is, so background stays background).
-SumoTrafficConfig synthesizedTaskConfig(const SumoTrafficConfig& base, const SyntheticTask& task);
 
 }  // namespace uabs::traffic

@@ -182,7 +182,4 @@ std::unique_ptr<TrafficSource> makeRecordReplay(std::shared_ptr<LiveFactory> liv
 /// The file name a cached trace gets: "<hash of key>-seed<sumo_seed>-T<steps>.uabstrace".
 std::string traceFileName(std::string_view key, std::uint64_t sumo_seed, int steps);
 
-/// FNV-1a 64 hash (used for the checksum and for file names).
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL) noexcept;
-
 }  // namespace uabs::traffic

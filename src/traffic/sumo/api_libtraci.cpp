@@ -1,8 +1,119 @@
-// SUMO over TraCI: the one Api implementation compiled against libtraci.
+// SUMO over TraCI: the one Api implementation compiled against libtraci, and its TraCI-only members.
 #include <libsumo/libtraci.h>
 
 #include "api_impl.inc"
 
 namespace uabs::traffic::sumo_detail {
+
+namespace {
+
+void ApiImpl::subscribeSimulation() {
+  call("subscribe to departures", [&] {
+    S::Simulation::subscribe(std::vector<int>{libsumo::VAR_DEPARTED_VEHICLES_IDS, libsumo::VAR_ARRIVED_VEHICLES_IDS});
+  });
+  if (c_.context_positions) {
+    call("context subscription", [&] {
+      const auto junctions = S::Junction::getIDList();
+      if (junctions.empty()) throw SimulationError(c_.owner + ": the net has no junction for the context subscription");
+      context_junction_ = junctions.front();
+      const auto b = S::Simulation::getNetBoundary();
+      const double reach = 2.0 * std::hypot(b.value[1].x - b.value[0].x, b.value[1].y - b.value[0].y) + 1000.0;
+      S::Junction::subscribeContext(context_junction_, libsumo::CMD_GET_VEHICLE_VARIABLE, reach,
+                                    std::vector<int>{libsumo::VAR_POSITION});
+    });
+  }
+}
+
+void ApiImpl::launch(const std::vector<std::string>& args) {
+  const SumoConfig& cfg = c_.config;
+  traci_.startServer(args);
+  traci_.beginHandshake(traci_.port(), cfg.connect_timeout_s, "the TraCI handshake");
+  try {
+    S::Simulation::init(traci_.port(), 3, "localhost", traci_.label());
+    traci_.disarm();
+  } catch (...) {
+    traci_.disarm();
+    open_ = true;  // so that rethrow's message is complete; close() below cleans up
+    traci_.markDead();
+    try {
+      rethrow("connect to port " + std::to_string(traci_.port()));
+    } catch (...) {
+      close();
+      throw;
+    }
+  }
+  traci_.findSocket();
+  if (cfg.num_clients > 1) {
+    open_ = true;
+    call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
+  }
+}
+
+void ApiImpl::connect() {
+  const SumoConfig& cfg = c_.config;
+  traci_.beginHandshake(cfg.port, cfg.connect_timeout_s + 2.0, "the connection to " + cfg.host + ":" + std::to_string(cfg.port));
+  const int retries = std::max(0, static_cast<int>(std::ceil(cfg.connect_timeout_s)) - 1);
+  try {
+    S::Simulation::init(cfg.port, retries, cfg.host, traci_.label());
+    traci_.disarm();
+  } catch (const std::exception& e) {
+    traci_.disarm();
+    throw SimulationError(c_.owner + ": cannot connect to a SUMO TraCI server at " + cfg.host + ":" + std::to_string(cfg.port) +
+                          " within " + numberText(cfg.connect_timeout_s) + " s (sumo.connect_timeout_s): " + e.what());
+  }
+  traci_.findSocket();
+  open_ = true;
+  call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
+}
+
+void ApiImpl::subscribedDepartures(std::vector<std::string>& departed, std::vector<std::string>& arrived) {
+  call("departed/arrived lists", [&] {
+    departed.clear();
+    arrived.clear();
+    const auto results = S::Simulation::getSubscriptionResults();
+    for (const auto& [var, value] : results) {
+      const auto* list = dynamic_cast<const libsumo::TraCIStringList*>(value.get());
+      if (!list) continue;
+      if (var == libsumo::VAR_DEPARTED_VEHICLES_IDS) departed = list->value;
+      if (var == libsumo::VAR_ARRIVED_VEHICLES_IDS) arrived = list->value;
+    }
+  });
+}
+
+void ApiImpl::subscribedPositions(const std::vector<const std::string*>& vehicles, std::vector<Vec2>& out) {
+  if (c_.context_positions) {
+    call("vehicle positions (context subscription)", [&] {
+      const auto all = S::Junction::getContextSubscriptionResults(context_junction_);
+      for (std::size_t k = 0; k < vehicles.size(); ++k) {
+        // Not in range: not on the road this step (the range covers the whole net).
+        out[k] = Vec2(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN());
+        const auto it = all.find(*vehicles[k]);
+        if (it == all.end()) continue;
+        const auto var = it->second.find(libsumo::VAR_POSITION);
+        if (var == it->second.end()) continue;
+        if (const auto* p = dynamic_cast<const libsumo::TraCIPosition*>(var->second.get())) out[k] = positionOf(*p);
+      }
+    });
+    return;
+  }
+  call("vehicle positions", [&] {
+    const auto all = S::Vehicle::getAllSubscriptionResults();
+    for (std::size_t k = 0; k < vehicles.size(); ++k) {
+      out[k] = Vec2(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN());
+      const auto it = all.find(*vehicles[k]);
+      if (it == all.end()) {
+        out[k] = Vec2(std::numeric_limits<double>::infinity(), 0.0);  // the subscription ended: the vehicle is gone
+        continue;
+      }
+      const auto var = it->second.find(libsumo::VAR_POSITION);
+      if (var == it->second.end()) continue;
+      if (const auto* p = dynamic_cast<const libsumo::TraCIPosition*>(var->second.get())) out[k] = positionOf(*p);
+    }
+  });
+}
+
+}  // namespace
+
 std::unique_ptr<Api> makeTraciApi(const Connection& connection) { return std::make_unique<ApiImpl>(connection); }
+
 }  // namespace uabs::traffic::sumo_detail

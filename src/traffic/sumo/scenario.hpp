@@ -11,22 +11,9 @@
 #include <vector>
 
 #include "uabs/traffic/sumo_config.hpp"
+#include "xml_scan.hpp"
 
 namespace uabs::traffic::sumo_detail {
-
-/// One element of an XML file (start or empty-element tag).
-struct XmlElement {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> attributes;
-  int depth = 0;  ///< 0 = the root element
-  int line = 1;
-  const std::string* attribute(std::string_view key) const;
-};
-
-/// Scans XML text into its elements (a small, strict reader: tags, attributes, comments,
-/// processing instructions, CDATA, DOCTYPE, the five predefined entities and character
-/// references). Throws ConfigError naming `file` and the line on malformed XML.
-std::vector<XmlElement> scanXml(std::string_view text, const std::string& file);
 
 /// The options of a .sumocfg, by long name, with the section they are in.
 struct SumoCfg {

@@ -1,0 +1,141 @@
+// The TraCI connection outside the SUMO calls: server launch, ports, sockets, watchdog, lost-connection text.
+#include "traci_connection.hpp"
+
+#include <sys/socket.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "internal.hpp"
+#include "uabs/core/error.hpp"
+
+namespace uabs::traffic::sumo_detail {
+
+namespace {
+std::atomic<int> g_label_counter{0};
+}  // namespace
+
+TraciConnection::TraciConnection(const Connection& c) : c_(c) {
+  label_ = "uabs-" + std::to_string(++g_label_counter);
+  ignoreSigpipe();
+}
+
+void TraciConnection::startServer(const std::vector<std::string>& args) {
+  const SumoConfig& cfg = c_.config;
+  const auto deadline_after = std::chrono::duration<double>(cfg.connect_timeout_s);
+  for (int attempt = 0;; ++attempt) {
+    port_ = cfg.port != 0 ? cfg.port : freeTcpPort();
+    std::vector<std::string> full = args;
+    full.insert(full.end(), {"--remote-port", std::to_string(port_), "--num-clients", std::to_string(cfg.num_clients)});
+    server_.emplace(c_.binary_path, full, c_.run_dir, c_.server_log);
+    const auto deadline = std::chrono::steady_clock::now() + deadline_after;
+    bool listening = false;
+    while (!listening) {
+      if (isListening(port_)) {
+        listening = true;
+        break;
+      }
+      if (!server_->alive()) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        server_->kill();
+        server_->stop(std::chrono::milliseconds(1000));
+        const std::string tail = server_->logTail(6);
+        server_.reset();
+        throw SimulationError(c_.owner + ": " + c_.binary_path + " did not listen on port " + std::to_string(port_) + " within " +
+                              numberText(cfg.connect_timeout_s) + " s (sumo.connect_timeout_s); it was killed" +
+                              (tail.empty() ? std::string() : "; last lines of " + c_.server_log + ":\n" + tail));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    if (listening) break;
+    const std::string tail = server_->logTail(8);
+    const std::string exit_text = server_->exitText();
+    server_.reset();
+    const bool port_taken = tail.find("ddress already in use") != std::string::npos || tail.find("bind") != std::string::npos;
+    if (port_taken && cfg.port == 0 && attempt < 3) continue;  // lost a race for the free port: try another
+    std::string text = c_.owner + ": " + c_.binary_path + " ended before accepting a connection (" + exit_text + ")";
+    const std::string errors = errorMessages(fileText(c_.server_log));
+    if (!errors.empty()) text += " [SUMO: " + errors + "]";
+    if (!tail.empty()) text += "; last lines of " + c_.server_log + ":\n" + tail;
+    throw SimulationError(text);
+  }
+}
+
+void TraciConnection::beginHandshake(int port, double seconds, const std::string& what) {
+  port_ = port;
+  before_ = socketFds();
+  arm(seconds, what);
+}
+
+void TraciConnection::findSocket() {
+  for (const int fd : socketFds())
+    if (before_.count(fd) == 0 && peerPort(fd) == port_) sock_fd_ = fd;
+}
+
+void TraciConnection::arm(double seconds, const std::string& what) { watchdog_.arm(seconds, [this] { cut(); }, what); }
+
+void TraciConnection::disarm() { watchdog_.disarm(); }
+
+void TraciConnection::cut() {
+  if (server_) {
+    server_->kill();
+  } else if (sock_fd_ >= 0) {
+    ::shutdown(sock_fd_, SHUT_RDWR);
+  } else {
+    // Connecting: shut down the sockets that appeared since the connect began.
+    for (const int fd : socketFds())
+      if (before_.count(fd) == 0) ::shutdown(fd, SHUT_RDWR);
+  }
+}
+
+std::string TraciConnection::lost(const std::string& what, const std::string& message) {
+  std::string text;
+  dead_ = true;
+  // A killed server resets the connection a moment before it can be reaped.
+  if (server_ && !watchdog_.fired())
+    for (int k = 0; k < 100 && server_->alive(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (watchdog_.fired()) {
+    text = c_.owner + ": " + describe() + ": no answer to " + watchdog_.what() + " within " + numberText(watchdog_.seconds()) +
+           " s (sumo.step_timeout_s / connect_timeout_s); " +
+           (server_ ? std::string("the server was killed") : std::string("the connection was shut down"));
+  } else if (server_ && !server_->alive()) {
+    text = c_.owner + ": " + describe() + " died during " + what + " (" + server_->exitText() + ")";
+  } else {
+    text = c_.owner + ": " + describe() + ": connection lost during " + what + ": " + message;
+  }
+  if (server_) {
+    const std::string tail = server_->logTail(6);
+    if (!tail.empty()) text += "; last lines of " + c_.server_log + ":\n" + tail;
+  }
+  dead_text_ = text;
+  return text;
+}
+
+void TraciConnection::stopServer() noexcept {
+  if (server_) {
+    if (c_.config.gui.enabled && c_.config.gui.keep_open) {
+      server_.reset();
+    } else {
+      server_->stop(std::chrono::milliseconds(5000));
+      server_.reset();
+    }
+  }
+  sock_fd_ = -1;
+}
+
+int TraciConnection::pid() const { return server_ ? static_cast<int>(server_->pid()) : 0; }
+
+std::string TraciConnection::describe() const {
+  std::string s = "traci ";
+  if (c_.config.server == SumoServer::Launch) {
+    s += std::filesystem::path(c_.binary_path).filename().string() + "@localhost:" + std::to_string(port_);
+    if (server_) s += " (pid " + std::to_string(server_->pid()) + ")";
+  } else {
+    s += "server " + c_.config.host + ":" + std::to_string(c_.config.port);
+  }
+  return s;
+}
+
+}  // namespace uabs::traffic::sumo_detail
