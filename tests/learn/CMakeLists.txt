@@ -1,2 +1,2 @@
-uabs_add_test(test_learn SOURCES test_reinforce.cpp test_comps_gradient.cpp test_methods.cpp test_experience_store.cpp
+uabs_add_test(test_learn SOURCES test_reinforce.cpp test_comps_gradient.cpp test_methods.cpp test_experience_store.cpp test_centroid.cpp
   LIBS uabs_learn)

@@ -30,7 +30,7 @@ struct TaskRecord {
   std::string source;            ///< "spool" or "generator"
   std::string name;              ///< the file name as dropped (spool), or "generator-<g>"
   std::string file;              ///< where the task file sits while the task is pending
-  std::string kind;              ///< task kind (task_files.hpp)
+  std::string kind;              ///< task kind (tasks/task_kinds.hpp)
   int generator_index = -1;      ///< g for generator tasks
   TaskStatus status = TaskStatus::Queued;
   int attempts = 0;              ///< attempts started
