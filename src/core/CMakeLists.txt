@@ -1,4 +1,4 @@
-add_library(uabs_core STATIC binary_io.cpp build_info.cpp config_fields.cpp files.cpp progress.cpp)
+add_library(uabs_core STATIC binary_io.cpp build_info.cpp config_fields.cpp files.cpp progress.cpp utf8.cpp)
 add_custom_target(uabs_git_describe
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/git_describe.hpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/git_describe.cmake

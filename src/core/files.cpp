@@ -112,8 +112,14 @@ JsonlWriter& JsonlWriter::operator=(JsonlWriter&& other) noexcept {
   return *this;
 }
 
-void JsonlWriter::write(const nlohmann::ordered_json& line) { writeRaw(line.dump()); }
-void JsonlWriter::write(const nlohmann::json& line) { writeRaw(line.dump()); }
+// Invalid UTF-8 (bytes from a user's file) is replaced, never thrown on: a log line always
+// gets written, and always parses.
+void JsonlWriter::write(const nlohmann::ordered_json& line) {
+  writeRaw(line.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+void JsonlWriter::write(const nlohmann::json& line) {
+  writeRaw(line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
 
 void JsonlWriter::writeRaw(std::string_view line) {
   if (fd_ < 0) throw IoError(path_.string() + ": write to a closed log");

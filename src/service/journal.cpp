@@ -65,6 +65,7 @@ void applyLine(std::map<int, TaskRecord>& tasks, const Json& j, int& next_seq, i
   } else if (event == "aborted") {
     if (r.status == TaskStatus::Running) r.status = TaskStatus::Queued;
     if (j.value("cause", "") == "simulation") r.simulation_failures += 1;
+    if (j.value("cause", "") == "crash") r.crashes += 1;
   } else if (event == "done") {
     r.status = TaskStatus::Done;
     r.completed_attempt = j.value("attempt", "");
@@ -135,6 +136,8 @@ void Journal::queued(TaskRecord r) {
   Json j{{"event", "queued"}, {"seq", r.seq}, {"source", r.source}, {"name", r.name}, {"kind", r.kind}};
   if (!r.file.empty()) j["file"] = r.file;
   if (r.generator_index >= 0) j["generator_index"] = r.generator_index;
+  if (r.note.is_object())
+    for (auto it = r.note.begin(); it != r.note.end(); ++it) j[it.key()] = it.value();
   append(std::move(j));
 }
 

@@ -14,12 +14,15 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
+#include "uabs/core/utf8.hpp"
 #include "uabs/service/checkpoint.hpp"
+#include "uabs/service/crash_guard.hpp"
 #include "uabs/service/experiment.hpp"
 #include "uabs/service/journal.hpp"
 #include "uabs/service/method_factory.hpp"
 #include "uabs/service/run_logs.hpp"
 #include "uabs/service/spool.hpp"
+#include "uabs/service/spool_guard.hpp"
 #include "uabs/service/state_lock.hpp"
 #include "uabs/service/task_files.hpp"
 
@@ -169,7 +172,7 @@ class Service {
       std::optional<int> next = nextPending();
       if (!next && generator_ && generatorLeft()) next = queueGeneratorTask();
       if (!next) {
-        if (o_.exit_when_idle) break;
+        if (o_.exit_when_idle && !spoolHasSettlingFiles(spool_, o_.settle_s)) break;  // else wait for it
         if (!idle_logged) spdlog::info("serve: idle, waiting for task files in {}", spool_.string());
         idle_logged = true;
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_s));
@@ -199,6 +202,7 @@ class Service {
 
   // ---- start-up -------------------------------------------------------------------------
   void recover() {
+    removeStaleTemporaries(state_);
     const auto current = currentCheckpoint(state_);
     if (current) {
       ckpt_ = *current;
@@ -221,25 +225,36 @@ class Service {
         journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
       }
     }
+    result_.failed += failCrashLoops(journal_, state_, spool_, o_.retries);
     // A failure whose reason was written but not journaled (stopped in between): finish it.
     for (const auto& [seq, r] : journal_.tasks()) {
       const fs::path reason = state_ / "failed" / (seqName(seq, r.name) + ".reason.json");
       if (r.status == TaskStatus::Done || r.status == TaskStatus::Failed || !fs::exists(reason)) continue;
-      if (!r.file.empty() && fs::exists(r.file)) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
+      if (!r.file.empty() && entryExists(r.file)) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
       journal_.failed(seq, config::loadJsonFile(reason.string()));
     }
     // Files of finished tasks still in the spool (stopped between the journal line and the move).
     for (const auto& [seq, r] : journal_.tasks()) {
-      if (r.file.empty() || !fs::exists(r.file)) continue;
+      if (r.file.empty() || !entryExists(r.file)) continue;
       if (r.status == TaskStatus::Done) moveFile(r.file, state_ / "tasks" / seqName(seq, r.name));
       if (r.status == TaskStatus::Failed) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
     }
-    // Files taken but not yet journaled (stopped between the rename and the journal line).
+    // A file taken but not yet journaled (stopped between the rename and the journal
+    // line): only the next sequence number can be one. Other unjournaled taken names are
+    // a user's files (dot files are never task files): left alone, the numbers go on.
+    const int next_seq = journal_.nextSeq();
     for (const auto& e : fs::directory_iterator(spool_)) {
       const auto t = parseTakenName(e.path().filename().string());
-      if (!t || journal_.find(t->seq) != nullptr) continue;
-      journal_.reserveSeq(t->seq);
-      queueFile(t->seq, t->name, e.path());
+      if (!t) continue;
+      const TaskRecord* known = journal_.find(t->seq);
+      if (known != nullptr && known->file == e.path().string()) continue;
+      if (known == nullptr && t->seq == next_seq) {
+        journal_.reserveSeq(t->seq);
+        queueFile(t->seq, t->name, e.path());
+      } else {
+        spdlog::warn("serve: {} in the spool was not taken by this service (not in the journal): ignored",
+                     escapedName(e.path().filename().string()));
+      }
     }
     if (!current) {
       buildMethod();
@@ -262,8 +277,9 @@ class Service {
   }
 
   // ---- queue ----------------------------------------------------------------------------
-  void queueFile(int seq, const std::string& name, const fs::path& taken) {
+  void queueFile(int seq, const std::string& name, const fs::path& taken, const config::Json& note = {}) {
     TaskRecord r;
+    r.note = note;
     r.seq = seq;
     r.source = "spool";
     r.name = name;
@@ -281,13 +297,20 @@ class Service {
         continue;
       }
       const int seq = journal_.nextSeq();
-      const fs::path taken = spool_ / takenName(seq, f.name);
+      config::Json note;
+      const std::string name = storedSpoolName(f.name, &note);  // valid UTF-8, fits NAME_MAX
+      const fs::path taken = spool_ / takenName(seq, name);
       std::error_code ec;
       fs::rename(f.path, taken, ec);
-      if (ec) continue;  // gone meanwhile
+      if (ec) {  // gone meanwhile, or cannot be renamed
+        if (ec != std::errc::no_such_file_or_directory && ignored_.insert(f.name).second)
+          spdlog::error("serve: cannot take {}: {}", escapedName(f.name), ec.message());
+        continue;
+      }
       syncPath(spool_);
       journal_.reserveSeq(seq);
-      queueFile(seq, f.name, taken);
+      if (note.is_object()) spdlog::warn("serve: {} is kept as {}", escapedName(f.name), name);
+      queueFile(seq, name, taken, note);
     }
   }
 
@@ -332,6 +355,7 @@ class Service {
     c.realtime = o_.realtime;
     std::error_code ec;
     fs::remove_all(c.work, ec);
+    requireRegularTaskFile(r.file, r.name);
     if (!fs::exists(r.file)) throw ConfigError(r.name, "", "the task file is gone from the spool (" + r.file + ")");
     return kinds_.load(c);
   }
@@ -340,6 +364,7 @@ class Service {
     const TaskRecord rec = *journal_.find(seq);
     const int index = journal_.doneCount();
     const std::string attempt = journal_.started(seq, index);
+    abortIfTestCrashTask(rec.name);
     const auto t0 = Clock::now();
     const int N = settings_.config.experiment.episodes;
     Phase phase = Phase::Prepare;
@@ -464,7 +489,8 @@ class Service {
     j["kind"] = r.kind;
     j["error"] = type;
     j["field"] = field;
-    j["message"] = message;
+    j["message"] = sanitizeUtf8(message);
+    addTaskNotes(j, state_ / "work" / seqName(r.seq, "").substr(0, 6));
     return j;
   }
 
@@ -474,8 +500,8 @@ class Service {
     reason["time"] = utcNow();
     const std::string base = seqName(seq, rec.name);
     if (!rec.file.empty()) reason["kept_as"] = (state_ / "failed" / base).string();
-    writeFileAtomic(state_ / "failed" / (base + ".reason.json"), reason.dump(2) + "\n");
-    if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "failed" / base);
+    writeFileAtomic(state_ / "failed" / (base + ".reason.json"), safeDump(reason, 2) + "\n");
+    if (!rec.file.empty() && entryExists(rec.file)) moveFile(rec.file, state_ / "failed" / base);
     journal_.failed(seq, reason);
     ++result_.failed;
     spdlog::error("serve: task {} ({}) failed: {}", seq, rec.name, reason.value("message", ""));

@@ -41,8 +41,10 @@ std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s) {
   for (const auto& e : fs::directory_iterator(spool, ec)) {
     const std::string name = e.path().filename().string();
     if (isInProgressName(name)) continue;
+    // lstat: a symbolic link is taken as the link (and failed: it is never followed);
+    // FIFOs, sockets and devices are taken to fail with a reason; folders stay.
     struct stat st {};
-    if (::stat(e.path().c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (::lstat(e.path().c_str(), &st) != 0 || S_ISDIR(st.st_mode)) continue;
     const std::int64_t mtime = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
     if (settle_ns > 0 && now - mtime < settle_ns) continue;
     const std::int64_t ctime = static_cast<std::int64_t>(st.st_ctim.tv_sec) * 1000000000LL + st.st_ctim.tv_nsec;
@@ -83,6 +85,23 @@ void moveFile(const fs::path& from, const fs::path& to) {
     return;
   }
   if (ec != std::errc::cross_device_link) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
+  // Across file systems, what was there moves, never what it points to: a symbolic link
+  // is made again as a link, a FIFO as a FIFO.
+  struct stat st {};
+  if (::lstat(from.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    fs::remove(to, ec);
+    if (S_ISLNK(st.st_mode)) {
+      fs::create_symlink(fs::read_symlink(from), to, ec);
+    } else if (S_ISFIFO(st.st_mode)) {
+      if (::mkfifo(to.c_str(), st.st_mode & 0777) != 0) ec = std::error_code(errno, std::generic_category());
+    } else {
+      ec = std::make_error_code(std::errc::not_supported);
+    }
+    if (ec) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
+    syncPath(to.parent_path());
+    fs::remove(from, ec);
+    return;
+  }
   const fs::path tmp = to.string() + ".tmp";
   fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
   if (ec) throw IoError(from.string() + ": cannot copy to " + tmp.string() + ": " + ec.message());

@@ -11,7 +11,9 @@
 #include "uabs/env/sumo_task_stream.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/service/crash_guard.hpp"
 #include "uabs/service/task_files.hpp"
+#include "uabs/service/task_policy.hpp"
 #include "uabs/traffic/sumo_config.hpp"
 #include "uabs/traffic/sumo_traffic.hpp"
 
@@ -124,6 +126,7 @@ std::uint64_t taskSeed(const TaskFileContext& c) { return deriveSeed(0x5E9, stat
 
 env::TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
   if (body == nullptr) throw ConfigError(c.file.string(), "", "a sumo task is a JSON file");
+  rejectOperatorOnlyFields(*body, c.name);  // binary, output locations, free SUMO arguments
   // The scenario goes into traffic.sumo before parsing, so that SumoConfig's own checks
   // (which need a scenario) see it.
   Json j = *body;
@@ -142,6 +145,7 @@ env::TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
     (isNet(f.scenario) ? sumo.net_file : sumo.sumocfg) = p.string();
   }
   traffic::resolvePaths(sumo, c.folder);
+  noteNetVersion(c.name, sumo, c.work);  // a net from a newer SUMO: warn, and say so if it fails
   f.stream.seed = f.seed.value_or(taskSeed(c));
   const std::string label = !sumo.sumocfg.empty() ? sumo.sumocfg : sumo.net_file;
   return sumoTask(c, f.stream, f.task, f.id, "sumo", label);
@@ -150,6 +154,7 @@ env::TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
 env::TaskInstance loadSumocfg(const TaskFileContext& c, const Json*) {
   traffic::SumoTaskStreamConfig stream;
   stream.traffic.sumo.sumocfg = c.file.string();
+  noteNetVersion(c.name, stream.traffic.sumo, c.work);
   stream.seed = taskSeed(c);
   return sumoTask(c, stream, Json(), "", "sumocfg", c.name);
 }

@@ -14,9 +14,11 @@ target_link_libraries(uabs_traffic PUBLIC uabs_core PRIVATE uabs_warnings)
 add_library(uabs_sumo STATIC
   sumo/api_libsumo.cpp
   sumo/api_libtraci.cpp
+  sumo/net_version.cpp
   sumo/process.cpp
   sumo/scenario.cpp
   sumo/sumo_traffic.cpp)
+find_package(ZLIB REQUIRED)
 target_link_libraries(uabs_sumo
   PUBLIC uabs_traffic uabs_radio
-  PRIVATE SUMO::libsumocpp SUMO::libtracicpp Threads::Threads uabs_warnings)
+  PRIVATE SUMO::libsumocpp SUMO::libtracicpp Threads::Threads ZLIB::ZLIB uabs_warnings)

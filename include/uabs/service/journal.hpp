@@ -35,11 +35,13 @@ struct TaskRecord {
   TaskStatus status = TaskStatus::Queued;
   int attempts = 0;              ///< attempts started
   int simulation_failures = 0;   ///< attempts aborted because the simulation failed
+  int crashes = 0;               ///< attempts that ended with the process (found running on restart)
   std::string attempt;           ///< id of the last attempt started
   std::string completed_attempt; ///< id of the attempt whose results count (done)
   int index = -1;                ///< stream position i (tasks done before it) of the completed attempt
   config::Json failure;          ///< reason (failed)
   config::Json result;           ///< summary of the completed attempt (mean packets, ...)
+  config::Json note;             ///< extra fields of the queued line (e.g. name_utf8, original_name)
 };
 
 /// "2024-05-01T12:00:00.123Z"
@@ -65,7 +67,8 @@ class Journal {
   void queued(TaskRecord r);
   /// Appends `started`; returns the new attempt id.
   std::string started(int seq, int index);
-  /// `cause` "simulation" counts towards the retry limit; "signal" and "crash" do not.
+  /// `cause` "simulation" counts towards the retry limit, "crash" towards the crash limit
+  /// (crash_guard.hpp); "signal" towards none.
   void aborted(int seq, const std::string& reason, const std::string& cause);
   void done(int seq, const std::string& attempt, int index, const config::Json& result);
   void failed(int seq, const config::Json& reason);

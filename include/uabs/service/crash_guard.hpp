@@ -1,0 +1,42 @@
+#pragma once
+/// \file crash_guard.hpp
+/// Tasks that kill the service process (a SUMO abort, a segfault, the OOM killer) must
+/// not loop forever: on restart the journal shows their attempt as running with no end
+/// (recorded as aborted with cause "crash"); a task with `retries` + 1 such attempts goes
+/// to failed/ with cause "crash", and the queue moves on. Also the notes a task's loader
+/// leaves for its failure reason (e.g. a net written by a newer SUMO), and a test-only
+/// way to make a task abort the process.
+
+#include <filesystem>
+#include <string>
+
+#include "uabs/core/config_fields.hpp"
+#include "uabs/service/journal.hpp"
+#include "uabs/traffic/sumo_config.hpp"
+
+namespace uabs::service {
+
+/// Fails every queued task of `journal` whose crashed attempts reached `retries` + 1:
+/// writes failed/<seq>-<name>.reason.json (cause "crash", attempts, crashes, the last
+/// lines of its logs in work/<seq>/), moves its file from the spool to failed/ and
+/// journals it. Returns how many it failed.
+int failCrashLoops(Journal& journal, const std::filesystem::path& state, const std::filesystem::path& spool,
+                   int retries);
+
+/// The last `lines` lines of the most recent *.log files under `folder` (SUMO's error
+/// and server logs), newest first: {"file": ..., "lines": [...]}.
+config::Json logTails(const std::filesystem::path& folder, int lines = 20);
+
+/// Test-only: aborts the process when the environment variable UABS_TEST_ABORT_TASK
+/// equals `task_name` (a task that crashes the service, for the crash-loop test).
+void abortIfTestCrashTask(const std::string& task_name);
+
+/// Checks the net of a SUMO task before it runs: a net written by a newer SUMO than the
+/// installed one is logged as a warning and noted in `work`/notes.json, so that a failure
+/// of the task says so with the fix (addTaskNotes).
+void noteNetVersion(const std::string& task_name, const traffic::SumoConfig& sumo, const std::filesystem::path& work);
+
+/// Adds what a task's loader noted (`work`/notes.json: "hint") to its failure reason.
+void addTaskNotes(config::Json& reason, const std::filesystem::path& work);
+
+}  // namespace uabs::service

@@ -1,0 +1,124 @@
+#include "uabs/service/crash_guard.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <vector>
+
+#include "uabs/core/files.hpp"
+#include "uabs/core/utf8.hpp"
+#include "uabs/service/spool.hpp"
+#include "uabs/service/spool_guard.hpp"
+#include "uabs/traffic/net_version.hpp"
+
+namespace uabs::service {
+
+namespace fs = std::filesystem;
+using config::Json;
+
+namespace {
+
+fs::path workOf(const fs::path& state, int seq) { return state / "work" / seqName(seq, "").substr(0, 6); }
+
+std::vector<std::string> lastLines(const fs::path& file, int n) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 64 * 1024);
+  in.seekg(from);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(sanitizeUtf8(line));
+  if (from > 0 && !lines.empty()) lines.erase(lines.begin());  // a cut first line
+  if (static_cast<int>(lines.size()) > n) lines.erase(lines.begin(), lines.end() - n);
+  return lines;
+}
+
+}  // namespace
+
+Json logTails(const fs::path& folder, int lines) {
+  Json out = Json::array();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return out;
+  std::vector<std::pair<fs::file_time_type, fs::path>> logs;
+  for (auto it = fs::recursive_directory_iterator(folder, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!it->is_regular_file(ec) || it->path().extension() != ".log" || it->file_size(ec) == 0) continue;
+    logs.emplace_back(it->last_write_time(ec), it->path());
+  }
+  std::sort(logs.begin(), logs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; k < logs.size() && k < 3; ++k)
+    out.push_back({{"file", sanitizeUtf8(logs[k].second.string())}, {"lines", lastLines(logs[k].second, lines)}});
+  return out;
+}
+
+int failCrashLoops(Journal& journal, const fs::path& state, const fs::path& spool, int retries) {
+  std::vector<int> looping;
+  for (const auto& [seq, r] : journal.tasks())
+    if (r.status == TaskStatus::Queued && r.crashes >= retries + 1) looping.push_back(seq);
+  for (int seq : looping) {
+    const TaskRecord r = *journal.find(seq);
+    const std::string base = seqName(seq, r.name);
+    Json reason{{"seq", seq}, {"source", r.source}, {"name", r.name}};
+    reason["file"] = r.source == "spool" ? (spool / r.name).string() : std::string();
+    if (r.generator_index >= 0) reason["generator_index"] = r.generator_index;
+    reason["kind"] = r.kind;
+    reason["error"] = "crash";
+    reason["cause"] = "crash";
+    reason["field"] = "";
+    reason["message"] = "the service process died during each of the " + std::to_string(r.crashes) +
+                        " attempts of this task (abort, crash, out of memory or kill -9; --retries " +
+                        std::to_string(retries) + " allows " + std::to_string(retries + 1) +
+                        "); it is not run again";
+    reason["attempts"] = r.attempts;
+    reason["crashes"] = r.crashes;
+    reason["logs"] = logTails(workOf(state, seq));
+    addTaskNotes(reason, workOf(state, seq));
+    reason["time"] = utcNow();
+    if (!r.file.empty()) reason["kept_as"] = (state / "failed" / base).string();
+    writeFileAtomic(state / "failed" / (base + ".reason.json"), safeDump(reason, 2) + "\n");
+    if (!r.file.empty() && entryExists(r.file)) moveFile(r.file, state / "failed" / base);
+    journal.failed(seq, reason);
+    spdlog::error("serve: task {} ({}) failed: it crashed the service in {} attempts; the queue moves on", seq, r.name,
+                  r.crashes);
+  }
+  return static_cast<int>(looping.size());
+}
+
+void abortIfTestCrashTask(const std::string& task_name) {
+  const char* name = std::getenv("UABS_TEST_ABORT_TASK");
+  if (name != nullptr && *name != '\0' && task_name == name) {
+    spdlog::critical("UABS_TEST_ABORT_TASK={}: aborting the process (test)", name);
+    std::abort();
+  }
+}
+
+void noteNetVersion(const std::string& task_name, const traffic::SumoConfig& sumo, const fs::path& work) {
+  const auto warning = traffic::newerNetWarning(sumo);
+  if (!warning) return;
+  spdlog::warn("serve: {}: {}", task_name, *warning);
+  try {
+    makeDirectories(work);
+    writeFileAtomic(work / "notes.json", safeDump(Json{{"hint", *warning}}, 2) + "\n");
+  } catch (const std::exception&) {
+  }
+}
+
+void addTaskNotes(Json& reason, const fs::path& work) {
+  std::error_code ec;
+  const fs::path f = work / "notes.json";
+  if (!fs::is_regular_file(f, ec)) return;
+  try {
+    const Json notes = config::loadJsonFile(f.string());
+    if (notes.contains("hint") && notes["hint"].is_string()) {
+      reason["hint"] = notes["hint"];
+      if (reason.contains("message") && reason["message"].is_string())
+        reason["message"] = reason["message"].get<std::string>() + " (" + notes["hint"].get<std::string>() + ")";
+    }
+  } catch (const std::exception&) {
+  }
+}
+
+}  // namespace uabs::service
