@@ -1,6 +1,7 @@
 #include "uabs/service/crash_guard.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -91,6 +92,8 @@ void abortIfTestCrashTask(const std::string& task_name) {
   const char* name = std::getenv("UABS_TEST_ABORT_TASK");
   if (name != nullptr && *name != '\0' && task_name == name) {
     spdlog::critical("UABS_TEST_ABORT_TASK={}: aborting the process (test)", name);
+    const rlimit no_core{0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
     std::abort();
   }
 }
