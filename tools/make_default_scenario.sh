@@ -29,6 +29,14 @@ strip_header() {
   python3 -c 'import re, sys; p = sys.argv[1]; s = open(p).read(); open(p, "w").write(re.sub(r"<!--.*?-->\s*", "", s, flags=re.S))' "$1"
 }
 
+# Drops the XML schema reference (xsi:noNamespaceSchemaLocation) of the root element:
+# SUMO looks a referenced schema up under $SUMO_HOME/data/xsd and, without SUMO_HOME (as
+# Debian's sumo package leaves it), fails with "invalid document structure". Without the
+# reference the files load in plain `sumo` / `sumo-gui`; the content is unchanged.
+strip_schema() {
+  python3 -c 'import re, sys; p = sys.argv[1]; s = open(p).read(); open(p, "w").write(re.sub(r"\s+xmlns:xsi=\"[^\"]*\"\s+xsi:noNamespaceSchemaLocation=\"[^\"]*\"", "", s, count=1))' "$1"
+}
+
 mkdir -p "$OUT"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
@@ -106,6 +114,7 @@ netconvert --node-files "$WORK/urban.nod.xml" --edge-files "$WORK/urban.edg.xml"
   --tls.default-type static --tls.cycle.time 60 --junctions.corner-detail 5 \
   --output.street-names false --no-warnings -o "$WORK/default.net.xml" >/dev/null
 strip_header "$WORK/default.net.xml"
+strip_schema "$WORK/default.net.xml"
 gzip -n -9 -c "$WORK/default.net.xml" >"$OUT/default.net.xml.gz"
 
 # 4. Background traffic: one hour of random trips, routed.
@@ -114,13 +123,14 @@ python3 "$SUMO_HOME/tools/randomTrips.py" -n "$WORK/default.net.xml" --seed 42 -
   --trip-attributes 'departLane="best" departSpeed="max"' \
   -o "$WORK/background.trips.xml" -r "$WORK/background.rou.xml" >/dev/null
 strip_header "$WORK/background.rou.xml"
+strip_schema "$WORK/background.rou.xml"
 gzip -n -9 -c "$WORK/background.rou.xml" >"$OUT/background.rou.xml.gz"
 
 # 5. The SUMO configuration.
 cat >"$OUT/default.sumocfg" <<'CFG'
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- uabs default scenario; made by tools/make_default_scenario.sh (do not edit by hand) -->
-<sumoConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/sumoConfiguration.xsd">
+<sumoConfiguration>
     <input>
         <net-file value="default.net.xml.gz"/>
         <route-files value="background.rou.xml.gz"/>
@@ -157,6 +167,11 @@ Made by \`tools/make_default_scenario.sh\` (deterministic; rerun it to regenerat
 - \`background.rou.xml.gz\`: $nveh background vehicles over one hour (randomTrips.py --seed 42 -p 2.5,
   fringe factor 3, trips of at least 300 m), routed by duarouter.
 - \`default.sumocfg\`: the two above, 1 s steps, 0 to 3600 s, no output files.
+
+The files name no XML schema (the tools' \`xsi:noNamespaceSchemaLocation\` attribute is
+removed; nothing else changes), so \`sumo -c default.sumocfg\` and \`sumo-gui -c
+default.sumocfg\` run as shipped, without \`SUMO_HOME\` (which Debian's sumo package does
+not set; with a schema reference SUMO then fails with "invalid document structure").
 
 Use it as \`sumo.sumocfg = "sumo_scenarios/default/default.sumocfg"\` (see docs/sumo.md).
 MD
