@@ -1,5 +1,6 @@
 #include "uabs/core/progress.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,6 +19,78 @@ void Progress::advance(std::uint64_t units, const std::string& detail) {
     last_print_ = now;
     print(detail, false);
   }
+}
+
+void Progress::expect(const std::string& key, std::uint64_t tasks, std::uint64_t episodes_per_task) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Kind& k = kinds_[key];
+  k.tasks_total += tasks;
+  k.units_total += tasks * episodes_per_task;
+  k.episodes_per_task = episodes_per_task;
+}
+
+void Progress::advance(const std::string& detail, const std::string& key, double gap_s, bool first_of_task) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Kind& k = kinds_[key];
+    k.units_done += 1;
+    if (gap_s >= 0) {
+      if (first_of_task) {
+        // The gap holds this episode too: count that part as an episode.
+        const double episode = k.episodes_timed > 0 ? k.episode_s / static_cast<double>(k.episodes_timed) : 0.0;
+        k.task_end_s += std::max(0.0, gap_s - episode);
+        k.episode_s += std::min(gap_s, episode);
+        k.task_ends_timed += 1;
+        if (k.episodes_timed > 0) k.episodes_timed += 1;
+      } else {
+        k.episode_s += gap_s;
+        k.episodes_timed += 1;
+      }
+    }
+  }
+  advance(1, detail);
+}
+
+double Progress::secondsLeft(double elapsed_s, bool* lower_bound) const {
+  if (lower_bound != nullptr) *lower_bound = false;
+  const double rate = elapsed_s > 0 ? static_cast<double>(done_) / elapsed_s : 0.0;
+  const double by_rate = rate > 0 && total_ > done_ ? static_cast<double>(total_ - done_) / rate : 0.0;
+  bool expected = false;
+  double worker_s = 0, episode_s = 0, end_s = 0;
+  std::uint64_t episodes = 0, ends = 0;
+  for (const auto& [key, k] : kinds_) {
+    expected |= k.tasks_total > 0;
+    worker_s += k.episode_s + k.task_end_s;
+    episode_s += k.episode_s;
+    end_s += k.task_end_s;
+    episodes += k.episodes_timed;
+    ends += k.task_ends_timed;
+  }
+  if (!expected || worker_s <= 0 || episodes == 0) {
+    if (lower_bound != nullptr) *lower_bound = expected && done_ < total_;
+    return by_rate;
+  }
+  // Worker time left, per kind, at its own measured costs (else all kinds' mean).
+  double left = 0;
+  bool unknown = false;
+  for (const auto& [key, k] : kinds_) {
+    if (k.tasks_total == 0) continue;
+    const double per_episode = k.episodes_timed > 0 ? k.episode_s / static_cast<double>(k.episodes_timed)
+                                                    : episode_s / static_cast<double>(episodes);
+    double per_end = 0;
+    if (k.task_ends_timed > 0)
+      per_end = k.task_end_s / static_cast<double>(k.task_ends_timed);
+    else if (ends > 0)
+      per_end = end_s / static_cast<double>(ends);
+    const std::uint64_t units_left = k.units_total > k.units_done ? k.units_total - k.units_done : 0;
+    const std::uint64_t tasks_done = k.episodes_per_task > 0 ? k.units_done / k.episodes_per_task : 0;
+    const std::uint64_t ends_left = k.tasks_total > tasks_done ? k.tasks_total - tasks_done : 0;
+    left += static_cast<double>(units_left) * per_episode + static_cast<double>(ends_left) * per_end;
+    unknown |= ends_left > 0 && k.task_ends_timed == 0;
+  }
+  if (lower_bound != nullptr) *lower_bound = unknown;
+  // Worker time to wall time: parallel workers (and time not measured) as so far.
+  return left * (elapsed_s / worker_s);
 }
 
 void Progress::finish(const std::string& detail) {
@@ -54,11 +127,12 @@ void Progress::print(const std::string& detail, bool final) {
                   static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_),
                   formatDuration(elapsed).c_str(), rate);
   } else {
-    const double left = rate > 0 && total_ > done_ ? static_cast<double>(total_ - done_) / rate : 0.0;
+    bool lower_bound = false;
+    const double left = secondsLeft(elapsed, &lower_bound);
     const double pct = total_ > 0 ? 100.0 * static_cast<double>(done_) / static_cast<double>(total_) : 100.0;
-    std::snprintf(head, sizeof head, "[%s] %5.1f%% %llu/%llu  %.1f/s  ETA %s", label_.c_str(), pct,
+    std::snprintf(head, sizeof head, "[%s] %5.1f%% %llu/%llu  %.1f/s  ETA %s%s", label_.c_str(), pct,
                   static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_), rate,
-                  formatDuration(left).c_str());
+                  lower_bound ? ">" : "", formatDuration(left).c_str());
   }
   out_ << head;
   if (!detail.empty()) out_ << "  " << detail;

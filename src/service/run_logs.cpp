@@ -58,7 +58,13 @@ void ProgressSink::onEpisode(const learn::EpisodeRecord& r) {
   char detail[200];
   std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
                 r.experience->packets());
-  progress_->advance(1, detail);
+  // The time since this worker's previous episode: an episode, or (episode 0) a task end
+  // with its meta-update, for the ETA.
+  const auto now = std::chrono::steady_clock::now();
+  const double gap = timed_ ? std::chrono::duration<double>(now - last_).count() : -1.0;
+  last_ = now;
+  timed_ = true;
+  progress_->advance(detail, key_, gap, r.episode == 0);
 }
 
 StepLog::StepLog(const std::filesystem::path& file, LineContext context) : out_(file), context_(std::move(context)) {}

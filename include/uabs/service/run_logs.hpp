@@ -54,7 +54,8 @@ class EpisodeLog final : public learn::EpisodeSink {
 class ProgressSink final : public learn::EpisodeSink {
  public:
   ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
-      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes) {}
+      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes),
+        key_(label_.substr(0, label_.find(' '))) {}
   void setLabel(std::string label) { label_ = std::move(label); }
   void onEpisode(const learn::EpisodeRecord& record) override;
 
@@ -63,6 +64,9 @@ class ProgressSink final : public learn::EpisodeSink {
   Progress* progress_;
   std::string label_;
   int episodes_;
+  std::string key_;  ///< the method: the label's first word
+  std::chrono::steady_clock::time_point last_{};
+  bool timed_ = false;
 };
 
 /// steps.jsonl.
