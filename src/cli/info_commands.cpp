@@ -12,7 +12,7 @@ namespace uabs::cli {
 void addInfoCommands(CLI::App& app, Action& action) {
   auto name = std::make_shared<std::string>();
   auto list = std::make_shared<bool>(false);
-  auto* preset = app.add_subcommand("preset", "print a preset's fully resolved configuration (a starting point for your own)");
+  auto* preset = app.add_subcommand("preset", "print a preset's configuration, every key (a starting point for your own; null radio constants follow the environment)");
   preset->add_option("name", *name, "preset name");
   preset->add_flag("--list", *list, "list the presets");
   preset->callback([&action, name, list]() {
@@ -21,7 +21,7 @@ void addInfoCommands(CLI::App& app, Action& action) {
         for (const auto& n : service::presetNames()) std::cout << n << "\n";
         return 0;
       }
-      std::cout << service::resolvedJson(service::loadExperimentConfig(*name)).dump(2) << "\n";
+      std::cout << service::presetFileJson(*name).dump(2) << "\n";  // radio constants: null = from the environment
       return 0;
     };
   });

@@ -1,6 +1,7 @@
 #include "uabs/service/presets.hpp"
 
 #include "uabs/core/error.hpp"
+#include "uabs/service/experiment_config.hpp"
 
 namespace uabs::service {
 
@@ -79,6 +80,11 @@ config::Json presetJson(const std::string& name) {
     return j;
   }
   throw ConfigError("", "preset", "unknown preset \"" + name + "\"");
+}
+
+config::Json presetFileJson(const std::string& name) {
+  // Not resolvedJson(): the radio's derived constants are left as the preset has them.
+  return config::toJson(loadExperimentConfig(name, {}));
 }
 
 }  // namespace uabs::service

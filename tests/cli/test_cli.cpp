@@ -109,6 +109,30 @@ TEST(Cli, BadConfigurationsNameTheFileAndKey) {
   EXPECT_NE(set.exit_code, 0);
 }
 
+// Issue 9, item 12: `uabs preset urban > my.json`, then only "environment" changed, must
+// not keep urban's propagation constants.
+TEST(Cli, PresetCopyWithAnotherEnvironmentGetsThatEnvironmentsConstants) {
+  const fs::path dir = scratch("preset_edit");
+  fs::create_directories(dir);
+  const auto preset = runUabs({"preset", "urban"});
+  ASSERT_EQ(preset.exit_code, 0) << preset.output;
+  auto j = nlohmann::json::parse(preset.output);
+  EXPECT_TRUE(j["task"]["radio"]["los_a"].is_null()) << "derived constants are written as null (from the environment)";
+  j["task"]["radio"]["environment"] = "suburban";
+  { std::ofstream(dir / "my.json") << j.dump(2); }
+  const auto config = uabs::service::loadExperimentConfig((dir / "my.json").string());
+  const auto resolved = uabs::service::resolvedJson(config);
+  EXPECT_EQ(resolved["task"]["radio"]["environment"], "suburban");
+  EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["los_a"].get<double>(), 4.88);
+  EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["los_b"].get<double>(), 0.43);
+  EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["eta_los_db"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["eta_nlos_db"].get<double>(), 21.0);
+  // The unedited copy is the preset: the same resolved configuration.
+  { std::ofstream(dir / "same.json") << preset.output; }
+  EXPECT_EQ(uabs::service::resolvedJson(uabs::service::loadExperimentConfig((dir / "same.json").string())),
+            uabs::service::resolvedJson(uabs::service::loadExperimentConfig("urban")));
+}
+
 TEST(Cli, DescribeListsTableOneParameters) {
   const auto r = runUabs({"config", "--describe"});
   ASSERT_EQ(r.exit_code, 0);

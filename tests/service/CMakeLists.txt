@@ -1,4 +1,5 @@
 uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp test_spool_tasks.cpp test_inspect.cpp test_docker.cpp
+  test_time_conventions.cpp
   LIBS uabs_service LABELS unit)
 uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service LABELS service)
 add_dependencies(test_serve uabs)

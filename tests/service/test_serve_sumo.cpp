@@ -246,7 +246,8 @@ TEST(ServeSumo, GuiLiveViewOfARunningService) {
                      {"id", "watched"},
                      {"scenario", kDefault.string()},
                      {"demand", {{"g_min", 15}, {"g_max", 20}, {"depart_max_step", 3}}},
-                     {"traffic", {{"sumo", {{"gui", {{"screenshot_dir", shots.string()}, {"screenshot_every", 10}}}}}}}};
+                     {"traffic", {{"sumo", {{"gui", {{"screenshot_every", 10}}}}}}}};
+  // (A spool task may not set gui.screenshot_dir: an output location is the operator's.)
   test::dropFile(spool, "watched.json", task.dump());
   std::vector<std::string> argv = {"xvfb-run", "-a", test::uabsBinary()};
   for (auto& a : serveArgs(state, spool, 50.0, true)) argv.push_back(a);
@@ -254,8 +255,16 @@ TEST(ServeSumo, GuiLiveViewOfARunningService) {
   auto child = test::spawnProgram(argv, root / "run.log");
   ASSERT_EQ(test::waitExit(child, 300.0), 0) << child.output();
   EXPECT_EQ(replayJournal(state / "journal.jsonl").at(0).status, TaskStatus::Done) << child.output();
-  int pngs = 0;
-  if (fs::exists(shots))
-    for (const auto& e : fs::recursive_directory_iterator(shots)) pngs += e.path().extension() == ".png" ? 1 : 0;
-  EXPECT_GE(pngs, 4);  // 4 episodes x (t = 0, 10, 20, 30)
+  EXPECT_FALSE(fs::exists(shots));
+  // A task that asks for screenshots outside the state folder is refused, the service goes on.
+  json shooting = task;
+  shooting["traffic"]["sumo"]["gui"]["screenshot_dir"] = shots.string();
+  test::dropFile(spool, "shooting.json", shooting.dump());
+  auto again = test::spawnUabs(serveArgs(state, spool, 50.0, true), root / "run2.log");
+  ASSERT_EQ(test::waitExit(again, 120.0), 0) << again.output();
+  const auto journal = replayJournal(state / "journal.jsonl");
+  ASSERT_EQ(journal.size(), 2u);
+  EXPECT_EQ(journal.at(1).status, TaskStatus::Failed);
+  EXPECT_EQ(journal.at(1).failure.value("field", ""), "traffic.sumo.gui.screenshot_dir");
+  EXPECT_FALSE(fs::exists(shots));
 }

@@ -20,4 +20,10 @@ bool isPreset(const std::string& name);
 /// The preset as JSON (a partial configuration).
 config::Json presetJson(const std::string& name);
 
+/// What `uabs preset NAME` prints: the preset's configuration with every key, except the
+/// constants the radio environment derives (task.radio.los_a, los_b, eta_los_db,
+/// eta_nlos_db), which stay null ("from the environment") unless the preset sets them:
+/// so a copy whose "environment" is edited gets that environment's constants.
+config::Json presetFileJson(const std::string& name);
+
 }  // namespace uabs::service
