@@ -119,6 +119,9 @@ std::vector<Case> battery() {
                Outcome::Failed, "scenario", "no such file"});
   c.push_back({"malformed .sumocfg", "broken.sumocfg", text("broken.sumocfg", "<configuration><input><net-file value="),
                Outcome::Failed, "line 1", "malformed XML"});
+  c.push_back({"invalid UTF-8 in a .sumocfg value", "latin1.sumocfg",
+               text("latin1.sumocfg", "<configuration><input><net-file value=\"Citt\xe0.net.xml\"/></input></configuration>"),
+               Outcome::Failed, "net-file (line 1)", "does not exist"});
   c.push_back({"garbage net", "garbagenet.json",
                [](const fs::path& spool, const fs::path&) {
                  writeRaw(spool / "garbage.net.xml", "this is not a net \x01\x02 <net");  // scenario data: left alone
