@@ -1,5 +1,6 @@
 #include "uabs/service/crash_guard.hpp"
 
+#include <spdlog/sinks/rotating_file_sink.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
@@ -55,7 +56,46 @@ Json logTails(const fs::path& folder, int lines) {
   return out;
 }
 
-int failCrashLoops(Journal& journal, const fs::path& state, const fs::path& spool, int retries) {
+ServiceLog::ServiceLog(const fs::path& state) : file_(state / "logs" / "service.log") {
+  try {
+    makeDirectories(file_.parent_path());
+    std::error_code ec;
+    start_ = fs::exists(file_, ec) ? fs::file_size(file_, ec) : 0;
+    auto sink = std::make_shared<spdlog::sinks::rotating_file_sink_mt>(file_.string(), 4u << 20, 2);
+    sink->set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%P] %l %v");
+    spdlog::default_logger()->sinks().push_back(sink);
+    spdlog::default_logger()->flush_on(spdlog::level::info);
+    sink_ = sink;
+  } catch (const std::exception& e) {
+    spdlog::warn("serve: no service log in {}: {}", file_.string(), e.what());
+  }
+}
+
+ServiceLog::~ServiceLog() {
+  if (!sink_) return;
+  auto& sinks = spdlog::default_logger()->sinks();
+  sinks.erase(std::remove_if(sinks.begin(), sinks.end(), [&](const spdlog::sink_ptr& s) { return s.get() == sink_.get(); }),
+              sinks.end());
+}
+
+std::vector<std::string> ServiceLog::previousRunTail(int lines) const {
+  std::ifstream in(file_, std::ios::binary);
+  if (!in || start_ == 0) return {};
+  const auto end = static_cast<std::streamoff>(start_);
+  const std::streamoff from = std::max<std::streamoff>(0, end - 64 * 1024);
+  in.seekg(from);
+  std::string text(static_cast<std::size_t>(end - from), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (std::size_t nl; (nl = text.find('\n', at)) != std::string::npos; at = nl + 1) out.push_back(sanitizeUtf8(text.substr(at, nl - at)));
+  if (from > 0 && !out.empty()) out.erase(out.begin());  // a cut first line
+  if (static_cast<int>(out.size()) > lines) out.erase(out.begin(), out.end() - lines);
+  return out;
+}
+
+int failCrashLoops(Journal& journal, const fs::path& state, const fs::path& spool, int retries, const ServiceLog* log) {
   std::vector<int> looping;
   for (const auto& [seq, r] : journal.tasks())
     if (r.status == TaskStatus::Queued && r.crashes >= retries + 1) looping.push_back(seq);
@@ -76,6 +116,10 @@ int failCrashLoops(Journal& journal, const fs::path& state, const fs::path& spoo
     reason["attempts"] = r.attempts;
     reason["crashes"] = r.crashes;
     reason["logs"] = logTails(workOf(state, seq));
+    if (log != nullptr) {
+      const auto tail = log->previousRunTail(20);
+      if (!tail.empty()) reason["logs"].push_back({{"file", (state / "logs" / "service.log").string()}, {"lines", tail}});
+    }
     addTaskNotes(reason, workOf(state, seq));
     reason["time"] = utcNow();
     if (!r.file.empty()) reason["kept_as"] = (state / "failed" / base).string();

@@ -135,6 +135,7 @@ class Service {
         state_(fs::absolute(o.state)),
         spool_(fs::absolute(o.spool.empty() ? o.state / "spool" : o.spool)),
         lock_(state_),
+        log_(state_),
         settings_(resolveSettings(o)),
         journal_(state_ / "journal.jsonl"),
         kinds_(TaskKinds::standard()),
@@ -225,7 +226,7 @@ class Service {
         journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
       }
     }
-    result_.failed += failCrashLoops(journal_, state_, spool_, o_.retries);
+    result_.failed += failCrashLoops(journal_, state_, spool_, o_.retries, &log_);
     // A failure whose reason was written but not journaled (stopped in between): finish it.
     for (const auto& [seq, r] : journal_.tasks()) {
       const fs::path reason = state_ / "failed" / (seqName(seq, r.name) + ".reason.json");
@@ -512,6 +513,7 @@ class Service {
   fs::path state_;
   fs::path spool_;
   StateLock lock_;
+  ServiceLog log_;  ///< <state>/logs/service.log: the lines before a crash survive it
   Settings settings_;
   Journal journal_;
   const TaskKinds& kinds_;

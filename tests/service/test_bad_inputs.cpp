@@ -331,7 +331,10 @@ TEST(BadInputs, ATaskThatAbortsTheProcessFailsWithCauseCrashAfterRetriesPlusOneA
   const json reason = json::parse(readFile(state / "failed" / (seqName(crash->seq, "crash.json") + ".reason.json")));
   EXPECT_EQ(reason["cause"], "crash");
   EXPECT_EQ(reason["attempts"], 3);
-  EXPECT_TRUE(reason["logs"].is_array());
+  // The service's own log lines before the last crash are quoted (here: the test abort).
+  ASSERT_TRUE(reason["logs"].is_array());
+  ASSERT_FALSE(reason["logs"].empty()) << reason.dump(2);
+  EXPECT_NE(reason["logs"].back().dump().find("UABS_TEST_ABORT_TASK"), std::string::npos) << reason.dump(2);
   EXPECT_TRUE(fs::exists(state / "failed" / seqName(crash->seq, "crash.json")));
   EXPECT_TRUE(fs::exists(state / "tasks" / seqName(after->seq, "after.json")));
 }

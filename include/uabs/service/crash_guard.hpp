@@ -8,7 +8,9 @@
 /// way to make a task abort the process.
 
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/service/journal.hpp"
@@ -16,12 +18,30 @@
 
 namespace uabs::service {
 
+/// While it lives, the service's log lines also go to <state>/logs/service.log (rotated
+/// at 4 MB, two old files kept), flushed line by line, so that the lines before a crash
+/// survive it and failCrashLoops can quote them.
+class ServiceLog {
+ public:
+  explicit ServiceLog(const std::filesystem::path& state);
+  ~ServiceLog();
+  ServiceLog(const ServiceLog&) = delete;
+  ServiceLog& operator=(const ServiceLog&) = delete;
+  /// The last `lines` lines written before this process opened the log (the previous run's end).
+  std::vector<std::string> previousRunTail(int lines) const;
+
+ private:
+  std::filesystem::path file_;
+  std::uintmax_t start_ = 0;
+  std::shared_ptr<void> sink_;
+};
+
 /// Fails every queued task of `journal` whose crashed attempts reached `retries` + 1:
 /// writes failed/<seq>-<name>.reason.json (cause "crash", attempts, crashes, the last
 /// lines of its logs in work/<seq>/), moves its file from the spool to failed/ and
 /// journals it. Returns how many it failed.
 int failCrashLoops(Journal& journal, const std::filesystem::path& state, const std::filesystem::path& spool,
-                   int retries);
+                   int retries, const ServiceLog* log = nullptr);
 
 /// The last `lines` lines of the most recent *.log files under `folder` (SUMO's error
 /// and server logs), newest first: {"file": ..., "lines": [...]}.

@@ -12,6 +12,7 @@
 ///   journal.jsonl         task transitions (journal.hpp)
 ///   checkpoint.json, checkpoints/<v>/, store/   learner state (checkpoint.hpp)
 ///   logs/tasks.jsonl, logs/episodes.jsonl, logs/steps.jsonl   results (docs/logs.md)
+///   logs/service.log      the service's log lines (crash_guard.hpp: quoted after a crash)
 ///   tasks/<seq>-<name>    task files of finished tasks
 ///   failed/<seq>-<name>, failed/<seq>-<name>.reason.json      rejected tasks and why
 ///   work/<seq>/           derived files of a task (nets made by netconvert, ...)
