@@ -128,6 +128,12 @@ std::vector<Case> battery() {
                  test::dropFile(spool, "garbagenet.json", R"({"kind": "sumo", "scenario": "garbage.net.xml"})");
                },
                Outcome::Failed, "", "garbage.net.xml"});
+  c.push_back({"net written by a newer SUMO that SUMO cannot load", "newnet.json",
+               [](const fs::path& spool, const fs::path&) {
+                 writeRaw(spool / "newer.net.xml", "<?xml version=\"1.0\"?>\n<net version=\"1.99\">\n<edge id=\"e\" function=\"x\">\n");
+                 test::dropFile(spool, "newnet.json", R"({"kind": "sumo", "scenario": "newer.net.xml"})");
+               },
+               Outcome::Failed, "", "netconvert -s "});
   c.push_back({"garbage OSM", "garbage.osm.xml", text("garbage.osm.xml", "<osm><node id=\"x\" lat=\"no\"/>\xff"),
                Outcome::Failed, "", "garbage.osm.xml"});
   c.push_back({"hostile id ../", "id-dots.json",
