@@ -407,3 +407,24 @@ TEST(BadInputs, NetWrittenByANewerSumoGetsAWarningWithTheFix) {
   EXPECT_TRUE(traffic::netFileVersion(*traffic::configuredNet(d)));
   EXPECT_FALSE(traffic::newerNetWarning(d));
 }
+
+TEST(BadInputs, MoveAcrossFileSystemsKeepsTheLinkNotItsTarget) {
+  const fs::path other = fs::path("/dev/shm") / ("uabs_move_" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(other, ec);
+  const auto here = test::freshDir("move_link");
+  struct stat a {}, b {};
+  if (ec || ::stat(other.c_str(), &a) != 0 || ::stat(here.c_str(), &b) != 0 || a.st_dev == b.st_dev)
+    GTEST_SKIP() << "no second file system at /dev/shm";
+  writeRaw(here / "secret.txt", "secret");
+  fs::create_symlink(here / "secret.txt", other / "link.json");
+  ::mkfifo((other / "fifo.json").c_str(), 0600);
+  moveFile(other / "link.json", here / "failed" / "link.json");
+  moveFile(other / "fifo.json", here / "failed" / "fifo.json");
+  EXPECT_TRUE(fs::is_symlink(here / "failed" / "link.json"));
+  EXPECT_EQ(fs::read_symlink(here / "failed" / "link.json"), here / "secret.txt");
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(here / "failed" / "fifo.json")));
+  EXPECT_FALSE(entryExists(other / "link.json"));
+  EXPECT_FALSE(entryExists(other / "fifo.json"));
+  fs::remove_all(other, ec);
+}
