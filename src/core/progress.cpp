@@ -21,9 +21,10 @@ void Progress::advance(std::uint64_t units, const std::string& detail) {
   }
 }
 
-void Progress::expect(const std::string& key, std::uint64_t tasks, std::uint64_t episodes_per_task) {
+void Progress::expect(const std::string& key, std::uint64_t tasks, std::uint64_t episodes_per_task, bool task_end_work) {
   std::lock_guard<std::mutex> lock(mutex_);
   Kind& k = kinds_[key];
+  k.task_end_work = task_end_work;
   k.tasks_total += tasks;
   k.units_total += tasks * episodes_per_task;
   k.episodes_per_task = episodes_per_task;
@@ -62,9 +63,11 @@ double Progress::secondsLeft(double elapsed_s, bool* lower_bound) const {
     expected |= k.tasks_total > 0;
     worker_s += k.episode_s + k.task_end_s;
     episode_s += k.episode_s;
-    end_s += k.task_end_s;
     episodes += k.episodes_timed;
-    ends += k.task_ends_timed;
+    if (k.task_end_work) {  // the mean task end of the kinds with task-end work
+      end_s += k.task_end_s;
+      ends += k.task_ends_timed;
+    }
   }
   if (!expected || worker_s <= 0 || episodes == 0) {
     if (lower_bound != nullptr) *lower_bound = expected && done_ < total_;
@@ -80,13 +83,13 @@ double Progress::secondsLeft(double elapsed_s, bool* lower_bound) const {
     double per_end = 0;
     if (k.task_ends_timed > 0)
       per_end = k.task_end_s / static_cast<double>(k.task_ends_timed);
-    else if (ends > 0)
-      per_end = end_s / static_cast<double>(ends);
+    else if (k.task_end_work && ends > 0)
+      per_end = end_s / static_cast<double>(ends);  // as the other kinds' so far
     const std::uint64_t units_left = k.units_total > k.units_done ? k.units_total - k.units_done : 0;
     const std::uint64_t tasks_done = k.episodes_per_task > 0 ? k.units_done / k.episodes_per_task : 0;
     const std::uint64_t ends_left = k.tasks_total > tasks_done ? k.tasks_total - tasks_done : 0;
     left += static_cast<double>(units_left) * per_episode + static_cast<double>(ends_left) * per_end;
-    unknown |= ends_left > 0 && k.task_ends_timed == 0;
+    unknown |= k.task_end_work && ends_left > 0 && k.task_ends_timed == 0 && ends == 0;
   }
   if (lower_bound != nullptr) *lower_bound = unknown;
   // Worker time to wall time: parallel workers (and time not measured) as so far.

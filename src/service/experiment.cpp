@@ -170,7 +170,8 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
   std::unique_ptr<Progress> progress;
   if (options.progress != nullptr) {
     progress = std::make_unique<Progress>(config.name, total, *options.progress, options.progress_interval_s);
-    for (const auto& p : todo) progress->expect(config::enumName(p.method), stream->size(), config.experiment.episodes);
+    for (const auto& p : todo)
+      progress->expect(config::enumName(p.method), stream->size(), config.experiment.episodes, learn::isLearner(p.method));
     *options.progress << "[" << config.name << "] " << todo.size() << " (seed, method) pairs to run, "
                       << result.pairs_skipped << " already done; " << stream->size() << " tasks x "
                       << config.experiment.episodes << " episodes each; output " << out.string() << "\n";

@@ -222,7 +222,8 @@ class Service {
     }
     for (const auto& [seq, r] : journal_.tasks()) {
       if (r.status == TaskStatus::Running) {
-        spdlog::warn("serve: attempt {} of task {} ({}) was interrupted; it runs again", r.attempt, seq, r.name);
+        spdlog::warn("serve: attempt {} of task {} ({}) was interrupted (the service ended during it)", r.attempt, seq,
+                     r.name);
         journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
       }
     }

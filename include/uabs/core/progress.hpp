@@ -27,8 +27,11 @@ class Progress {
   // end, per method (`key`); until a task end of a kind has been measured, the ETA is
   // printed as a lower bound ("ETA >2m").
 
-  /// Work to come for `key` (e.g. a method): `tasks` tasks of `episodes_per_task` episodes.
-  void expect(const std::string& key, std::uint64_t tasks, std::uint64_t episodes_per_task);
+  /// Work to come for `key` (e.g. a method): `tasks` tasks of `episodes_per_task` episodes;
+  /// `task_end_work`: each task ends with work that is not an episode (a learner's
+  /// meta-update); false: task ends cost what they are measured to (or nothing).
+  void expect(const std::string& key, std::uint64_t tasks, std::uint64_t episodes_per_task,
+              bool task_end_work = true);
   /// advance() for one episode of `key`: `gap_s` is the worker time since that worker's
   /// previous episode (< 0: unknown); `first_of_task` when the gap spans a task end (the
   /// previous task's meta-update and this task's set-up, and this episode).
@@ -59,6 +62,7 @@ class Progress {
 
   struct Kind {
     std::uint64_t units_total = 0, tasks_total = 0, episodes_per_task = 0, units_done = 0;
+    bool task_end_work = true;
     double episode_s = 0, task_end_s = 0;
     std::uint64_t episodes_timed = 0, task_ends_timed = 0;
   };
