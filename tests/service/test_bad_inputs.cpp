@@ -428,3 +428,25 @@ TEST(BadInputs, MoveAcrossFileSystemsKeepsTheLinkNotItsTarget) {
   EXPECT_FALSE(entryExists(other / "fifo.json"));
   fs::remove_all(other, ec);
 }
+
+TEST(BadInputs, TemporariesOfAKilledServiceAreRemovedAtStartUp) {
+  const auto root = test::freshDir("stale_tmp");
+  const fs::path state = root / "state", spool = root / "spool";
+  fs::create_directories(spool);
+  auto first = test::spawnUabs(serveArgs(state, spool, 0.0), root / "run1.log");
+  ASSERT_EQ(test::waitExit(first, 60.0), 0) << first.output();
+  // As a kill in the middle of atomic writes leaves them (pid 2^22 + 1 is above pid_max's
+  // default, so never alive), and a cross-device move cut short.
+  const std::string dead = std::to_string((1 << 22) + 1);
+  const std::vector<fs::path> stale = {state / ("checkpoint.json.tmp." + dead), state / ("service.json.tmp." + dead),
+                                       state / "failed" / ("000007-a.json.reason.json.tmp." + dead),
+                                       state / "tasks" / "000003-b.json.tmp"};
+  for (const auto& f : stale) writeRaw(f, "{");
+  // A failed task file that merely looks like one stays.
+  const fs::path user = state / "failed" / ("000008-notes.tmp." + dead);
+  writeRaw(user, "x");
+  auto second = test::spawnUabs(serveArgs(state, spool, 0.0), root / "run2.log");
+  ASSERT_EQ(test::waitExit(second, 60.0), 0) << second.output();
+  for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists(user));
+}
