@@ -98,6 +98,23 @@ void moveFile(const fs::path& from, const fs::path& to) {
     return;
   }
   if (ec != std::errc::cross_device_link) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
+  // Across file systems, what was there moves, never what it points to: a symbolic link
+  // is made again as a link, a FIFO as a FIFO.
+  struct stat st {};
+  if (::lstat(from.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    fs::remove(to, ec);
+    if (S_ISLNK(st.st_mode)) {
+      fs::create_symlink(fs::read_symlink(from), to, ec);
+    } else if (S_ISFIFO(st.st_mode)) {
+      if (::mkfifo(to.c_str(), st.st_mode & 0777) != 0) ec = std::error_code(errno, std::generic_category());
+    } else {
+      ec = std::make_error_code(std::errc::not_supported);
+    }
+    if (ec) throw IoError(from.string() + ": cannot move to " + to.string() + ": " + ec.message());
+    syncPath(to.parent_path());
+    fs::remove(from, ec);
+    return;
+  }
   const fs::path tmp = to.string() + ".tmp";
   fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
   if (ec) throw IoError(from.string() + ": cannot copy to " + tmp.string() + ": " + ec.message());
@@ -141,8 +158,14 @@ JsonlWriter& JsonlWriter::operator=(JsonlWriter&& other) noexcept {
   return *this;
 }
 
-void JsonlWriter::write(const nlohmann::ordered_json& line) { writeRaw(line.dump()); }
-void JsonlWriter::write(const nlohmann::json& line) { writeRaw(line.dump()); }
+// Invalid UTF-8 (bytes from a user's file) is replaced, never thrown on: a log line always
+// gets written, and always parses.
+void JsonlWriter::write(const nlohmann::ordered_json& line) {
+  writeRaw(line.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+void JsonlWriter::write(const nlohmann::json& line) {
+  writeRaw(line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
 
 void JsonlWriter::writeRaw(std::string_view line) {
   if (fd_ < 0) throw IoError(path_.string() + ": write to a closed log");

@@ -13,12 +13,16 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
+#include "uabs/core/utf8.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/runner/task_runner.hpp"
+#include "uabs/service/crash_guard.hpp"
+#include "uabs/tasks/task_notes.hpp"
 #include "uabs/service/journal.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/run_logs.hpp"
 #include "uabs/service/spool.hpp"
+#include "uabs/service/spool_guard.hpp"
 #include "uabs/service/state_lock.hpp"
 #include "uabs/tasks/task_kinds.hpp"
 
@@ -115,6 +119,7 @@ class Service {
         state_(fs::absolute(o.state)),
         spool_(fs::absolute(o.spool.empty() ? o.state / "spool" : o.spool)),
         lock_(state_),
+        log_(state_),
         settings_(resolveSettings(o)),
         journal_(state_ / "journal.jsonl"),
         kinds_(tasks::TaskKinds::standard()),
@@ -152,7 +157,7 @@ class Service {
       std::optional<int> next = nextPending();
       if (!next && generator_ && generatorLeft()) next = queueGeneratorTask();
       if (!next) {
-        if (o_.exit_when_idle) break;
+        if (o_.exit_when_idle && !spoolHasSettlingFiles(spool_, o_.settle_s)) break;  // else wait for it
         if (!idle_logged) spdlog::info("serve: idle, waiting for task files in {}", spool_.string());
         idle_logged = true;
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_s));
@@ -182,6 +187,7 @@ class Service {
 
   // ---- start-up -------------------------------------------------------------------------
   void recover() {
+    removeStaleTemporaries(state_);
     const auto current = currentCheckpoint(state_);
     if (current) {
       ckpt_ = *current;
@@ -200,29 +206,41 @@ class Service {
     }
     for (const auto& [seq, r] : journal_.tasks()) {
       if (r.status == TaskStatus::Running) {
-        spdlog::warn("serve: attempt {} of task {} ({}) was interrupted; it runs again", r.attempt, seq, r.name);
+        spdlog::warn("serve: attempt {} of task {} ({}) was interrupted (the service ended during it)", r.attempt, seq,
+                     r.name);
         journal_.aborted(seq, "interrupted: the service ended during this attempt (crash, kill or power loss)", "crash");
       }
     }
+    result_.failed += failCrashLoops(journal_, state_, spool_, o_.retries, &log_);
     // A failure whose reason was written but not journaled (stopped in between): finish it.
     for (const auto& [seq, r] : journal_.tasks()) {
       const fs::path reason = state_ / "failed" / (seqName(seq, r.name) + ".reason.json");
       if (r.status == TaskStatus::Done || r.status == TaskStatus::Failed || !fs::exists(reason)) continue;
-      if (!r.file.empty() && fs::exists(r.file)) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
+      if (!r.file.empty() && entryExists(r.file)) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
       journal_.failed(seq, config::loadJsonFile(reason.string()));
     }
     // Files of finished tasks still in the spool (stopped between the journal line and the move).
     for (const auto& [seq, r] : journal_.tasks()) {
-      if (r.file.empty() || !fs::exists(r.file)) continue;
+      if (r.file.empty() || !entryExists(r.file)) continue;
       if (r.status == TaskStatus::Done) moveFile(r.file, state_ / "tasks" / seqName(seq, r.name));
       if (r.status == TaskStatus::Failed) moveFile(r.file, state_ / "failed" / seqName(seq, r.name));
     }
-    // Files taken but not yet journaled (stopped between the rename and the journal line).
+    // A file taken but not yet journaled (stopped between the rename and the journal
+    // line): only the next sequence number can be one. Other unjournaled taken names are
+    // a user's files (dot files are never task files): left alone, the numbers go on.
+    const int next_seq = journal_.nextSeq();
     for (const auto& e : fs::directory_iterator(spool_)) {
       const auto t = parseTakenName(e.path().filename().string());
-      if (!t || journal_.find(t->seq) != nullptr) continue;
-      journal_.reserveSeq(t->seq);
-      queueFile(t->seq, t->name, e.path());
+      if (!t) continue;
+      const TaskRecord* known = journal_.find(t->seq);
+      if (known != nullptr && known->file == e.path().string()) continue;
+      if (known == nullptr && t->seq == next_seq) {
+        journal_.reserveSeq(t->seq);
+        queueFile(t->seq, t->name, e.path());
+      } else {
+        spdlog::warn("serve: {} in the spool was not taken by this service (not in the journal): ignored",
+                     escapedName(e.path().filename().string()));
+      }
     }
     if (!current) {
       buildMethod();
@@ -245,8 +263,9 @@ class Service {
   }
 
   // ---- queue ----------------------------------------------------------------------------
-  void queueFile(int seq, const std::string& name, const fs::path& taken) {
+  void queueFile(int seq, const std::string& name, const fs::path& taken, const config::Json& note = {}) {
     TaskRecord r;
+    r.note = note;
     r.seq = seq;
     r.source = "spool";
     r.name = name;
@@ -264,13 +283,20 @@ class Service {
         continue;
       }
       const int seq = journal_.nextSeq();
-      const fs::path taken = spool_ / takenName(seq, f.name);
+      config::Json note;
+      const std::string name = storedSpoolName(f.name, &note);  // valid UTF-8, fits NAME_MAX
+      const fs::path taken = spool_ / takenName(seq, name);
       std::error_code ec;
       fs::rename(f.path, taken, ec);
-      if (ec) continue;  // gone meanwhile
+      if (ec) {  // gone meanwhile, or cannot be renamed
+        if (ec != std::errc::no_such_file_or_directory && ignored_.insert(f.name).second)
+          spdlog::error("serve: cannot take {}: {}", escapedName(f.name), ec.message());
+        continue;
+      }
       syncPath(spool_);
       journal_.reserveSeq(seq);
-      queueFile(seq, f.name, taken);
+      if (note.is_object()) spdlog::warn("serve: {} is kept as {}", escapedName(f.name), name);
+      queueFile(seq, name, taken, note);
     }
   }
 
@@ -316,6 +342,7 @@ class Service {
     c.realtime = o_.realtime;
     std::error_code ec;
     fs::remove_all(c.work, ec);
+    requireRegularTaskFile(r.file, r.name);
     if (!fs::exists(r.file)) throw ConfigError(r.name, "", "the task file is gone from the spool (" + r.file + ")");
     return kinds_.load(c);
   }
@@ -324,6 +351,7 @@ class Service {
     const TaskRecord rec = *journal_.find(seq);
     const int index = journal_.doneCount();
     const std::string attempt = journal_.started(seq, index);
+    abortIfTestCrashTask(rec.name);
     const auto t0 = Clock::now();
     const int N = settings_.config.experiment.episodes;
     Phase phase = Phase::Prepare;
@@ -429,7 +457,8 @@ class Service {
     j["kind"] = r.kind;
     j["error"] = type;
     j["field"] = field;
-    j["message"] = message;
+    j["message"] = sanitizeUtf8(message);
+    tasks::addTaskNotes(j, state_ / "work" / seqName(r.seq, "").substr(0, 6));
     return j;
   }
 
@@ -439,8 +468,8 @@ class Service {
     reason["time"] = utcNow();
     const std::string base = seqName(seq, rec.name);
     if (!rec.file.empty()) reason["kept_as"] = (state_ / "failed" / base).string();
-    writeFileAtomic(state_ / "failed" / (base + ".reason.json"), reason.dump(2) + "\n");
-    if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "failed" / base);
+    writeFileAtomic(state_ / "failed" / (base + ".reason.json"), safeDump(reason, 2) + "\n");
+    if (!rec.file.empty() && entryExists(rec.file)) moveFile(rec.file, state_ / "failed" / base);
     journal_.failed(seq, reason);
     ++result_.failed;
     spdlog::error("serve: task {} ({}) failed: {}", seq, rec.name, reason.value("message", ""));
@@ -451,6 +480,7 @@ class Service {
   fs::path state_;
   fs::path spool_;
   StateLock lock_;
+  ServiceLog log_;  ///< <state>/logs/service.log: the lines before a crash survive it
   Settings settings_;
   Journal journal_;
   const tasks::TaskKinds& kinds_;

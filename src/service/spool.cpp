@@ -40,8 +40,10 @@ std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s) {
   for (const auto& e : fs::directory_iterator(spool, ec)) {
     const std::string name = e.path().filename().string();
     if (isInProgressName(name)) continue;
+    // lstat: a symbolic link is taken as the link (and failed: it is never followed);
+    // FIFOs, sockets and devices are taken to fail with a reason; folders stay.
     struct stat st {};
-    if (::stat(e.path().c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (::lstat(e.path().c_str(), &st) != 0 || S_ISDIR(st.st_mode)) continue;
     const std::int64_t mtime = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
     if (settle_ns > 0 && now - mtime < settle_ns) continue;
     const std::int64_t ctime = static_cast<std::int64_t>(st.st_ctim.tv_sec) * 1000000000LL + st.st_ctim.tv_nsec;

@@ -6,6 +6,8 @@
 
 #include "sumo_task.hpp"
 #include "uabs/core/error.hpp"
+#include "uabs/tasks/task_notes.hpp"
+#include "uabs/tasks/task_policy.hpp"
 
 namespace uabs::tasks {
 
@@ -49,6 +51,7 @@ struct SumoTaskFile {
 
 TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
   if (body == nullptr) throw ConfigError(c.file.string(), "", "a sumo task is a JSON file");
+  rejectOperatorOnlyFields(*body, c.name);  // binary, output locations, free SUMO arguments
   // The scenario goes into traffic.sumo before parsing, so that SumoConfig's own checks
   // (which need a scenario) see it.
   Json j = *body;
@@ -67,6 +70,7 @@ TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
     (isNetFile(f.scenario) ? sumo.net_file : sumo.sumocfg) = p.string();
   }
   traffic::resolvePaths(sumo, c.folder);
+  noteNetVersion(c.name, sumo, c.work);  // a net from a newer SUMO: warn, and say so if it fails
   f.stream.seed = f.seed.value_or(sumoFileTaskSeed(c));
   const std::string label = !sumo.sumocfg.empty() ? sumo.sumocfg : sumo.net_file;
   return sumoFileTask(c, f.stream, f.task, f.id, label);

@@ -2,6 +2,7 @@
 // urban distribution on it.
 
 #include "sumo_task.hpp"
+#include "uabs/tasks/task_notes.hpp"
 
 namespace uabs::tasks {
 
@@ -10,6 +11,7 @@ namespace {
 TaskInstance loadSumocfg(const TaskFileContext& c, const config::Json*) {
   traffic::SumoTaskStreamConfig stream;
   stream.traffic.sumo.sumocfg = c.file.string();
+  noteNetVersion(c.name, stream.traffic.sumo, c.work);
   stream.seed = sumoFileTaskSeed(c);
   return sumoFileTask(c, stream, config::Json(), "", c.name);
 }

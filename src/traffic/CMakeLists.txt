@@ -24,7 +24,9 @@ add_library(uabs_sumo STATIC
   sumo/gui_view.cpp            # its sumo-gui live view
   sumo/osm.cpp                 # OpenStreetMap conversion (netconvert)
   sumo/factory.cpp             # factories (live, record/replay) and trace keys
-  sumo/task_stream.cpp)        # the task streams over a scenario
+  sumo/task_stream.cpp         # the task streams over a scenario
+  sumo/net_version.cpp)        # the version a net was written by
+find_package(ZLIB REQUIRED)
 target_link_libraries(uabs_sumo
   PUBLIC uabs_traffic
-  PRIVATE SUMO::libsumocpp SUMO::libtracicpp Threads::Threads uabs_warnings)
+  PRIVATE SUMO::libsumocpp SUMO::libtracicpp Threads::Threads ZLIB::ZLIB uabs_warnings)

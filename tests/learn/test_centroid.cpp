@@ -19,11 +19,11 @@ class Track final : public env::StepObserver {
   std::vector<Vec2> points;
 };
 
-/// A ground user that barely moves: a short segment at 1 mm/s.
+/// A ground user that barely moves: 10 cm at 1 mm/s.
 traffic::ScriptedVehicle parked(const std::string& name, Vec2 at, int start_step = 1) {
   traffic::ScriptedVehicle v;
   v.name = name;
-  v.path = {at, at + Vec2(0.01, 0.0)};
+  v.path = {at, at + Vec2(0.1, 0.0)};  // 100 s to its end: present the whole episode
   v.speed_mps = 0.001;
   v.start_step = start_step;
   return v;
