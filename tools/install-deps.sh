@@ -10,6 +10,7 @@ PACKAGES=(
   sumo sumo-tools
   python3 python3-matplotlib
   xvfb xauth
+  slurm-wlm munge
 )
 
 missing=()
