@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "experiment_phases.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/experiment.hpp"
 
@@ -51,7 +52,7 @@ std::filesystem::path defaultOut(const std::string& name) {
   return std::filesystem::path("runs") / (name + "-" + stamp);
 }
 
-int runGrid(const GridOptions& o, service::ExperimentConfig config) {
+int runGrid(const GridOptions& o, service::ExperimentConfig config, const PhaseOptions* phase = nullptr) {
   if (o.tasks > 0) config.experiment.tasks = o.tasks;
   if (o.episodes > 0) config.experiment.episodes = o.episodes;
   if (o.workers >= 0) config.experiment.workers = o.workers;
@@ -63,6 +64,7 @@ int runGrid(const GridOptions& o, service::ExperimentConfig config) {
     if (o.realtime > 0) gui.realtime = o.realtime;
     if (!o.screenshot_dir.empty()) gui.screenshot_dir = std::filesystem::absolute(o.screenshot_dir).string();
   }
+  if (phase != nullptr && phase->requested()) return runPhase(*phase, config, o.out);
   const std::filesystem::path out = o.out.empty() ? defaultOut(config.name) : std::filesystem::path(o.out);
   installStopHandlers();
   service::ExperimentOptions options;
@@ -90,8 +92,10 @@ void addExperimentCommands(CLI::App& app, Action& action) {
   auto methods = std::make_shared<std::vector<std::string>>();
   exp->add_option("--seeds", *seeds, "use seeds 0..S-1 (overrides experiment.seeds)")->check(CLI::PositiveNumber);
   exp->add_option("--methods", *methods, "methods to run (overrides experiment.methods)")->delimiter(',');
-  exp->callback([&action, grid, seeds, methods]() {
-    action = [grid, seeds, methods]() {
+  auto phase = std::make_shared<PhaseOptions>();
+  addPhaseOptions(exp, *phase);
+  exp->callback([&action, grid, seeds, methods, phase]() {
+    action = [grid, seeds, methods, phase]() {
       std::vector<std::string> set = grid->set;
       if (*seeds > 0) {
         std::string list = "[";
@@ -103,7 +107,7 @@ void addExperimentCommands(CLI::App& app, Action& action) {
         for (std::size_t k = 0; k < methods->size(); ++k) list += (k ? ",\"" : "\"") + (*methods)[k] + "\"";
         set.push_back("experiment.methods=" + list + "]");
       }
-      return runGrid(*grid, service::loadExperimentConfig(grid->source, set));
+      return runGrid(*grid, service::loadExperimentConfig(grid->source, set), phase.get());
     };
   });
 

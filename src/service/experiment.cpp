@@ -109,6 +109,28 @@ config::Json comparable(config::Json j) {
   return j;
 }
 
+/// One line per invocation: when, on what, built how, how long, what it did (and, for a
+/// single phase, which).
+void recordInvocation(const fs::path& out, const std::string& started, const ExperimentResult& result, int workers,
+                      const ExperimentOptions& options) {
+  config::Json line{{"started", started},
+                    {"finished", nowIso8601()},
+                    {"wall_seconds", round3(result.seconds)},
+                    {"workers", workers},
+                    {"pairs_run", result.pairs_run},
+                    {"pairs_skipped", result.pairs_skipped},
+                    {"stopped", result.stopped},
+                    {"build", buildInfo()},
+                    {"machine", machineInfo()}};
+  if (options.phase != ExperimentPhase::All) {
+    static const char* const names[] = {"all", "prepare", "pairs", "summarize"};
+    line["phase"] = names[static_cast<int>(options.phase)];
+    if (options.phase == ExperimentPhase::Pairs)
+      line["shard"] = std::to_string(options.pairs.shard) + "/" + std::to_string(options.pairs.shards);
+  }
+  JsonlWriter(out / "invocations.jsonl").write(line);
+}
+
 }  // namespace
 
 ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
@@ -123,11 +145,23 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
     if (comparable(previous) != comparable(resolved))
       throw ConfigError(config_file.string(), "",
                         "this folder holds an experiment with a different configuration; choose another --out");
+  } else if (options.phase == ExperimentPhase::Summarize) {
+    throw IoError(config_file.string() + ": no experiment in this folder to summarize (run --prepare and the pairs first)");
   } else {
     writeFileAtomic(config_file, resolved.dump(2) + "\n");
   }
+  ExperimentResult result;
+  auto elapsed = [&start]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (options.phase == ExperimentPhase::Summarize) {
+    writeSummary(out);
+    result.pairs_total = static_cast<int>(experimentPairs(config).size());
+    result.pairs_skipped = result.pairs_total - static_cast<int>(missingPairs(out).size());
+    result.seconds = elapsed();
+    recordInvocation(out, started, result, 0, options);
+    return result;
+  }
   const auto stream = makeTaskStream(config, out);
-  {
+  if (options.phase != ExperimentPhase::Pairs || !fs::exists(out / "tasks.json")) {
     config::Json tasks = config::Json::array();
     for (int i = 0; i < stream->size(); ++i) {
       const auto t = stream->task(i);
@@ -148,17 +182,22 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
       *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream->size() << "\n";
     stream->prepare(i, config.experiment.episodes);
   }
+  if (options.phase == ExperimentPhase::Prepare) {
+    result.pairs_total = static_cast<int>(experimentPairs(config).size());
+    result.stopped = options.stop != nullptr && options.stop->load();
+    result.seconds = elapsed();
+    recordInvocation(out, started, result, 0, options);
+    return result;
+  }
 
   std::vector<Pair> todo;
-  ExperimentResult result;
-  for (auto m : config.experiment.methods) {
-    for (auto s : config.experiment.seeds) {
-      ++result.pairs_total;
-      if (fs::exists(pairFolder(out, m, s) / "done.json"))
-        ++result.pairs_skipped;
-      else
-        todo.push_back({m, s});
-    }
+  for (const ExperimentPair& p : experimentPairs(config)) {  // methods-major, as the pair index
+    if (options.phase == ExperimentPhase::Pairs && !options.pairs.selects(p.index)) continue;
+    ++result.pairs_total;
+    if (fs::exists(pairFolder(out, p.method, p.seed) / "done.json"))
+      ++result.pairs_skipped;
+    else
+      todo.push_back({p.method, p.seed});
   }
   // The slow learners first, so that the cores stay busy to the end.
   std::stable_sort(todo.begin(), todo.end(), [](const Pair& a, const Pair& b) {
@@ -216,19 +255,9 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
   if (failure) std::rethrow_exception(failure);
   result.stopped = stopped || (options.stop != nullptr && options.stop->load());
   if (progress) progress->finish();
-  if (!result.stopped) writeSummary(out);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // One line per invocation: when, on what, built how, how long, what it did.
-  JsonlWriter(out / "invocations.jsonl")
-      .write(config::Json{{"started", started},
-                          {"finished", nowIso8601()},
-                          {"wall_seconds", round3(result.seconds)},
-                          {"workers", workers},
-                          {"pairs_run", result.pairs_run},
-                          {"pairs_skipped", result.pairs_skipped},
-                          {"stopped", result.stopped},
-                          {"build", buildInfo()},
-                          {"machine", machineInfo()}});
+  if (!result.stopped && options.phase == ExperimentPhase::All) writeSummary(out);
+  result.seconds = elapsed();
+  recordInvocation(out, started, result, workers, options);
   return result;
 }
 

@@ -9,6 +9,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/service/experiment_pairs.hpp"
 
 namespace uabs::service {
 
@@ -157,6 +158,8 @@ Json summarize(const fs::path& out, int skip) {
     }
   }
   s["paired"] = paired;
+  // Only an incomplete run (a cluster run with pairs still to do) has this key.
+  if (Json missing = missingPairs(out); !missing.empty()) s["missing_pairs"] = missing;
   return s;
 }
 
@@ -185,6 +188,11 @@ void writeSummary(const fs::path& out, int skip) {
                     p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
       md << line;
     }
+  }
+  if (s.contains("missing_pairs")) {
+    md << "\nIncomplete: " << s["missing_pairs"].size() << " pairs missing:";
+    for (const auto& p : s["missing_pairs"]) md << " " << pairLabel(p) << ";";
+    md << "\n";
   }
   writeFileAtomic(out / "summary.md", md.str());
 }

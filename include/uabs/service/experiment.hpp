@@ -13,7 +13,8 @@
 ///   <method>/seed_<s>/done.json      written last: the pair is complete
 ///   summary.json, summary.md         tables over seeds (summary.hpp)
 /// Resumable: re-running on a folder with the same configuration skips the pairs that
-/// have done.json and runs the others from their start.
+/// have done.json and runs the others from their start. The phases (prepare, selected
+/// pairs, summarize) can also run as separate processes: experiment_pairs.hpp.
 
 #include <atomic>
 #include <filesystem>
@@ -22,6 +23,7 @@
 
 #include "uabs/env/task_stream.hpp"
 #include "uabs/service/experiment_config.hpp"
+#include "uabs/service/experiment_pairs.hpp"
 
 namespace uabs::service {
 
@@ -35,12 +37,14 @@ struct ExperimentOptions {
   std::ostream* progress = nullptr;          ///< progress lines (stderr); null = quiet
   const std::atomic<bool>* stop = nullptr;   ///< stop after the current episodes
   double progress_interval_s = 2.0;
+  ExperimentPhase phase = ExperimentPhase::All;  ///< all three phases, or one of them
+  PairFilter pairs;                              ///< the pairs a Pairs phase runs
 };
 
 struct ExperimentResult {
-  int pairs_total = 0;
+  int pairs_total = 0;  ///< of the run (All, Prepare, Summarize) or selected (Pairs)
   int pairs_run = 0;
-  int pairs_skipped = 0;  ///< already done (resume)
+  int pairs_skipped = 0;  ///< already done (resume); Summarize: the finished pairs
   bool stopped = false;
   double seconds = 0.0;
 };

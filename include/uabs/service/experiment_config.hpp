@@ -71,6 +71,13 @@ struct GridConfig {
   void validate(const R& r) const {
     if (seeds.empty()) r.failField("seeds", "needs at least one seed");
     if (methods.empty()) r.failField("methods", "needs at least one method");
+    // Each (seed, method) pair has one folder and one pair index (experiment_pairs.hpp).
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (seeds[i] == seeds[j]) r.failField("seeds", "seed " + std::to_string(seeds[i]) + " is listed twice");
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (methods[i] == methods[j]) r.failField("methods", "method " + config::enumName(methods[i]) + " is listed twice");
   }
 };
 
