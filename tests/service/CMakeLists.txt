@@ -6,3 +6,8 @@ if(TARGET uabs_sumo)
   uabs_add_test(test_serve_sumo SOURCES test_serve_sumo.cpp LIBS uabs_service LABELS sumo)
   add_dependencies(test_serve_sumo uabs)
 endif()
+# A real single-node Slurm cluster runs an experiment as a job array (skipped unless root
+# with slurm-wlm and munge installed: exit 77).
+add_test(NAME slurm_job_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:uabs>)
+set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
