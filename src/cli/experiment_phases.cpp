@@ -85,7 +85,7 @@ int runPhase(const PhaseOptions& o, const service::ExperimentConfig& config, con
   const auto result = service::runExperiment(config, out, options);
   if (result.stopped) {
     spdlog::warn("stopped before the end; run the same command again to resume in {}", out.string());
-    return 1;
+    return 75;  // EX_TEMPFAIL: a signal (Slurm's at the time limit, scancel), not an error
   }
   switch (options.phase) {
     case service::ExperimentPhase::Prepare:

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "process.hpp"
+#include "service/process_util.hpp"
 #include "uabs/core/config_fields.hpp"
 
 namespace {
@@ -157,6 +158,24 @@ TEST(ExperimentPhases, ShardsEqualOneRun) {
   EXPECT_NE(runUabs(args(out, {"--shard", "2/2"})).exit_code, 0);
   EXPECT_NE(runUabs(args(out, {"--pair", "6"})).exit_code, 0);
   EXPECT_NE(runUabs(args(out, {"--pair", "1", "--summarize"})).exit_code, 0);
+}
+
+TEST(ExperimentPhases, AStoppedPairExits75AndResumesToTheSameResult) {
+  const fs::path out = scratch("stopped");
+  ASSERT_EQ(runUabs(args(out, {"--prepare"})).exit_code, 0);
+  const fs::path pair = out / "comps" / "seed_4";
+  auto child = uabs::test::spawnUabs(args(out, {"--pair", "4"}), out.parent_path() / "stopped.log");
+  ASSERT_TRUE(uabs::test::waitUntil([&] { return fs::exists(pair / "episodes.jsonl"); }, 60));
+  ::kill(child.pid, SIGTERM);  // as Slurm at the time limit, or scancel
+  const int code = uabs::test::waitExit(child, 60);
+  if (code == 75) {
+    EXPECT_FALSE(fs::exists(pair / "done.json"));
+  } else {
+    EXPECT_EQ(code, 0) << child.output();  // it finished before the signal arrived
+  }
+  for (int i = 0; i < 6; ++i) ASSERT_EQ(runUabs(args(out, {"--pair", std::to_string(i)})).exit_code, 0) << i;
+  ASSERT_EQ(runUabs(args(out, {"--summarize"})).exit_code, 0);
+  expectSameResults(plainRun(), out);
 }
 
 TEST(ExperimentPhases, SummarizeNamesTheMissingPairs) {

@@ -4,7 +4,8 @@
 # tools/slurm/experiment.sh (prepare job, job array, summary job); the merged summary.json
 # and every pair's logs must equal those of a single-machine `uabs experiment` of the same
 # configuration, number for number (wall times aside). Then a finished pair is skipped and
-# a pair whose done.json is gone is the only one re-submitted.
+# a pair whose done.json is gone is the only one re-submitted. The run folder has a space in
+# its path and the configuration's name shell syntax: nothing may reach a shell unquoted.
 #   bash tests/service/test_slurm.sh BUILD/uabs
 # Exit 77 (ctest: skipped) when not root or slurm-wlm / munge are missing.
 set -euo pipefail
@@ -29,14 +30,14 @@ finish() {
 trap finish EXIT
 fail() {
   echo "FAIL: $*" >&2
-  for f in "$work"/slurm_run/slurm/*.out "$work"/cluster/slurmctld.log; do
+  for f in "$work"/slurm\ run/slurm/*.out "$work"/cluster/slurmctld.log; do
     [ -f "$f" ] && { echo "--- $f" >&2; tail -15 "$f" >&2; }
   done
   exit 1
 }
 
 cat >"$work/toy.json" <<'JSON'
-{"preset": "toy",
+{"preset": "toy", "name": "toy; $(false) `false` 'q' \"dq\"",
  "experiment": {"seeds": [0, 1], "methods": ["conventional", "transfer", "comps"], "tasks": 6, "episodes": 10}}
 JSON
 
@@ -65,7 +66,7 @@ wait_job() {
 }
 
 submit() {  # experiment.sh, printing its output; sets summary_job
-  UABS_BIN="$UABS" bash "$ROOT/tools/slurm/experiment.sh" "$work/toy.json" "$work/slurm_run" --time=10 >"$work/submit.out" 2>&1 \
+  UABS_BIN="$UABS" bash "$ROOT/tools/slurm/experiment.sh" "$work/toy.json" "$work/slurm run" --time=10 >"$work/submit.out" 2>&1 \
     || { cat "$work/submit.out" >&2; fail "experiment.sh"; }
   cat "$work/submit.out"
   summary_job="$(awk '$1 == "summary" && $2 == "job" {print $3}' "$work/submit.out")"
@@ -79,8 +80,8 @@ result="$(wait_job "$summary_job")"
 echo "through Slurm: $((SECONDS - t0)) s, summary job $result"
 [ "$result" = "COMPLETED 0:0" ] || fail "summary job: $result"
 squeue -h -o '%i %T' | grep . && fail "jobs left in the queue"
-/usr/bin/python3 "$ROOT/tools/slurm/compare_runs.py" "$work/local_run" "$work/slurm_run" || fail "Slurm run differs from the single-machine run"
-grep -q missing_pairs "$work/slurm_run/summary.json" && fail "a complete run's summary.json names missing pairs"
+/usr/bin/python3 "$ROOT/tools/slurm/compare_runs.py" "$work/local_run" "$work/slurm run" || fail "Slurm run differs from the single-machine run"
+grep -q missing_pairs "$work/slurm run/summary.json" && fail "a complete run's summary.json names missing pairs"
 
 # Every pair finished: a second submission runs no pair.
 submit
@@ -89,13 +90,13 @@ result="$(wait_job "$summary_job")"
 [ "$result" = "COMPLETED 0:0" ] || fail "second summary job: $result"
 
 # A pair without done.json (as after a failure) is the only one re-submitted, and re-run.
-rm "$work/slurm_run/comps/seed_0/done.json"
+rm "$work/slurm run/comps/seed_0/done.json"
 t0=$SECONDS
 submit
 grep -q '^pairs job [0-9]* (array 4: 1 of 6 pairs)' "$work/submit.out" || fail "expected only pair 4 (comps seed 0)"
 result="$(wait_job "$summary_job")"
 echo "re-run of one pair: $((SECONDS - t0)) s"
 [ "$result" = "COMPLETED 0:0" ] || fail "third summary job: $result"
-/usr/bin/python3 "$ROOT/tools/slurm/compare_runs.py" "$work/local_run" "$work/slurm_run" || fail "re-run pair differs"
+/usr/bin/python3 "$ROOT/tools/slurm/compare_runs.py" "$work/local_run" "$work/slurm run" || fail "re-run pair differs"
 ok=1
 echo "PASS"

@@ -8,6 +8,7 @@ bin="$1"
 phase="$2"
 config="$3"
 run="$4"
+export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"  # Debian's; a job started with --export=NONE has none
 echo "job ${SLURM_JOB_ID:-?} on $(hostname): $phase ${SLURM_ARRAY_TASK_ID:-} $run" >&2
 case "$phase" in
   prepare) exec "$bin" experiment "$config" --out "$run" --prepare ;;
