@@ -24,6 +24,7 @@ WORK="$(realpath "$WORK")"
 source "$ROOT/tools/slurm/local_cluster.sh"
 if ! why="$(local_cluster_usable)"; then echo "slurm_bench: $why" >&2; exit 77; fi
 trap local_cluster_stop EXIT
+trap 'exit 1' INT TERM HUP  # the EXIT trap stops the daemons
 
 # The configuration as a file (experiment.sh takes a preset or a file): the preset plus the
 # reductions; a preset's relative scenario path is pinned to this repository.

@@ -28,6 +28,7 @@ finish() {
   if [ "$ok" = 1 ]; then rm -rf "$work"; else echo "test_slurm: kept $work for inspection" >&2; fi
 }
 trap finish EXIT
+trap 'exit 1' INT TERM HUP  # the EXIT trap stops the daemons
 fail() {
   echo "FAIL: $*" >&2
   for f in "$work"/slurm\ run/slurm/*.out "$work"/cluster/slurmctld.log; do
