@@ -18,8 +18,19 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using uabs::testing_support::runUabs;
 
+fs::path scratchRoot() { return fs::temp_directory_path() / ("uabs_test_phases_" + std::to_string(::getpid())); }
+
+/// Removes this process's scratch folders when every test passed (kept for inspection otherwise).
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) fs::remove_all(scratchRoot());
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("uabs_test_phases_" + std::to_string(::getpid())) / name;
+  const fs::path p = scratchRoot() / name;
   fs::remove_all(p);
   fs::create_directories(p.parent_path());
   return p;
