@@ -45,6 +45,13 @@ struct GridConfig {
       if (!learn::findMethod(methods[k]))
         r.failField("methods[" + std::to_string(k) + "]",
                     "unknown method \"" + methods[k] + "\" (one of: " + learn::methodNames() + ")");
+    // Each (seed, method) pair has one folder and one pair index (experiment_pairs.hpp).
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (seeds[i] == seeds[j]) r.failField("seeds", "seed " + std::to_string(seeds[i]) + " is listed twice");
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (methods[i] == methods[j]) r.failField("methods", "method " + methods[i] + " is listed twice");
   }
 };
 
