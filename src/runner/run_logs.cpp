@@ -31,6 +31,10 @@ EpisodeLog::EpisodeLog(const std::filesystem::path& file, LineContext context, T
 void EpisodeLog::beginTask(const tasks::TaskInstance& task) {
   task_ = task.index;
   task_id_ = task.id;
+  // SUMO tasks: what `sumo` needs to re-make the episode's traffic (docs/logs.md).
+  sumo_ = config::Json();
+  if (task.details.contains("warmup_s"))
+    sumo_ = {{"scenario", task.details.value("scenario", "")}, {"warmup_s", task.details["warmup_s"]}};
 }
 
 void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
@@ -46,6 +50,10 @@ void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
   j["packets_made"] = e.packets_made;
   j["packets_deliverable"] = e.packets_deliverable;
   j["seeds"] = {{"env", r.seeds.env}, {"traffic", r.seeds.traffic}, {"actor", r.seeds.actor}};
+  if (!sumo_.is_null()) {  // seeds.traffic is the --seed SUMO ran with (docs/logs.md: re-making the traffic)
+    j["sumo"] = sumo_;
+    j["sumo"]["seed"] = r.seeds.traffic;
+  }
   const bool with_trajectory = trajectories_ == TrajectoryLog::All ||
                                (trajectories_ == TrajectoryLog::FirstLast && (r.episode == 0 || r.episode == episodes_ - 1));
   if (with_trajectory) j["trajectory"] = trajectoryJson(e.trajectory);

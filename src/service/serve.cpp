@@ -109,6 +109,14 @@ int episodesToFraction(const std::vector<double>& packets, double fraction) {
 
 enum class Phase { Prepare, Run, Commit };
 
+/// The service's scenario settings as SUMO file tasks and the generator start from them:
+/// recorded traffic goes to the state's trace folder unless the operator named one.
+tasks::ScenarioConfig taskScenario(tasks::ScenarioConfig s, const fs::path& state) {
+  if (s.sumo && s.sumo->traffic.mode == traffic::TrafficMode::Replay && s.sumo->traffic.trace_dir.empty())
+    s.sumo->traffic.trace_dir = (state / "traces").string();
+  return s;
+}
+
 /// G of a task for the logs: null when the task does not fix it (penetration rate).
 Json groundUsersJson(const tasks::TaskInstance& t) { return t.ground_users ? Json(*t.ground_users) : Json(); }
 
@@ -121,6 +129,7 @@ class Service {
         lock_(state_),
         log_(state_),
         settings_(resolveSettings(o)),
+        task_scenario_(taskScenario(settings_.config.scenario, state_)),
         journal_(state_ / "journal.jsonl"),
         kinds_(tasks::TaskKinds::standard()),
         encoder_(makeConfiguredEncoder(settings_.config)) {
@@ -128,8 +137,9 @@ class Service {
     makeDirectories(spool_);
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
     if (!settings_.scenario.empty() && settings_.generate != 0) {
-      generator_ = tasks::makeScenarioGenerator(settings_.config.task, settings_.scenario, settings_.generate, settings_.seed,
-                                         state_ / "work" / "generator", o.gui, o.realtime);
+      generator_ = tasks::makeScenarioGenerator(settings_.config.task, &task_scenario_, settings_.scenario,
+                                                settings_.generate, settings_.seed, state_ / "work" / "generator", o.gui,
+                                                o.realtime);
     } else if (settings_.generate != 0) {
       ExperimentConfig c = settings_.config;
       c.experiment.tasks = settings_.generate > 0 ? static_cast<int>(std::min<long long>(settings_.generate, 1000000))
@@ -157,7 +167,7 @@ class Service {
       std::optional<int> next = nextPending();
       if (!next && generator_ && generatorLeft()) next = queueGeneratorTask();
       if (!next) {
-        if (o_.exit_when_idle && !spoolHasSettlingFiles(spool_, o_.settle_s)) break;  // else wait for it
+        if (o_.exit_when_idle && !spoolSettling()) break;  // else wait for it
         if (!idle_logged) spdlog::info("serve: idle, waiting for task files in {}", spool_.string());
         idle_logged = true;
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.poll_s));
@@ -184,6 +194,11 @@ class Service {
 
  private:
   bool stopRequested() const { return o_.stop != nullptr && o_.stop->load(); }
+  bool spoolSettling() const {
+    bool settling = false;
+    scanSpool(spool_, o_.settle_s, &settling);
+    return settling;
+  }
 
   // ---- start-up -------------------------------------------------------------------------
   void recover() {
@@ -330,7 +345,7 @@ class Service {
     }
     tasks::TaskFileContext c;
     c.task = &settings_.config.task;
-    c.scenario = &settings_.config.scenario;
+    c.scenario = &task_scenario_;
     c.file = r.file;
     c.name = r.name;
     c.folder = spool_;
@@ -482,6 +497,7 @@ class Service {
   StateLock lock_;
   ServiceLog log_;  ///< <state>/logs/service.log: the lines before a crash survive it
   Settings settings_;
+  tasks::ScenarioConfig task_scenario_;  ///< what SUMO file tasks start from (taskScenario)
   Journal journal_;
   const tasks::TaskKinds& kinds_;
   std::unique_ptr<env::StateEncoder> encoder_;

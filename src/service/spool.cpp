@@ -31,8 +31,9 @@ bool isInProgressName(const std::string& name) {
   return tasks::endsWith(name, ".tmp") || tasks::endsWith(name, ".part") || tasks::endsWith(name, ".partial") || name.back() == '~';
 }
 
-std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s) {
+std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s, bool* settling) {
   std::vector<SpoolFile> out;
+  if (settling != nullptr) *settling = false;
   std::error_code ec;
   if (!fs::is_directory(spool, ec)) return out;
   const std::int64_t now = nowNs();
@@ -45,7 +46,10 @@ std::vector<SpoolFile> scanSpool(const fs::path& spool, double settle_s) {
     struct stat st {};
     if (::lstat(e.path().c_str(), &st) != 0 || S_ISDIR(st.st_mode)) continue;
     const std::int64_t mtime = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-    if (settle_ns > 0 && now - mtime < settle_ns) continue;
+    if (settle_ns > 0 && now - mtime < settle_ns) {
+      if (settling != nullptr) *settling = true;
+      continue;
+    }
     const std::int64_t ctime = static_cast<std::int64_t>(st.st_ctim.tv_sec) * 1000000000LL + st.st_ctim.tv_nsec;
     out.push_back({e.path(), name, ctime});
   }

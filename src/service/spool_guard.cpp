@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/utf8.hpp"
 #include "uabs/service/spool.hpp"
@@ -18,15 +19,6 @@ namespace uabs::service {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 /// The longest prefix of valid UTF-8 `s` that is at most `bytes` long (no cut character).
 std::string utf8Prefix(const std::string& s, std::size_t bytes) {
@@ -42,12 +34,6 @@ std::string utf8Suffix(const std::string& s, std::size_t bytes) {
   std::size_t from = s.size() - bytes;
   while (from < s.size() && (static_cast<unsigned char>(s[from]) & 0xC0) == 0x80) ++from;
   return s.substr(from);
-}
-
-std::int64_t nowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
 bool processAlive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
@@ -92,7 +78,7 @@ std::string storedSpoolName(const std::string& name, config::Json* note) {
     const auto dot = tail.find('.');
     tail = dot != std::string::npos ? tail.substr(dot) : utf8Suffix(stored, 16);
     char hash[24];
-    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a(name)));
+    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(name)));
     const std::size_t room = kMaxStoredName - tail.size() - std::string(hash).size();
     stored = utf8Prefix(stored, room) + hash + tail;
     shortened = true;
@@ -131,22 +117,6 @@ void requireRegularTaskFile(const fs::path& file, const std::string& name) {
 bool entryExists(const fs::path& path) {
   struct stat st {};
   return ::lstat(path.c_str(), &st) == 0;
-}
-
-bool spoolHasSettlingFiles(const fs::path& spool, double settle_s) {
-  if (settle_s <= 0) return false;
-  std::error_code ec;
-  const std::int64_t now = nowNs();
-  const auto settle_ns = static_cast<std::int64_t>(settle_s * 1e9);
-  for (const auto& e : fs::directory_iterator(spool, ec)) {
-    const std::string name = e.path().filename().string();
-    if (isInProgressName(name)) continue;
-    struct stat st {};
-    if (::lstat(e.path().c_str(), &st) != 0 || S_ISDIR(st.st_mode)) continue;
-    const std::int64_t mtime = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-    if (now - mtime < settle_ns) return true;
-  }
-  return false;
 }
 
 int removeStaleTemporaries(const fs::path& state) {

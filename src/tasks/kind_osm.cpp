@@ -15,7 +15,7 @@ TaskInstance loadOsm(const TaskFileContext& c, const config::Json*) {
   } catch (const SimulationError& e) {
     throw ConfigError(c.name, "", std::string("netconvert rejected this OpenStreetMap file: ") + e.what());
   }
-  traffic::SumoTaskStreamConfig stream;
+  traffic::SumoTaskStreamConfig stream = sumoFileStreamBase(c.scenario);
   stream.traffic.sumo.net_file = net.string();
   stream.seed = sumoFileTaskSeed(c);
   TaskInstance t = sumoFileTask(c, stream, config::Json(), "", c.name);

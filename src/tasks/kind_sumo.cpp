@@ -62,6 +62,7 @@ TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
     if (sumo.is_object() && !sumo.contains("sumocfg") && !sumo.contains("net_file")) sumo[isNetFile(sc) ? "net_file" : "sumocfg"] = sc;
   }
   SumoTaskFile f;
+  f.stream = sumoFileStreamBase(c.scenario);  // the service's SUMO settings, under the file's
   config::readConfig(j, f, c.name);
   auto& sumo = f.stream.traffic.sumo;
   if (!f.scenario.empty()) {

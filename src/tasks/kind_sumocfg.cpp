@@ -9,7 +9,7 @@ namespace uabs::tasks {
 namespace {
 
 TaskInstance loadSumocfg(const TaskFileContext& c, const config::Json*) {
-  traffic::SumoTaskStreamConfig stream;
+  traffic::SumoTaskStreamConfig stream = sumoFileStreamBase(c.scenario);
   stream.traffic.sumo.sumocfg = c.file.string();
   noteNetVersion(c.name, stream.traffic.sumo, c.work);
   stream.seed = sumoFileTaskSeed(c);

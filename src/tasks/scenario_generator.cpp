@@ -17,9 +17,14 @@ namespace fs = std::filesystem;
 
 class ScenarioGenerator final : public TaskStream {
  public:
-  ScenarioGenerator(const env::TaskParams& task, std::string scenario, long long tasks, std::uint64_t seed, fs::path work,
-                    bool gui, double realtime)
-      : task_(task), scenario_(std::move(scenario)), tasks_(tasks), seed_(seed), work_(std::move(work)) {
+  ScenarioGenerator(const env::TaskParams& task, const ScenarioConfig* service, std::string scenario, long long tasks,
+                    std::uint64_t seed, fs::path work, bool gui, double realtime)
+      : task_(task),
+        base_(sumoFileStreamBase(service)),
+        scenario_(std::move(scenario)),
+        tasks_(tasks),
+        seed_(seed),
+        work_(std::move(work)) {
     options_.gui = gui;
     options_.realtime = realtime;
   }
@@ -27,13 +32,13 @@ class ScenarioGenerator final : public TaskStream {
   TaskInstance task(int g) const override {
     constexpr int kChunk = 50;
     const int chunk = g / kChunk;
-    traffic::SumoTaskStreamConfig stream;
+    traffic::SumoTaskStreamConfig stream = base_;  // the service's SUMO settings and task distribution
     (isNetFile(scenario_) ? stream.traffic.sumo.net_file : stream.traffic.sumo.sumocfg) = scenario_;
     stream.k = kChunk;
     stream.seed = deriveSeed(seed_, static_cast<std::uint64_t>(chunk));
-    stream.area_size = kPaperArea;
+    if (!stream.area_size) stream.area_size = kPaperArea;
     stream.tasks_file = (work_ / ("generator-chunk-" + std::to_string(chunk) + ".json")).string();
-    stream.traffic.sumo.output_dir = (work_ / "sumo").string();
+    if (stream.traffic.sumo.output_dir.empty()) stream.traffic.sumo.output_dir = (work_ / "sumo").string();
     makeDirectories(work_);
     const auto all = traffic::makeSumoTaskStream(stream);
     TaskInstance t = sumoTaskInstance(all.at(static_cast<std::size_t>(g % kChunk)), task_, options_);
@@ -45,6 +50,7 @@ class ScenarioGenerator final : public TaskStream {
 
  private:
   env::TaskParams task_;
+  traffic::SumoTaskStreamConfig base_;
   std::string scenario_;
   long long tasks_;
   std::uint64_t seed_;
@@ -54,11 +60,12 @@ class ScenarioGenerator final : public TaskStream {
 
 }  // namespace
 
-std::unique_ptr<TaskStream> makeScenarioGenerator(const env::TaskParams& task, const std::string& scenario,
-                                                  long long tasks, std::uint64_t seed, const fs::path& work, bool gui,
-                                                  double realtime) {
+std::unique_ptr<TaskStream> makeScenarioGenerator(const env::TaskParams& task, const ScenarioConfig* service,
+                                                  const std::string& scenario, long long tasks, std::uint64_t seed,
+                                                  const fs::path& work, bool gui, double realtime) {
   if (!fs::exists(scenario)) throw ConfigError("--scenario", "", "no such file: " + scenario);
-  return std::make_unique<ScenarioGenerator>(task, fs::absolute(scenario).string(), tasks, seed, work, gui, realtime);
+  return std::make_unique<ScenarioGenerator>(task, service, fs::absolute(scenario).string(), tasks, seed, work, gui,
+                                             realtime);
 }
 
 }  // namespace uabs::tasks

@@ -47,6 +47,24 @@ TaskInstance sumoTaskInstance(const traffic::SumoTask& st, env::TaskParams param
   return t;
 }
 
+traffic::SumoTaskStreamConfig sumoFileStreamBase(const ScenarioConfig* service) {
+  traffic::SumoTaskStreamConfig s;
+  if (service == nullptr || !service->sumo) return s;
+  s = *service->sumo;
+  auto& sumo = s.traffic.sumo;
+  sumo.sumocfg.clear();
+  sumo.net_file.clear();
+  sumo.osm_file.clear();
+  sumo.route_files.clear();
+  sumo.additional_files.clear();
+  s.traffic.area.reset();
+  s.traffic.demand = {};
+  s.traffic.name.clear();
+  s.tasks_file.clear();
+  s.k = 1;
+  return s;
+}
+
 std::uint64_t sumoFileTaskSeed(const TaskFileContext& c) { return deriveSeed(0x5E9, static_cast<std::uint64_t>(c.seq)); }
 
 TaskInstance sumoFileTask(const TaskFileContext& c, traffic::SumoTaskStreamConfig stream, const Json& overrides,

@@ -41,6 +41,12 @@ TaskInstance sumoTaskInstance(const traffic::SumoTask& st, env::TaskParams param
 TaskInstance sumoFileTask(const TaskFileContext& c, traffic::SumoTaskStreamConfig stream, const config::Json& overrides,
                           const std::string& id, const std::string& scenario_label);
 
+/// What a SUMO file task starts from: the service's SUMO settings and task distribution
+/// (scenario.sumo: warm-up, mode, trace folder, seeds, backend, demand, area size), less
+/// what belongs to a scenario (its files, area, added demand, name); SUMO's defaults
+/// when the service has no SUMO scenario.
+traffic::SumoTaskStreamConfig sumoFileStreamBase(const ScenarioConfig* service);
+
 /// A spool task's seed (synthetic demand, UABS start) from its arrival number.
 std::uint64_t sumoFileTaskSeed(const TaskFileContext& c);
 

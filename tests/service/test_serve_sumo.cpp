@@ -200,7 +200,7 @@ void serverFault(int signal, const std::string& name) {
   const json task = {{"kind", "sumo"},
                      {"id", "traci-task"},
                      {"scenario", kDefault.string()},
-                     {"traffic", {{"sumo", {{"backend", "traci"}, {"step_timeout_s", 2}}}}},
+                     {"traffic", {{"mode", "live"}, {"sumo", {{"backend", "traci"}, {"step_timeout_s", 2}}}}},
                      {"demand", {{"g_min", 5}, {"g_max", 8}, {"depart_max_step", 5}}}};
   test::dropFile(spool, "1-traci.json", task.dump());
   test::dropFile(spool, "2-after.json", json{{"kind", "sumo"}, {"scenario", kDefault.string()},
@@ -267,4 +267,49 @@ TEST(ServeSumo, GuiLiveViewOfARunningService) {
   EXPECT_EQ(journal.at(1).status, TaskStatus::Failed);
   EXPECT_EQ(journal.at(1).failure.value("field", ""), "traffic.sumo.gui.screenshot_dir");
   EXPECT_FALSE(fs::exists(shots));
+}
+
+// Issue 9, item 11: a spool SUMO task runs with the service's traffic settings (the
+// urban preset: 300 s warm-up, record/replay, SUMO seed 42), and every episode line
+// records the SUMO --seed and warm-up that really ran, with which plain `sumo` re-makes
+// the traffic. Item 13: a task of the scenario's own vehicles logs G as null.
+TEST(ServeSumo, SpoolTasksRunWithTheServiceTrafficSettingsAndLogTheirSumoSeed) {
+  const auto root = test::freshDir("sumo_service_traffic");
+  const fs::path state = root / "state", spool = root / "spool";
+  fs::create_directories(spool);
+  test::dropFile(spool, "1-synthetic.json",
+                 json{{"kind", "sumo"}, {"scenario", kDefault.string()}, {"demand", {{"g_min", 5}, {"g_max", 6}}}}.dump());
+  test::dropFile(spool, "2-own.json",
+                 json{{"kind", "sumo"},
+                      {"scenario", kDefault.string()},
+                      {"ground_users", "scenario"},
+                      {"traffic", {{"penetration_rate", 0.5}}}}
+                     .dump());
+  auto child = test::spawnUabs(serveArgs(state, spool, 0.0, true), root / "run.log");
+  ASSERT_EQ(test::waitExit(child, 300.0), 0) << child.output();
+  std::ifstream in(state / "logs" / "episodes.jsonl");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    const json e = json::parse(line);
+    ASSERT_TRUE(e.contains("sumo")) << line;
+    EXPECT_EQ(e["sumo"]["warmup_s"], 300.0) << line;  // the urban preset's, not SUMO's default 0
+    EXPECT_EQ(e["sumo"]["seed"], 42) << line;         // sumo_seed of the preset, fixed policy
+    EXPECT_EQ(e["seeds"]["traffic"], 42) << line;
+    EXPECT_EQ(e["sumo"]["scenario"], kDefault.string()) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, 8);  // 2 tasks x N = 4
+  std::ifstream tasks_in(state / "logs" / "tasks.jsonl");
+  std::vector<json> tasks;
+  while (std::getline(tasks_in, line)) tasks.push_back(json::parse(line));
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_EQ(tasks[0]["G"], tasks[0]["description"]["G"]);
+  EXPECT_GE(tasks[0]["G"].get<int>(), 5);
+  EXPECT_EQ(tasks[0]["description"]["mode"], "replay");
+  EXPECT_TRUE(tasks[1]["G"].is_null()) << tasks[1].dump();
+  EXPECT_FALSE(tasks[1]["description"].contains("G"));
+  EXPECT_EQ(tasks[1]["description"]["penetration_rate"], 0.5);
+  // Recorded traffic lies in the state's trace folder.
+  EXPECT_TRUE(fs::is_directory(state / "traces"));
 }

@@ -47,6 +47,7 @@ class EpisodeLog final : public learn::EpisodeSink {
   int episodes_;
   int task_ = 0;
   std::string task_id_;
+  config::Json sumo_;  ///< SUMO tasks: scenario and warm-up (null otherwise)
 };
 
 /// Passes every episode on to `inner` and reports it on the progress line as

@@ -22,7 +22,9 @@ bool isInProgressName(const std::string& name);
 
 /// Regular files of `spool` that are ready, oldest arrival first (ties by name). Files
 /// modified less than `settle_s` ago are left for a later scan.
-std::vector<SpoolFile> scanSpool(const std::filesystem::path& spool, double settle_s);
+/// `settling`, when given, tells whether a takeable file was left for being younger than
+/// `settle_s` (`--exit-when-idle` waits for it).
+std::vector<SpoolFile> scanSpool(const std::filesystem::path& spool, double settle_s, bool* settling = nullptr);
 
 /// ".uabs-taken-<seq>-<name>" and back.
 std::string takenName(int seq, const std::string& name);

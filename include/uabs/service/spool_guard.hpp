@@ -32,10 +32,6 @@ void requireRegularTaskFile(const std::filesystem::path& file, const std::string
 /// True if the entry itself exists (lstat: a dangling symbolic link exists).
 bool entryExists(const std::filesystem::path& path);
 
-/// True if the spool holds a file that would be taken once it has settled (modified
-/// less than `settle_s` ago): --exit-when-idle waits for it.
-bool spoolHasSettlingFiles(const std::filesystem::path& spool, double settle_s);
-
 /// Removes temporary files a killed service left behind (`*.tmp.<pid>` of atomic
 /// writes whose process is gone, and `*.tmp` of cross-device moves) in the state
 /// folder, failed/ and tasks/. Call with the state lock held. Returns how many.

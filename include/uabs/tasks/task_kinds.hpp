@@ -99,10 +99,12 @@ class TaskKinds {
 env::TaskParams taskParamsFrom(const env::TaskParams& base, const config::Json& overrides, const std::string& file);
 
 /// The generator stream of `--scenario` (a .sumocfg or net) over the service's task
-/// parameters: the urban task distribution, `tasks` tasks (-1: endless) from `seed`.
-std::unique_ptr<TaskStream> makeScenarioGenerator(const env::TaskParams& task, const std::string& scenario,
-                                                  long long tasks, std::uint64_t seed, const std::filesystem::path& work,
-                                                  bool gui = false, double realtime = 0.0);
+/// parameters and SUMO settings (`service`, may be null): the urban task distribution,
+/// `tasks` tasks (-1: endless) from `seed`.
+std::unique_ptr<TaskStream> makeScenarioGenerator(const env::TaskParams& task, const ScenarioConfig* service,
+                                                  const std::string& scenario, long long tasks, std::uint64_t seed,
+                                                  const std::filesystem::path& work, bool gui = false,
+                                                  double realtime = 0.0);
 
 /// True if `name` ends with `suffix` (ASCII case-insensitive).
 bool endsWith(const std::string& name, const std::string& suffix);
