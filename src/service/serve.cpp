@@ -15,6 +15,7 @@
 #include "uabs/core/progress.hpp"
 #include "uabs/core/utf8.hpp"
 #include "uabs/service/checkpoint.hpp"
+#include "service_settings.hpp"
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/service/crash_guard.hpp"
 #include "uabs/tasks/task_notes.hpp"
@@ -33,70 +34,6 @@ using config::Json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-constexpr const char* kSettingsFormat = "uabs-service-1";
-
-struct Settings {
-  ExperimentConfig config;
-  std::string method = "comps";
-  std::uint64_t seed = 0;
-  std::string scenario;
-  long long generate = 0;  ///< -1 endless, 0 none, else K
-
-  Json json() const {
-    return Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", method},
-                {"seed", seed},              {"scenario", scenario},           {"generate", generate}};
-  }
-};
-
-/// The first key where two JSON values differ ("config.reinforce.learning_rate").
-std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
-  if (a.is_object() && b.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string p = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return p;
-      const std::string d = firstDifference(it.value(), b[it.key()], p);
-      if (!d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it)
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
-    return {};
-  }
-  return a == b ? std::string() : (path.empty() ? std::string("(top)") : path);
-}
-
-Settings resolveSettings(const ServeOptions& o) {
-  const auto stored = serviceSettings(o.state);
-  const fs::path settings_file = o.state / "service.json";
-  Settings s;
-  if (o.config_source.empty() && o.overrides.empty() && stored) {
-    config::readConfig((*stored)["config"], s.config, settings_file.string(), "config");
-  } else {
-    s.config = loadExperimentConfig(o.config_source.empty() ? "urban" : o.config_source, o.overrides);
-  }
-  if (o.episodes > 0) s.config.experiment.episodes = o.episodes;
-  s.method = o.method ? *o.method : (stored ? stored->value("method", std::string("comps")) : std::string("comps"));
-  if (!learn::isLearner(s.method))
-    throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
-  s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
-  s.scenario = !o.scenario.empty() ? fs::absolute(o.scenario).lexically_normal().string()
-                                   : (stored ? (*stored).value("scenario", "") : "");
-  if (o.generate)
-    s.generate = *o.generate;
-  else if (stored)
-    s.generate = (*stored).value("generate", 0LL);
-  else
-    s.generate = s.scenario.empty() ? 0 : -1;
-  if (stored) {
-    const Json now = s.json();
-    const std::string diff = firstDifference(*stored, now, "");
-    if (!diff.empty())
-      throw ConfigError(settings_file.string(), diff,
-                        "this state folder belongs to a service with other settings (differs at this key); "
-                        "restart with the same settings (or none: they are read from service.json), or use another --state");
-  }
-  return s;
-}
 
 /// episodes_to_90pct: the first episode reaching 90 % of the task's best packets.
 int episodesToFraction(const std::vector<double>& packets, double fraction) {
@@ -510,38 +447,6 @@ class Service {
 };
 
 }  // namespace
-
-std::optional<Json> serviceSettings(const fs::path& state) {
-  const fs::path f = state / "service.json";
-  if (!fs::exists(f)) return std::nullopt;
-  Json j = config::loadJsonFile(f.string());
-  if (j.value("format", "") != kSettingsFormat) throw ConfigError(f.string(), "format", "not a uabs service settings file");
-  return j;
-}
-
-StoredService loadStoredService(const fs::path& state) {
-  const auto j = serviceSettings(state);
-  const fs::path f = state / "service.json";
-  if (!j) throw ConfigError(f.string(), "", "no service settings: not a uabs serve state folder");
-  StoredService s;
-  config::readConfig((*j)["config"], s.config, f.string(), "config");
-  s.method = j->value("method", std::string("comps"));
-  if (!learn::isLearner(s.method)) throw ConfigError(f.string(), "method", "not a learner: \"" + s.method + "\"");
-  s.seed = j->value("seed", std::uint64_t{0});
-  return s;
-}
-
-std::unique_ptr<learn::Method> loadServiceMethod(const fs::path& state) {
-  const StoredService s = loadStoredService(state);
-  const auto ckpt = currentCheckpoint(state);
-  if (!ckpt) throw IoError((state / "checkpoint.json").string() + ": no checkpoint");
-  verifyCheckpoint(*ckpt);
-  const auto encoder = makeConfiguredEncoder(s.config);
-  // Built on the checkpoint's own store (read only): the state folder is not changed.
-  auto method = learn::makeMethod(methodSetup(s.config, s.method, s.seed, encoder->dim(), ckpt->folder / "store"));
-  loadCheckpoint(*ckpt, *method);
-  return method;
-}
 
 ServeResult runService(const ServeOptions& options) {
   Service service(options);

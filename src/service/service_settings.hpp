@@ -1,0 +1,34 @@
+#pragma once
+// Internal to `uabs serve`: the settings of a state folder (service.json): resolved from
+// the options on the first start, read back and checked against them on every restart.
+
+#include <string>
+
+#include "uabs/service/serve.hpp"
+
+namespace uabs::service {
+
+/// The format tag of service.json.
+inline constexpr const char* kSettingsFormat = "uabs-service-1";
+
+struct Settings {
+  ExperimentConfig config;
+  std::string method = "comps";
+  std::uint64_t seed = 0;
+  std::string scenario;
+  long long generate = 0;  ///< -1 endless, 0 none, else K
+
+  config::Json json() const {
+    return config::Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", method},
+                {"seed", seed},              {"scenario", scenario},           {"generate", generate}};
+  }
+};
+
+/// The first key where two JSON values differ ("config.reinforce.learning_rate").
+std::string firstDifference(const config::Json& a, const config::Json& b, const std::string& path);
+
+/// The settings of this start: the options, else what service.json holds; throws
+/// ConfigError naming the first differing key when they disagree with service.json.
+Settings resolveSettings(const ServeOptions& o);
+
+}  // namespace uabs::service
