@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 
 #include "process.hpp"
@@ -82,6 +83,31 @@ TEST(Cli, RerunningAFinishedExperimentRedoesNothing) {
                               out.string()});
   EXPECT_NE(other.exit_code, 0);
   EXPECT_NE(other.output.find("config.json"), std::string::npos) << other.output;
+}
+
+// A registered method shows in the summary, in methods.json with its label and colour,
+// and in the figure the plot script draws from them.
+TEST(Cli, CentroidReferenceInSummaryAndPlot) {
+  const auto out = scratch("centroid");
+  const auto r = runUabs({"experiment", "toy", "--methods", "transfer,greedy,centroid", "--seeds", "2", "-K", "3", "-N",
+                          "3", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream summary_in(out / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_in);
+  ASSERT_TRUE(summary["methods"].contains("centroid")) << summary.dump();
+  EXPECT_EQ(summary["methods"]["centroid"]["seeds"], 2);
+  std::ifstream methods_in(out / "methods.json");
+  const auto methods = nlohmann::json::parse(methods_in);
+  ASSERT_EQ(methods.size(), 3u);
+  EXPECT_EQ(methods[2]["name"], "centroid");
+  EXPECT_EQ(methods[2]["learns"], false);
+  EXPECT_FALSE(methods[2]["colour"].get<std::string>().empty());
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib missing: the plot step is not checked";
+  const std::string plot = "/usr/bin/python3 " + std::string(UABS_SOURCE_DIR) + "/tools/plot_results.py " + out.string() +
+                           " --out " + (out / "fig").string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(plot.c_str()), 0);
+  EXPECT_GT(fs::file_size(out / "fig_packets.png"), 1000u);
 }
 
 TEST(Cli, BadConfigurationsNameTheFileAndKey) {
