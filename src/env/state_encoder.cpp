@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 namespace uabs::env {
 
@@ -10,7 +12,58 @@ int cellIndex(double u, int cells) {  // u in [0, 1] -> 0..cells-1, outside clam
   const int k = static_cast<int>(std::floor(u * cells));
   return std::clamp(k, 0, cells - 1);
 }
+double scaled(double v, double lo, double extent) {  // [lo, lo + extent] -> [-1, 1], outside clamps
+  return std::clamp(2.0 * (v - lo) / extent - 1.0, -1.0, 1.0);
+}
 }  // namespace
+
+PositionsEncoder::PositionsEncoder(EncoderConfig config) : config_(config) {
+  dim_ = 3 * config_.max_users + (config_.uabs_position ? 2 : 0) + (config_.time_fraction ? 1 : 0);
+}
+
+void PositionsEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) const {
+  const Area& a = *s.area;
+  out.setZero();
+  if (s.vehicles != nullptr && !s.vehicles->empty()) {
+    // Nearest to the UABS first; ties by position, then id, so the order (and the features)
+    // never depends on how the traffic lists the GUEs or on their ids.
+    struct Entry {
+      double d2, x, y;
+      std::uint32_t id;
+    };
+    std::vector<Entry> e;
+    e.reserve(s.vehicles->size());
+    for (const auto& v : *s.vehicles) {
+      const double dx = v.position.x() - s.uabs.x();
+      const double dy = v.position.y() - s.uabs.y();
+      e.push_back({dx * dx + dy * dy, v.position.x(), v.position.y(), v.id});
+    }
+    const auto before = [](const Entry& l, const Entry& r) {
+      return std::tie(l.d2, l.x, l.y, l.id) < std::tie(r.d2, r.x, r.y, r.id);
+    };
+    const std::size_t n = std::min<std::size_t>(e.size(), static_cast<std::size_t>(config_.max_users));
+    std::partial_sort(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(n), e.end(), before);
+    for (std::size_t g = 0; g < n; ++g) {
+      const auto k = static_cast<Eigen::Index>(3 * g);
+      out[k] = scaled(e[g].x, a.x_min, a.width());
+      out[k + 1] = scaled(e[g].y, a.y_min, a.height());
+      out[k + 2] = 1.0;
+    }
+  }
+  Eigen::Index k = 3 * config_.max_users;
+  if (config_.uabs_position) {
+    out[k++] = scaled(s.uabs.x(), a.x_min, a.width());
+    out[k++] = scaled(s.uabs.y(), a.y_min, a.height());
+  }
+  if (config_.time_fraction) out[k++] = s.horizon > 0 ? static_cast<double>(s.t) / s.horizon : 0.0;
+}
+
+std::string PositionsEncoder::describe() const {
+  std::string s = "positions " + std::to_string(config_.max_users) + " nearest";
+  if (config_.uabs_position) s += " +uabs_xy";
+  if (config_.time_fraction) s += " +t/T";
+  return s + " (" + std::to_string(dim_) + " features)";
+}
 
 GridEncoder::GridEncoder(EncoderConfig config) : config_(config) {
   const int cells = config_.cells_x * config_.cells_y;
@@ -62,6 +115,9 @@ std::string GridEncoder::describe() const {
   return s + " (" + std::to_string(dim_) + " features)";
 }
 
-std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config) { return std::make_unique<GridEncoder>(config); }
+std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config) {
+  if (config.kind == EncoderKind::Positions) return std::make_unique<PositionsEncoder>(config);
+  return std::make_unique<GridEncoder>(config);
+}
 
 }  // namespace uabs::env

@@ -79,6 +79,8 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
 
 config::Json comparable(config::Json j) {
   j["experiment"].erase("workers");
+  // Keys added later that change nothing at their defaults: a folder written before them resumes.
+  if (j.contains("encoder") && j["encoder"].value("kind", "") != "positions") j["encoder"].erase("max_users");
   return j;
 }
 
