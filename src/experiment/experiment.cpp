@@ -15,6 +15,7 @@
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/runner/run_logs.hpp"
+#include "uabs/experiment/heldout.hpp"
 #include "uabs/experiment/summary.hpp"
 
 namespace uabs::service {
@@ -33,8 +34,8 @@ struct Pair {
 };
 
 /// Runs all K tasks of one (seed, method) pair into its folder.
-bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const Pair& pair, const fs::path& folder,
-             Progress* progress, const std::atomic<bool>* stop) {
+bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
+             const Pair& pair, const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
   std::error_code ec;
   fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
@@ -55,6 +56,8 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
   o.stop = stop;
   TaskRunner runner(o);
   JsonlWriter tasks(folder / "tasks.jsonl");
+  JsonlWriter heldout_log;
+  if (heldout != nullptr) heldout_log = JsonlWriter(folder / "heldout.jsonl");
   if (config.log.save_initialisations && learns) makeDirectories(folder / "init");
   const std::string label = method->name() + " s" + std::to_string(pair.seed);
 
@@ -69,6 +72,7 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
       writeVectorFile(folder / "init" / name, *outcome.theta0);
     }
     tasks.write(taskLine(o.context, task, outcome));
+    if (heldout != nullptr) heldout->afterTask(i, *method, pair.seed, *encoder, heldout_log);  // touches no learner state
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
@@ -81,6 +85,7 @@ config::Json comparable(config::Json j) {
   j["experiment"].erase("workers");
   // Keys added later that change nothing at their defaults: a folder written before them resumes.
   if (j.contains("encoder") && j["encoder"].value("kind", "") != "positions") j["encoder"].erase("max_users");
+  if (!j.contains("heldout") || j["heldout"].value("tasks", 0) == 0) j.erase("heldout");
   return j;
 }
 
@@ -166,6 +171,8 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
       *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream->size() << "\n";
     stream->prepare(i, config.experiment.episodes);
   }
+  const auto heldout = HeldoutEvaluation::make(config, out);  // null unless heldout.tasks > 0
+  if (heldout) heldout->prepare(options.progress, options.stop);
   if (options.phase == ExperimentPhase::Prepare) {
     result.pairs_total = static_cast<int>(experimentPairs(config).size());
     result.stopped = options.stop != nullptr && options.stop->load();
@@ -222,7 +229,7 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
         pair = todo[next++];
       }
       try {
-        const bool done = runPair(config, *stream, pair, pairFolder(out, pair.method, pair.seed), progress.get(), options.stop);
+        const bool done = runPair(config, *stream, heldout.get(), pair, pairFolder(out, pair.method, pair.seed), progress.get(), options.stop);
         std::lock_guard<std::mutex> lock(mutex);
         if (done)
           ++result.pairs_run;

@@ -48,6 +48,66 @@ std::vector<double> readTaskMeans(const fs::path& file) {
   return out;
 }
 
+/// The held-out evaluation (heldout.hpp), only when it is enabled: per method, stream
+/// position i and n, the mean over held-out tasks of the packets after n episodes
+/// (mean +- std over seeds), and CoMPS against each other learner, paired by seed.
+Json heldoutSummary(const fs::path& out, const Json& config) {
+  using Cell = std::map<std::uint64_t, double>;  // seed -> mean over held-out tasks
+  std::map<std::string, std::map<std::pair<int, int>, Cell>> cells;
+  for (const auto& m : config.at("experiment").at("methods")) {
+    for (const auto& sd : config.at("experiment").at("seeds")) {
+      const std::uint64_t seed = sd.get<std::uint64_t>();
+      const fs::path folder = out / m.get<std::string>() / ("seed_" + std::to_string(seed));
+      if (!fs::exists(folder / "done.json") || !fs::exists(folder / "heldout.jsonl")) continue;
+      std::map<std::pair<int, int>, std::vector<double>> v;
+      std::ifstream in(folder / "heldout.jsonl");
+      for (std::string line; std::getline(in, line);) {
+        if (line.empty()) continue;
+        const Json j = Json::parse(line);
+        v[{j.at("after_task").get<int>(), j.at("episodes_n").get<int>()}].push_back(j.at("packets").get<double>());
+      }
+      for (const auto& [key, packets] : v) cells[m.get<std::string>()][key][seed] = mean(packets);
+    }
+  }
+  Json h;
+  h["metric"] = "packets of one episode after n REINFORCE episodes from the initialisation after stream task i, "
+                "mean over the held-out tasks";
+  h["tasks"] = config.at("heldout").at("tasks");
+  Json rows = Json::array();
+  for (const auto& [method, by_key] : cells)
+    for (const auto& [key, by_seed] : by_key) {
+      std::vector<double> x;
+      for (const auto& [seed, v] : by_seed) x.push_back(v);
+      rows.push_back({{"method", method}, {"after_task", key.first}, {"episodes_n", key.second},
+                      {"seeds", x.size()}, {"mean", r3(mean(x))}, {"std", r3(stddev(x))}});
+    }
+  h["rows"] = rows;
+  Json paired = Json::array();
+  if (cells.count("comps")) {
+    for (const auto& [method, by_key] : cells) {
+      if (method == "comps") continue;
+      for (const auto& [key, by_seed] : by_key) {
+        const auto c = cells["comps"].find(key);
+        if (c == cells["comps"].end()) continue;
+        std::vector<double> d;
+        int wins = 0;
+        for (const auto& [seed, v] : by_seed) {
+          const auto it = c->second.find(seed);
+          if (it == c->second.end()) continue;
+          d.push_back(it->second - v);
+          wins += it->second > v ? 1 : 0;
+        }
+        if (d.empty()) continue;
+        paired.push_back({{"comparison", "comps_vs_" + method}, {"after_task", key.first}, {"episodes_n", key.second},
+                          {"seeds", d.size()}, {"mean_difference", r3(mean(d))}, {"comps_wins", wins},
+                          {"p_value_sign_flip", r3(signFlipPValue(d))}});
+      }
+    }
+  }
+  h["paired"] = paired;
+  return h;
+}
+
 }  // namespace
 
 double signFlipPValue(const std::vector<double>& d) {
@@ -158,6 +218,7 @@ Json summarize(const fs::path& out, int skip) {
     }
   }
   s["paired"] = paired;
+  if (config.contains("heldout") && config["heldout"].value("tasks", 0) > 0) s["heldout"] = heldoutSummary(out, config);
   // Only an incomplete run (a cluster run with pairs still to do) has this key.
   if (Json missing = missingPairs(out); !missing.empty()) s["missing_pairs"] = missing;
   return s;
@@ -187,6 +248,31 @@ void writeSummary(const fs::path& out, int skip) {
                     p["mean_difference"].get<double>(), p["std_difference"].get<double>(), p["comps_wins"].get<int>(),
                     p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
       md << line;
+    }
+  }
+  if (s.contains("heldout")) {
+    const Json& h = s["heldout"];
+    md << "\nPackets after n episodes on unseen tasks (" << h["tasks"].get<int>()
+       << " held-out tasks, mean over them; mean +- std over seeds):\n\n"
+       << "| method | after task i | n | seeds | packets |\n|---|---|---|---|---|\n";
+    for (const auto& r : h["rows"]) {
+      char line[256];
+      std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %.2f +- %.2f |\n", r["method"].get<std::string>().c_str(),
+                    r["after_task"].get<int>(), r["episodes_n"].get<int>(), r["seeds"].get<int>(),
+                    r["mean"].get<double>(), r["std"].get<double>());
+      md << line;
+    }
+    if (!h["paired"].empty()) {
+      md << "\n| held-out comparison | after task i | n | mean difference | CoMPS wins | sign-flip p |\n"
+         << "|---|---|---|---|---|---|\n";
+      for (const auto& p : h["paired"]) {
+        char line[256];
+        std::snprintf(line, sizeof line, "| %s | %d | %d | %+.2f | %d/%d | %.4f |\n",
+                      p["comparison"].get<std::string>().c_str(), p["after_task"].get<int>(),
+                      p["episodes_n"].get<int>(), p["mean_difference"].get<double>(), p["comps_wins"].get<int>(),
+                      p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
+        md << line;
+      }
     }
   }
   if (s.contains("missing_pairs")) {

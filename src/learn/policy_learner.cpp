@@ -3,11 +3,9 @@
 
 #include "policy_learner.hpp"
 
-namespace uabs::learn {
+#include "uabs/learn/adaptation.hpp"
 
-namespace {
-constexpr std::uint64_t kInitStream = 0x1417;
-}
+namespace uabs::learn {
 
 PolicyLearner::PolicyLearner(const MethodSetup& setup)
     : Method(setup),
@@ -16,8 +14,7 @@ PolicyLearner::PolicyLearner(const MethodSetup& setup)
       actor_(policy_, theta_) {}
 
 Eigen::VectorXd PolicyLearner::freshInitialisation(int task) const {
-  Rng rng(deriveSeed(deriveSeed(setup_.seed, kInitStream), static_cast<std::uint64_t>(task)));
-  return policy_.initialParameters(rng);
+  return learn::freshInitialisation(policy_, setup_.seed, task);
 }
 
 void PolicyLearner::beginTask(const TaskRun& run, TaskOutcome& out) {

@@ -55,6 +55,37 @@ struct GridConfig {
   }
 };
 
+/// The held-out evaluation (experiment/heldout.hpp): off unless tasks > 0.
+struct HeldoutConfig {
+  int tasks = 0;                         ///< M held-out tasks; 0 = off
+  std::vector<int> after{0, 10, 25, 49};  ///< stream positions i: after the learner finished task i
+  std::vector<int> episodes{0, 1, 5, 10};  ///< n: REINFORCE episodes on a held-out task before it is scored
+  std::uint64_t seed = 0x4E1D;           ///< SUMO: the held-out stream's seed (must differ from the stream's)
+
+  template <class V>
+  void fields(V& v) {
+    using namespace uabs::config;
+    v("tasks", tasks, between(0, 100000),
+      "M held-out tasks from the stream's distribution, never in the stream; 0 = no held-out evaluation");
+    v("after", after, any(), "stream positions i after which every learner's next initialisation is evaluated");
+    v("episodes", episodes, any(),
+      "n: REINFORCE episodes from that initialisation on each held-out task before one scored episode (0 = none)");
+    v("seed", seed, any(), "seed of the held-out SUMO task stream (scenario.sumo.seed is the stream's); toy: unused");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    if (tasks == 0) return;
+    if (after.empty()) r.failField("after", "needs at least one stream position");
+    if (episodes.empty()) r.failField("episodes", "needs at least one n");
+    for (std::size_t k = 0; k < after.size(); ++k)
+      if (after[k] < 0 || (k > 0 && after[k] <= after[k - 1]))
+        r.failField("after", "stream positions must be >= 0 and increasing");
+    for (std::size_t k = 0; k < episodes.size(); ++k)
+      if (episodes[k] < 0 || (k > 0 && episodes[k] <= episodes[k - 1]))
+        r.failField("episodes", "n values must be >= 0 and increasing");
+  }
+};
+
 enum class TrajectoryLog { All, FirstLast, None };
 
 struct LogConfig {
@@ -84,6 +115,7 @@ struct ExperimentConfig {
   learn::ReinforceConfig reinforce;
   learn::CompsConfig comps;
   GridConfig experiment;
+  HeldoutConfig heldout;
   LogConfig log;
 
   template <class V>
@@ -97,6 +129,7 @@ struct ExperimentConfig {
     v("reinforce", reinforce, any(), "conventional RL, eqs. (8)-(9)");
     v("comps", comps, any(), "CoMPS, eqs. (13)-(15)");
     v("experiment", experiment, any(), "the experiment grid");
+    v("heldout", heldout, any(), "held-out few-shot evaluation of the learners' initialisations (off by default)");
     v("log", log, any(), "what the run folder records");
   }
 };

@@ -1,0 +1,62 @@
+#pragma once
+/// \file heldout.hpp
+/// The held-out evaluation of `uabs experiment` (`heldout.*` keys, off unless
+/// heldout.tasks = M > 0): how fast each learner's initialisation adapts to tasks it has
+/// never seen.
+///
+/// Held-out tasks: M tasks of the stream's distribution made by the stream's own task kind
+/// (task_kinds.hpp) with a context of their own, so the stream is unchanged:
+///  - sumo: the scenario's task stream with seed heldout.seed instead of scenario.sumo.seed
+///    and k = M, its task file and traces in <out>/heldout/ (never the stream's files);
+///  - toy: the toy stream of M tasks, both directions alternating (the toy distribution has
+///    only these two tasks, so they are not new to the learner, only the adaptation is).
+/// After stream position i (one of heldout.after, once the pair finished task i), the
+/// learner's next initialisation (Method::nextInitialisation(); conventional RL: the fresh
+/// theta it would draw for task i + 1) adapts on each held-out task h with plain REINFORCE,
+/// a policy and optimiser of its own (learn/adaptation.hpp), and is scored after n updates
+/// for each n of heldout.episodes by one sampled episode. The learner, its experience store
+/// and the stream's logs are never touched. The episode seeds depend on (seed, h, n) only,
+/// the same for every method and every i, so methods compare paired.
+/// Lines in <pair>/heldout.jsonl: {method, seed, after_task, heldout_task, heldout_id,
+/// episodes_n, packets}.
+
+#include <atomic>
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+
+#include "uabs/core/files.hpp"
+#include "uabs/env/state_encoder.hpp"
+#include "uabs/learn/method.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/tasks/task.hpp"
+
+namespace uabs::service {
+
+class HeldoutEvaluation {
+ public:
+  /// Null when the configuration has no held-out evaluation. `config` has its run folder
+  /// filled in (withRunFolder); derived files go to <out>/heldout/.
+  static std::unique_ptr<HeldoutEvaluation> make(const ExperimentConfig& config, const std::filesystem::path& out);
+
+  /// Writes <out>/heldout/tasks.json (what each held-out task is) and does the held-out
+  /// tasks' expensive traffic work (single-threaded, before the pairs run).
+  void prepare(std::ostream* progress, const std::atomic<bool>* stop) const;
+
+  /// After the pair finished stream task i: when i is one of heldout.after and the method
+  /// learns, evaluates its next initialisation on every held-out task into `log`.
+  void afterTask(int i, const learn::Method& method, std::uint64_t seed, const env::StateEncoder& encoder,
+                 JsonlWriter& log) const;
+
+  const tasks::TaskStream& tasks() const noexcept { return *stream_; }
+
+ private:
+  HeldoutEvaluation(HeldoutConfig config, std::string name, std::filesystem::path folder,
+                    std::unique_ptr<tasks::TaskStream> stream);
+  HeldoutConfig config_;
+  std::string name_;
+  std::filesystem::path folder_;
+  std::unique_ptr<tasks::TaskStream> stream_;
+};
+
+}  // namespace uabs::service

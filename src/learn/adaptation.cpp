@@ -1,0 +1,43 @@
+// Few-shot adaptation from a given theta: REINFORCE with a policy and optimiser of its own.
+
+#include "uabs/learn/adaptation.hpp"
+
+#include "uabs/core/error.hpp"
+#include "uabs/core/rng.hpp"
+#include "uabs/learn/actors.hpp"
+
+namespace uabs::learn {
+
+namespace {
+constexpr std::uint64_t kInitStream = 0x1417;
+constexpr int kEvaluationEpisodes = 1 << 20;  // evaluation n uses the seeds of episode kEvaluationEpisodes + n
+}  // namespace
+
+Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64_t seed, int task) {
+  Rng rng(deriveSeed(deriveSeed(seed, kInitStream), static_cast<std::uint64_t>(task)));
+  return policy.initialParameters(rng);
+}
+
+std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::VectorXd& theta0, const TaskRun& run,
+                                     const std::vector<int>& checkpoints) {
+  const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
+  Reinforce reinforce(policy, setup.reinforce);
+  reinforce.beginTask();
+  Eigen::VectorXd theta = theta0;
+  PolicyActor actor(policy, theta);
+  std::vector<double> packets;
+  int done = 0;
+  for (const int n : checkpoints) {
+    if (n < done) throw Error("adaptAndEvaluate: checkpoints must be ascending and >= 0");
+    for (; done < n; ++done) {
+      const auto seeds = episodeSeeds(run.seed, run.index, done, run.traffic_seed(done));
+      const env::Experience e = env::runEpisode(*run.env, *run.encoder, actor, seeds);
+      reinforce.update(theta, e);  // eqs. (8)-(9)
+    }
+    const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
+    packets.push_back(env::runEpisode(*run.env, *run.encoder, actor, seeds).packets());
+  }
+  return packets;
+}
+
+}  // namespace uabs::learn
