@@ -11,6 +11,7 @@
 #include "process.hpp"
 #include "service/process_util.hpp"
 #include "uabs/core/config_fields.hpp"
+#include "support/run_compare.hpp"
 
 namespace {
 
@@ -18,49 +19,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using uabs::testing_support::runUabs;
 
-fs::path scratchRoot() { return fs::temp_directory_path() / ("uabs_test_phases_" + std::to_string(::getpid())); }
-
-/// Removes this process's scratch folders when every test passed (kept for inspection otherwise).
-class RemoveScratch : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) fs::remove_all(scratchRoot());
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = scratchRoot() / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
-
-std::string readText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-/// Drops the keys that hold wall times (they differ from run to run).
-json withoutWallTimes(json j) {
-  if (j.is_object()) {
-    json out = json::object();
-    for (auto& [k, v] : j.items())
-      if (k != "wall_seconds_per_pair" && k != "seconds") out[k] = withoutWallTimes(v);
-    return out;
-  }
-  if (j.is_array())
-    for (auto& v : j) v = withoutWallTimes(v);
-  return j;
-}
-
-std::vector<json> lines(const fs::path& file) {
-  std::vector<json> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(withoutWallTimes(json::parse(line)));
-  return out;
-}
+fs::path scratchRoot() { return uabs::run_compare::scratchRoot("phases"); }
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = uabs::run_compare::removeWhenPassed(scratchRoot());
+fs::path scratch(const std::string& name) { return uabs::run_compare::scratch(scratchRoot(), name); }
+using uabs::run_compare::lines;
+using uabs::run_compare::readText;
+using uabs::run_compare::withoutWallTimes;
 
 // 3 methods (two learners and a reference, listed reference first so that the pair
 // index differs from the learners-first schedule of a plain run) x 2 seeds.

@@ -13,6 +13,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/experiment/experiment.hpp"
 #include "uabs/runner/experiment_config.hpp"
+#include "support/run_compare.hpp"
 
 namespace {
 
@@ -20,48 +21,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace uabs;
 
-fs::path scratchRoot() { return fs::temp_directory_path() / ("uabs_test_heldout_" + std::to_string(::getpid())); }
-
-/// Removes this process's scratch folders when every test passed (kept for inspection otherwise).
-class RemoveScratch : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) fs::remove_all(scratchRoot());
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = scratchRoot() / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
-
-std::string readText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-json withoutWallTimes(json j) {
-  if (j.is_object()) {
-    json out = json::object();
-    for (auto& [k, v] : j.items())
-      if (k != "wall_seconds_per_pair" && k != "seconds") out[k] = withoutWallTimes(v);
-    return out;
-  }
-  if (j.is_array())
-    for (auto& v : j) v = withoutWallTimes(v);
-  return j;
-}
-
-std::vector<json> lines(const fs::path& file) {
-  std::vector<json> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(withoutWallTimes(json::parse(line)));
-  return out;
-}
+fs::path scratchRoot() { return run_compare::scratchRoot("heldout"); }
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = run_compare::removeWhenPassed(scratchRoot());
+fs::path scratch(const std::string& name) { return run_compare::scratch(scratchRoot(), name); }
+using run_compare::lines;
+using run_compare::readText;
+using run_compare::withoutWallTimes;
 
 /// Every file under `folder`, by relative path, with its bytes.
 std::map<std::string, std::string> files(const fs::path& folder) {
