@@ -127,6 +127,37 @@ def draw_area(ax, config, run_dir=None, task=None):
     ax.set_aspect("equal")
 
 
+def seed_curves(run_dir, method, seeds):
+    """Mean packets per task i for every seed of `method` (from its tasks.jsonl)."""
+    curves = []
+    for seed in seeds:
+        path = os.path.join(run_dir, method, "seed_%d" % seed, "tasks.jsonl")
+        if os.path.exists(path):
+            by_task = {t["task"]: t["mean_packets"] for t in read_jsonl(path)}
+            curves.append([by_task[i] for i in sorted(by_task)])
+    return curves
+
+
+def percentile(values, q):
+    """The q-quantile of `values` by linear interpolation (numpy's default), 0 <= q <= 1."""
+    v = sorted(values)
+    pos = q * (len(v) - 1)
+    lo = int(pos)
+    hi = min(lo + 1, len(v) - 1)
+    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
+
+
+def band(run_dir, method, seeds, length):
+    """The 10th to 90th percentile over seeds of the per-task curve: a band that, unlike
+    mean +- std over bimodal seeds, never leaves the values the seeds really took."""
+    curves = [c for c in seed_curves(run_dir, method, seeds) if len(c) >= length]
+    if not curves:
+        return None
+    lo = [percentile([c[i] for c in curves], 0.1) for i in range(length)]
+    hi = [percentile([c[i] for c in curves], 0.9) for i in range(length)]
+    return lo, hi
+
+
 def plot_packets(run_dir, out, title, rollouts):
     summary = load(os.path.join(run_dir, "summary.json"))
     config = load(os.path.join(run_dir, "config.json"))
@@ -158,17 +189,17 @@ def plot_packets(run_dir, out, title, rollouts):
         if m not in methods:
             continue
         mean = methods[m]["curve_mean"]
-        std = methods[m]["curve_std"]
         xs = list(range(len(mean)))
         dashed = not info["learns"]
         ax_main.plot(xs, mean, color=info["colour"], linestyle="--" if dashed else "-",
                      linewidth=1.2 if dashed else 1.8, label="%s (%d seeds)" % (info["label"], methods[m]["seeds"]))
-        if not dashed:
-            lo = [a - b for a, b in zip(mean, std)]
-            hi = [a + b for a, b in zip(mean, std)]
-            ax_main.fill_between(xs, lo, hi, color=info["colour"], alpha=0.18, linewidth=0)
+        spread = band(run_dir, m, config["experiment"]["seeds"], len(mean)) if not dashed else None
+        if spread:
+            ax_main.fill_between(xs, spread[0], spread[1], color=info["colour"], alpha=0.18, linewidth=0)
     ax_main.set_xlabel("task index i")
     ax_main.set_ylabel("packets per episode (mean over N = %d episodes)" % summary["episodes"])
+    ax_main.text(0.0, -0.13, "lines: mean over seeds; bands: 10th to 90th percentile over seeds",
+                 transform=ax_main.transAxes, fontsize=7, color="0.35")
     ax_main.grid(alpha=0.3)
     ax_main.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     if title:
