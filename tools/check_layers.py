@@ -25,7 +25,8 @@ ALLOWED = {
     "runner": {"core", "traffic", "radio", "env", "policy", "learn", "tasks"},
     "experiment": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner"},
     "service": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner"},
-    "cli": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "experiment", "service"},
+    "live": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "service"},
+    "cli": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "experiment", "service", "live"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"uabs/([a-z_]+)/')
 SOURCES = (".hpp", ".cpp", ".inc", ".h")

@@ -16,6 +16,8 @@ void addInfoCommands(CLI::App& app, Action& action);
 
 /// `uabs serve` (the long-running learner).
 void addServeCommands(CLI::App& app, Action& action);
+/// `uabs live` (the online co-simulation).
+void addLiveCommands(CLI::App& app, Action& action);
 /// `uabs inspect`.
 void addInspectCommands(CLI::App& app, Action& action);
 

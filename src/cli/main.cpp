@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   uabs::cli::addExperimentCommands(app, action);
   uabs::cli::addInfoCommands(app, action);
   uabs::cli::addServeCommands(app, action);
+  uabs::cli::addLiveCommands(app, action);
   uabs::cli::addInspectCommands(app, action);
   try {
     app.parse(argc, argv);

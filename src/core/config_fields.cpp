@@ -108,4 +108,19 @@ Json loadJsonFile(const std::string& path) {
   return parseJson(s.str(), path);
 }
 
+std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      if (!b.contains(it.key())) return p;
+      const std::string d = firstDifference(it.value(), b[it.key()], p);
+      if (!d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+    return {};
+  }
+  return a == b ? std::string() : (path.empty() ? std::string("(top)") : path);
+}
+
 }  // namespace uabs::config

@@ -36,8 +36,39 @@ void PolicyLearner::afterEpisode(env::Experience&& e) {
   if (keepsExperience()) kept_.push_back(std::move(e));
 }
 
+namespace {
+
+/// pi_theta with its own copy of the network and of theta (makeActor).
+class OwnedPolicyActor final : public env::Actor {
+ public:
+  OwnedPolicyActor(const policy::MlpPolicy& policy, Eigen::VectorXd theta, bool argmax)
+      : policy_(policy), theta_(std::move(theta)), actor_(policy_, theta_, argmax) {}
+  env::ActionChoice act(const Eigen::VectorXd& x, const env::UabsEnv& env, Rng& rng) override {
+    return actor_.act(x, env, rng);
+  }
+
+ private:
+  policy::MlpPolicy policy_;
+  Eigen::VectorXd theta_;
+  PolicyActor actor_;
+};
+
+}  // namespace
+
+std::optional<Eigen::VectorXd> PolicyLearner::deployable(bool adapted) const {
+  if (adapted && last_adapted_.size() > 0) return last_adapted_;
+  if (auto next = nextInitialisation()) return next;
+  return freshInitialisation(next_task_);
+}
+
+std::unique_ptr<env::Actor> PolicyLearner::makeActor(const Eigen::VectorXd* theta, bool argmax) const {
+  return std::make_unique<OwnedPolicyActor>(policy_, theta != nullptr ? *theta : freshInitialisation(next_task_), argmax);
+}
+
 void PolicyLearner::endTask(const TaskRun& run, TaskOutcome& out) {
   out.theta_star = theta_;
+  last_adapted_ = theta_;
+  next_task_ = run.index + 1;
   finishTask(run.index, theta0_, theta_, std::move(kept_), out.best_episode, out);
   kept_.clear();
 }

@@ -13,6 +13,8 @@ namespace uabs::learn {
 class PolicyLearner : public Method {
  public:
   explicit PolicyLearner(const MethodSetup& setup);
+  std::optional<Eigen::VectorXd> deployable(bool adapted) const override;
+  std::unique_ptr<env::Actor> makeActor(const Eigen::VectorXd* theta, bool argmax) const override;
 
  protected:
   /// theta_i^0.
@@ -39,6 +41,8 @@ class PolicyLearner : public Method {
   Eigen::VectorXd theta_;  ///< theta_{i,n}: the policy of the current episode
   PolicyActor actor_;      ///< acts with theta_
   std::vector<env::Experience> kept_;
+  Eigen::VectorXd last_adapted_;  ///< theta*_i of the last finished task
+  int next_task_ = 0;             ///< i + 1 of the last finished task
 };
 
 }  // namespace uabs::learn

@@ -10,6 +10,7 @@ template <class A>
 class ReferenceMethod final : public Method {
  public:
   using Method::Method;
+  std::unique_ptr<env::Actor> makeActor(const Eigen::VectorXd*, bool) const override { return std::make_unique<A>(); }
 
  protected:
   env::Actor& actor() override { return actor_; }

@@ -12,21 +12,6 @@ namespace uabs::service {
 namespace fs = std::filesystem;
 using config::Json;
 
-std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
-  if (a.is_object() && b.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string p = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return p;
-      const std::string d = firstDifference(it.value(), b[it.key()], p);
-      if (!d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it)
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
-    return {};
-  }
-  return a == b ? std::string() : (path.empty() ? std::string("(top)") : path);
-}
-
 Settings resolveSettings(const ServeOptions& o) {
   const auto stored = serviceSettings(o.state);
   const fs::path settings_file = o.state / "service.json";
@@ -50,8 +35,11 @@ Settings resolveSettings(const ServeOptions& o) {
   else
     s.generate = s.scenario.empty() ? 0 : -1;
   if (stored) {
-    const Json now = s.json();
-    const std::string diff = firstDifference(*stored, now, "");
+    Json now = s.json();
+    Json before = *stored;
+    for (Json* j : {&now, &before})  // the live section is uabs live's, added later
+      if ((*j).contains("config") && (*j)["config"].is_object()) (*j)["config"].erase("live");
+    const std::string diff = config::firstDifference(before, now);
     if (!diff.empty())
       throw ConfigError(settings_file.string(), diff,
                         "this state folder belongs to a service with other settings (differs at this key); "

@@ -24,9 +24,6 @@ struct Settings {
   }
 };
 
-/// The first key where two JSON values differ ("config.reinforce.learning_rate").
-std::string firstDifference(const config::Json& a, const config::Json& b, const std::string& path);
-
 /// The settings of this start: the options, else what service.json holds; throws
 /// ConfigError naming the first differing key when they disagree with service.json.
 Settings resolveSettings(const ServeOptions& o);

@@ -3,6 +3,7 @@
 add_library(uabs_traffic STATIC
   scripted_traffic.cpp
   trace.cpp
+  window_recorder.cpp
   penetration.cpp
   synthetic_demand.cpp
   sumo_config.cpp)

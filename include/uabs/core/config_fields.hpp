@@ -323,4 +323,7 @@ Json parseJson(const std::string& text, const std::string& file);
 /// Reads and parses a JSON file; a missing file or a syntax error names the file.
 Json loadJsonFile(const std::string& path);
 
+/// The first key where two JSON values differ ("config.reinforce.learning_rate"), "" if equal.
+std::string firstDifference(const Json& a, const Json& b, const std::string& path = "");
+
 }  // namespace uabs::config

@@ -69,4 +69,30 @@ class StepObserver {
 Experience runEpisode(UabsEnv& env, const StateEncoder& encoder, Actor& actor, const EpisodeSeeds& seeds,
                       StepObserver* observer = nullptr);
 
+/// The same episode one step at a time (runEpisode is this for T steps): the live mode
+/// stops a window early when the traffic changes, and replaying the recorded window with
+/// the same seeds and actor reproduces it exactly.
+class EpisodeStepper {
+ public:
+  /// Resets `env` (reset(seeds.env, seeds.traffic)) and tells the observer.
+  EpisodeStepper(UabsEnv& env, const StateEncoder& encoder, Actor& actor, const EpisodeSeeds& seeds,
+                 StepObserver* observer = nullptr);
+  /// Step t = steps(): a[t] by the actor, r[t] from the env; returns r[t]. At most T steps.
+  int step();
+  int steps() const noexcept { return t_; }
+  bool done() const noexcept { return t_ >= static_cast<int>(e_.actions.size()); }
+  /// The experience of the steps taken (trimmed when stopped before T).
+  Experience finish();
+
+ private:
+  UabsEnv& env_;
+  const StateEncoder& encoder_;
+  Actor& actor_;
+  StepObserver* observer_;
+  Rng rng_;
+  Experience e_;
+  Eigen::VectorXd x_;
+  int t_ = 0;
+};
+
 }  // namespace uabs::env

@@ -104,6 +104,16 @@ class Method {
   virtual void saveState(const std::filesystem::path& /*folder*/) const {}
   virtual void loadState(const std::filesystem::path& /*folder*/) {}
 
+  /// The parameters a learner would fly now (live mode): theta*_i of the last finished
+  /// task when `adapted` (and there is one), else the next task's initialisation; null
+  /// for reference methods.
+  virtual std::optional<Eigen::VectorXd> deployable(bool /*adapted*/) const { return std::nullopt; }
+  /// A self-contained actor that flies as this method does with parameters `theta`
+  /// (learners: pi_theta, sampled or argmax; null theta: the fresh initialisation of the
+  /// next task; reference methods ignore theta). It shares nothing with the method, so
+  /// the live mode flies it on one thread while the method learns on another.
+  virtual std::unique_ptr<env::Actor> makeActor(const Eigen::VectorXd* theta, bool argmax) const = 0;
+
  protected:
   /// Before the first episode (learners: theta_i^0 into `out.theta0`, the initial rollout).
   virtual void beginTask(const TaskRun& /*run*/, TaskOutcome& /*out*/) {}

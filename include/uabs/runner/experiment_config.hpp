@@ -16,6 +16,7 @@
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/policy/mlp.hpp"
+#include "uabs/runner/live_config.hpp"
 #include "uabs/tasks/scenario.hpp"
 
 namespace uabs::service {
@@ -116,6 +117,7 @@ struct ExperimentConfig {
   learn::CompsConfig comps;
   GridConfig experiment;
   HeldoutConfig heldout;
+  LiveConfig live;
   LogConfig log;
 
   template <class V>
@@ -130,6 +132,7 @@ struct ExperimentConfig {
     v("comps", comps, any(), "CoMPS, eqs. (13)-(15)");
     v("experiment", experiment, any(), "the experiment grid");
     v("heldout", heldout, any(), "held-out few-shot evaluation of the learners' initialisations (off by default)");
+    v("live", live, any(), "uabs live: windows of one continuous simulation as tasks (docs/live.md)");
     v("log", log, any(), "what the run folder records");
   }
 };

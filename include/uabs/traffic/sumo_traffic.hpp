@@ -75,6 +75,16 @@ class SumoTraffic final : public TrafficSource {
   std::uint32_t sumoSeed() const;
   std::uint32_t sumoSeedFor(std::uint64_t seed) const;
 
+  /// SUMO's clock at the current step [s] (t = 0 is warmup_s after the scenario's begin).
+  double simulationTime() const;
+  /// Vehicles SUMO still expects (running or waiting to depart); 0: the demand is exhausted.
+  int expectedVehicles() const;
+  /// Times SUMO's clock went back during this source's life: another TraCI client reloaded
+  /// the simulation (every watched vehicle is then dropped and the stream goes on).
+  int reloads() const;
+  /// SUMO's --end [s], or a negative value when the simulation has no end time.
+  double endTime();
+
   /// TraCI: the server's port (to connect further clients to a launched server); 0 for embedded.
   int port() const;
   /// TraCI launch: the server's process id; 0 otherwise.

@@ -49,6 +49,11 @@ class Api {
   virtual void step() = 0;
   /// Vehicles that departed / arrived in the last step.
   virtual void departedArrived(std::vector<std::string>& departed, std::vector<std::string>& arrived) = 0;
+  /// SUMO's clock after the last step [s] and the vehicles it still expects (running or
+  /// waiting to depart: 0 once the demand is exhausted). TraCI: from the simulation
+  /// subscription (no extra round trip); if the subscription is gone (another client
+  /// reloaded the simulation) it is renewed and the values asked for directly.
+  virtual void clock(double& time, int& expected) = 0;
   /// Starts watching a vehicle's position (TraCI: a subscription; embedded: nothing).
   virtual void watch(const std::string& vehicle) = 0;
   /// Positions of watched vehicles; a vehicle off the road this step (teleporting) gets

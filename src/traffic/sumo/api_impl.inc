@@ -176,6 +176,21 @@ class ApiImpl final : public Api {
 #endif
   }
 
+  void clock(double& time, int& expected) override {
+#ifdef LIBTRACI
+    if (sub_time_ >= 0.0 && sub_expected_ >= 0) {
+      time = sub_time_;
+      expected = sub_expected_;
+      return;
+    }
+    subscribeSimulation();
+#endif
+    call("clock", [&] {
+      time = S::Simulation::getTime();
+      expected = S::Simulation::getMinExpectedNumber();
+    });
+  }
+
   void watch(const std::string& vehicle) override {
 #ifdef LIBTRACI
     if (c_.context_positions) return;  // the context subscription covers every vehicle
@@ -425,6 +440,8 @@ class ApiImpl final : public Api {
 
   TraciConnection traci_;
   std::string context_junction_;
+  double sub_time_ = -1.0;  ///< VAR_TIME of the last subscription results (-1: none)
+  int sub_expected_ = -1;   ///< VAR_MIN_EXPECTED_VEHICLES of the last results (-1: none)
 #endif
 
   Connection c_;

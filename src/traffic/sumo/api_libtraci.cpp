@@ -9,7 +9,8 @@ namespace {
 
 void ApiImpl::subscribeSimulation() {
   call("subscribe to departures", [&] {
-    S::Simulation::subscribe(std::vector<int>{libsumo::VAR_DEPARTED_VEHICLES_IDS, libsumo::VAR_ARRIVED_VEHICLES_IDS});
+    S::Simulation::subscribe(std::vector<int>{libsumo::VAR_DEPARTED_VEHICLES_IDS, libsumo::VAR_ARRIVED_VEHICLES_IDS,
+                                              libsumo::VAR_TIME, libsumo::VAR_MIN_EXPECTED_VEHICLES});
   });
   if (c_.context_positions) {
     call("context subscription", [&] {
@@ -71,7 +72,17 @@ void ApiImpl::subscribedDepartures(std::vector<std::string>& departed, std::vect
     departed.clear();
     arrived.clear();
     const auto results = S::Simulation::getSubscriptionResults();
+    sub_time_ = -1.0;
+    sub_expected_ = -1;
     for (const auto& [var, value] : results) {
+      if (var == libsumo::VAR_TIME) {
+        if (const auto* d = dynamic_cast<const libsumo::TraCIDouble*>(value.get())) sub_time_ = d->value;
+        continue;
+      }
+      if (var == libsumo::VAR_MIN_EXPECTED_VEHICLES) {
+        if (const auto* n = dynamic_cast<const libsumo::TraCIInt*>(value.get())) sub_expected_ = n->value;
+        continue;
+      }
       const auto* list = dynamic_cast<const libsumo::TraCIStringList*>(value.get());
       if (!list) continue;
       if (var == libsumo::VAR_DEPARTED_VEHICLES_IDS) departed = list->value;

@@ -87,6 +87,9 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
   std::size_t scenario_departed = 0;
   std::size_t scenario_gues = 0;
   std::optional<Area> area_;
+  double sim_time = 0.0;  // SUMO's clock after the last step
+  int expected = -1;      // vehicles SUMO still expects
+  int reloads = 0;        // times the clock went back (another TraCI client reloaded)
 
   // vehicles
   std::unordered_set<std::string> demand_ids;
@@ -228,6 +231,7 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
     }
     t = 0;
     fillFrame();
+    api->clock(sim_time, expected);
     if (view) view->startClock();
   }
 
@@ -334,6 +338,14 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
       api->step();
       track();
       ++t;
+      const double before = sim_time;
+      api->clock(sim_time, expected);
+      if (sim_time + 1e-9 < before) {  // another client reloaded: every vehicle we watched is gone
+        ++reloads;
+        spdlog::warn("{}: the simulation was reloaded by another client (clock {} s -> {} s)", owner, before, sim_time);
+        active.clear();
+        api->departedArrived(departed, arrived);
+      }
       fillFrame();
     } catch (...) {
       broken = true;
@@ -371,6 +383,16 @@ bool SumoTraffic::running() const { return impl_->api && impl_->api->isOpen(); }
 std::uint32_t SumoTraffic::sumoSeed() const { return impl_->seed; }
 std::uint32_t SumoTraffic::sumoSeedFor(std::uint64_t seed) const {
   return traffic::sumoSeedFor(impl_->cfg.seed_policy, impl_->cfg.sumo_seed, seed);
+}
+double SumoTraffic::simulationTime() const { return impl_->sim_time; }
+int SumoTraffic::expectedVehicles() const { return impl_->expected; }
+int SumoTraffic::reloads() const { return impl_->reloads; }
+double SumoTraffic::endTime() {
+  if (!running()) return -1.0;
+  const std::string e = impl_->api->option("end");
+  char* end = nullptr;
+  const double v = std::strtod(e.c_str(), &end);
+  return end != e.c_str() ? v : -1.0;
 }
 int SumoTraffic::port() const { return impl_->api ? impl_->api->port() : 0; }
 int SumoTraffic::serverPid() const { return impl_->api ? impl_->api->pid() : 0; }

@@ -1,0 +1,66 @@
+#pragma once
+/// \file live.hpp
+/// `uabs live`: the online co-simulation (docs/live.md). One continuous SUMO simulation,
+/// started by uabs (embedded libsumo or a sumo / sumo-gui server over TraCI) or joined as
+/// one TraCI client of a server that runs already, is never reloaded, rewound, paused or
+/// changed by uabs. Every simulated second the UABS moves by the deployed policy and the
+/// channel decides who is covered (eqs. (1)-(7)); consecutive windows of T steps are the
+/// tasks: at the end of window i its recorded trace becomes task i, which a learner
+/// thread, off the live loop's critical path, adapts on (N episodes of the replayed window
+/// from the current initialisation), meta-updates and checkpoints; the live UABS then
+/// flies the policy the learner hands over. Every other method runs on the same windows
+/// (shadow evaluation), so their live packets are comparable on the very traffic that
+/// happened.
+///
+/// State folder:
+///   lock, live.json        flock of the running process; the run's settings and seeds
+///   checkpoint.json, checkpoints/<v>/, store/   the learners (checkpoint.hpp), v = windows learned
+///   windows/window-<w>.{uabstrace,json}   a window's trace and facts until it is learned
+///   live/windows.jsonl     one line per window as flown (live packets, coverage, G, policy, lag)
+///   live/tasks.jsonl       one line per window learned or skipped (every method's packets on it)
+///   live/episodes.jsonl    the learners' episodes on the replayed windows
+///   live/steps.jsonl       per step and vehicle, when asked for (--log-steps)
+///   live/run.jsonl         one line per start and end of a run (where the stream resumed, why it ended)
+
+#include <atomic>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace uabs::live {
+
+struct LiveOptions {
+  std::filesystem::path state;
+  std::string config_source;            ///< preset or JSON; empty = the state's, else urban-bologna / urban
+  std::vector<std::string> overrides;   ///< --set key=value
+  std::string sumocfg;                  ///< launch: the simulation; empty = the configuration's scenario
+  std::string backend;                  ///< launch: "embedded" (default) or "traci"
+  int num_clients = 1;                  ///< launch over TraCI: clients of the server (others join)
+  int port = 0;                         ///< launch over TraCI: the server's port (0 = free)
+  std::string connect;                  ///< "host:port": join a running server instead
+  int client_order = 1;                 ///< connect: this client's order
+  std::uint64_t seed = 0;               ///< learner seed (and, launch, the SUMO seed's base)
+  bool gui = false;                     ///< sumo-gui
+  double realtime = 0.0;                ///< pace the live loop (1 = real time; 0 = unpaced)
+  bool log_steps = false;
+  int windows = -1;                     ///< overrides live.windows when >= 0
+  std::ostream* progress = nullptr;
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct LiveResult {
+  int windows_flown = 0;    ///< this run
+  int windows_learned = 0;  ///< this run
+  int windows_skipped = 0;  ///< this run (learner backlog)
+  int learned_total = 0;    ///< in the checkpoint
+  std::string end;          ///< why the run ended: windows, simulation_end, stopped, sumo_failed, ...
+};
+
+/// Runs the live mode until the simulation ends, `windows` windows, a stop or a fault.
+/// A fault of the simulation ends the run cleanly (result.end names it); a fault of the
+/// state folder or the configuration throws.
+LiveResult runLive(const LiveOptions& options);
+
+}  // namespace uabs::live

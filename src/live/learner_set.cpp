@@ -1,0 +1,79 @@
+// The live mode's methods as one checkpointed learner state.
+#include "learner_set.hpp"
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/runner/setup.hpp"
+
+namespace uabs::live {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> liveMethods(const service::LiveConfig& live) {
+  std::vector<std::string> names{live.deployed};
+  names.insert(names.end(), live.shadows.begin(), live.shadows.end());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string field = k == 0 ? "live.deployed" : "live.shadows[" + std::to_string(k - 1) + "]";
+    if (learn::findMethod(names[k]) == nullptr)
+      throw ConfigError(field, "", "unknown method \"" + names[k] + "\" (one of: " + learn::methodNames() + ")");
+    for (std::size_t j = 0; j < k; ++j)
+      if (names[j] == names[k]) throw ConfigError(field, "", "method \"" + names[k] + "\" is listed twice");
+  }
+  return names;
+}
+
+LearnerSet::LearnerSet(const service::ExperimentConfig& config, std::uint64_t seed, int input_dim,
+                       const fs::path& store_folder)
+    : Method(learn::MethodSetup{"live", input_dim, config.policy, config.reinforce, config.comps, seed, store_folder}) {
+  for (const auto& name : liveMethods(config.live))
+    methods_.push_back(learn::makeMethod(service::methodSetup(config, name, seed, input_dim, store_folder)));
+  loaded_ = flying(0, service::Handover::Initialisation);  // the fresh start, explicit
+  current_ = loaded_;
+}
+
+bool LearnerSet::learns(std::size_t k) const {
+  const auto* info = learn::findMethod(methods_[k]->name());
+  return info != nullptr && info->learns;
+}
+
+Flying LearnerSet::flying(int version, service::Handover handover) const {
+  Flying f;
+  f.version = version;
+  for (const auto& m : methods_)
+    f.thetas.push_back(m->deployable(handover == service::Handover::Adapted));
+  return f;
+}
+
+std::unique_ptr<env::Actor> LearnerSet::actor(std::size_t k, const Flying& flying, bool argmax) const {
+  const auto& theta = flying.thetas.at(k);
+  return methods_[k]->makeActor(theta ? &*theta : nullptr, argmax);
+}
+
+void LearnerSet::saveState(const fs::path& folder) const {
+  for (std::size_t k = 0; k < methods_.size(); ++k) {
+    const fs::path sub = folder / methods_[k]->name();
+    makeDirectories(sub);
+    methods_[k]->saveState(sub);
+    if (current_.thetas[k]) writeVectorFile(sub / "flying.vec", *current_.thetas[k]);
+  }
+}
+
+void LearnerSet::loadState(const fs::path& folder) {
+  for (std::size_t k = 0; k < methods_.size(); ++k) {
+    const fs::path sub = folder / methods_[k]->name();
+    if (!fs::exists(sub))
+      throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
+                        "the checkpoint holds no state of method \"" + methods_[k]->name() +
+                            "\": this state folder was made with other live.deployed / live.shadows");
+    methods_[k]->loadState(sub);
+    if (fs::exists(sub / "flying.vec")) loaded_.thetas[k] = readVectorFile(sub / "flying.vec");
+  }
+  current_ = loaded_;
+}
+
+env::Actor& LearnerSet::actor() {
+  throw Error("the live learner set is not a method that acts (use at(k))");
+}
+
+}  // namespace uabs::live

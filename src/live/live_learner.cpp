@@ -1,0 +1,239 @@
+// The live mode's learner thread (live_learner.hpp).
+#include "live_learner.hpp"
+
+#include <chrono>
+#include <spdlog/spdlog.h>
+
+#include "uabs/core/error.hpp"
+#include "uabs/runner/run_logs.hpp"
+#include "uabs/service/checkpoint.hpp"
+
+namespace uabs::live {
+
+namespace fs = std::filesystem;
+using config::Json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+/// A window's traffic: its recorded trace, replayed (every make() a new replay).
+class WindowTraffic final : public tasks::TrafficFactory {
+ public:
+  explicit WindowTraffic(std::shared_ptr<const traffic::Trace> trace) : trace_(std::move(trace)) {}
+  std::unique_ptr<traffic::TrafficSource> make() const override { return std::make_unique<traffic::TraceReplay>(trace_); }
+
+ private:
+  std::shared_ptr<const traffic::Trace> trace_;
+};
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+}  // namespace
+
+LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks_log_(c_.logs / "tasks.jsonl") {
+  learned_ = c_.learned;
+  last_window_ = c_.last_window;
+  version_ = c_.learned;
+  handover_version_ = c_.learned;
+  Flying f = c_.set->loaded();
+  f.version = c_.learned;
+  c_.set->setFlying(f);
+  history_[c_.learned] = f;
+  for (std::size_t k = 0; k < c_.set->size(); ++k) {
+    if (!c_.set->learns(k)) {
+      runners_.push_back(nullptr);
+      continue;
+    }
+    service::TaskRunnerOptions o;
+    o.episodes_file = c_.logs / "episodes.jsonl";
+    o.context = {c_.set->at(k).name(), c_.seed, ""};
+    o.trajectories = c_.config->log.trajectories;
+    o.episodes = c_.episodes;
+    o.stop = &abandon_;
+    runners_.push_back(std::make_unique<service::TaskRunner>(o));
+  }
+  thread_ = std::thread([this] { loop(); });
+}
+
+LiveLearner::~LiveLearner() { finish(false); }
+
+int LiveLearner::push(WindowTask window) {
+  window.queued_at = Clock::now();
+  std::vector<WindowTask> dropped;
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(window));
+    while (static_cast<int>(queue_.size()) > c_.config->live.max_backlog + (busy_with_.load() < 0 ? 1 : 0)) {
+      dropped.push_back(std::move(queue_.front()));
+      queue_.pop_front();
+    }
+  }
+  wake_.notify_all();
+  for (const auto& w : dropped) {
+    ++skipped_;
+    tasks_log_.write(Json{{"window", w.window},
+                          {"skipped", true},
+                          {"reason", "learner backlog: more than live.max_backlog = " +
+                                         std::to_string(c_.config->live.max_backlog) + " windows were waiting"},
+                          {"learning_window", busy_with_.load()}});
+    if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);
+  }
+  return static_cast<int>(dropped.size());
+}
+
+std::unique_ptr<env::Actor> LiveLearner::handover(int& version) {
+  std::lock_guard lock(mutex_);
+  if (!handover_ || handover_version_ <= version) return nullptr;
+  version = handover_version_;
+  return std::move(handover_);
+}
+
+int LiveLearner::queued() const {
+  std::lock_guard lock(mutex_);
+  return static_cast<int>(queue_.size());
+}
+
+std::optional<std::string> LiveLearner::failure() const {
+  std::lock_guard lock(mutex_);
+  return failure_;
+}
+
+void LiveLearner::finish(bool drain) {
+  {
+    std::lock_guard lock(mutex_);
+    finishing_ = true;
+    drain_ = drain;
+    if (!drain) abandon_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void LiveLearner::loop() {
+  for (;;) {
+    WindowTask w;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return !queue_.empty() || finishing_; });
+      if (queue_.empty() || (finishing_ && !drain_)) return;
+      w = std::move(queue_.front());
+      queue_.pop_front();
+      busy_with_ = w.window;
+    }
+    try {
+      learn(w);
+    } catch (const std::exception& e) {
+      spdlog::error("live learner: window {}: {}", w.window, e.what());
+      std::lock_guard lock(mutex_);
+      failure_ = "window " + std::to_string(w.window) + ": " + e.what();
+      busy_with_ = -1;
+      return;
+    }
+    busy_with_ = -1;
+    if (abandon_) return;
+  }
+}
+
+const Flying& LiveLearner::flyingFor(int version) const {
+  auto it = history_.lower_bound(version);
+  if (it == history_.end()) it = std::prev(history_.end());
+  return it->second;
+}
+
+double LiveLearner::replay(std::size_t k, const Flying& flying, const WindowTask& w, double* coverage) const {
+  traffic::TraceReplay traffic(w.trace);
+  env::TaskParams p = c_.params;
+  p.horizon_steps = w.trace->steps();
+  p.uabs.start = {w.start.x(), w.start.y()};
+  env::UabsEnv env(p, traffic);
+  const auto actor = c_.set->actor(k, flying, c_.config->live.argmax);
+  const env::Experience e = env::runEpisode(env, *c_.encoder, *actor, w.seeds);
+  if (coverage != nullptr) *coverage = e.coverageRatio();
+  return e.packets();
+}
+
+void LiveLearner::learn(WindowTask& w) {
+  const auto begin = Clock::now();
+  const int i = learned_.load();
+  const Flying& flew = flyingFor(w.policy_version);
+  Json methods = Json::object();
+  for (std::size_t k = 0; k < c_.set->size(); ++k) {
+    double coverage = 0.0;
+    const double packets = replay(k, flew, w, &coverage);
+    methods[c_.set->at(k).name()] = Json{{"packets", packets}, {"coverage", service::round3(coverage)}};
+  }
+  tasks::TaskInstance task;
+  task.index = i;
+  task.id = "window-" + std::to_string(w.window);
+  task.kind = "live";
+  task.penetration_rate = c_.config->live.penetration_rate;
+  task.params = c_.params;
+  task.params.horizon_steps = w.trace->steps();
+  task.params.uabs.start = {w.start.x(), w.start.y()};
+  task.traffic = std::make_shared<WindowTraffic>(w.trace);
+  task.fixed_traffic = true;
+  task.traffic_seed = w.sumo_seed;
+  task.details = Json{{"window", w.window}, {"sim_begin_s", w.sim_begin_s}, {"sim_end_s", w.sim_end_s}, {"cut", w.cut}};
+  Json meta = nullptr;
+  for (std::size_t k = 0; k < c_.set->size(); ++k) {
+    if (!runners_[k]) continue;
+    auto& m = c_.set->at(k);
+    const auto out = runners_[k]->run(m, task, *c_.encoder, c_.seed, m.name() + " window " + std::to_string(w.window));
+    if (out.aborted) return;  // stopping: the window stays pending
+    auto& line = methods[m.name()];
+    line["learned"] = Json{{"mean_packets", service::round3(out.meanPackets())},
+                           {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
+                           {"seconds", service::round3(out.seconds)}};
+    if (out.meta) {
+      line["meta_update"] = true;
+      if (k == 0) meta = Json{{"method", m.name()}};
+    }
+  }
+  if (c_.config->live.learner_delay_s > 0) {
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(c_.config->live.learner_delay_s));
+    while (Clock::now() < until && !abandon_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (abandon_) return;
+  }
+  Flying next = c_.set->flying(i + 1, c_.config->live.handover);
+  c_.set->setFlying(next);
+  service::CheckpointInfo info;
+  info.version = i + 1;
+  info.tasks_done = i + 1;
+  info.last_seq = w.window;
+  info.last_attempt = "window-" + std::to_string(w.window);
+  service::writeCheckpoint(c_.state, *c_.set, info);  // the commit point
+  service::pruneCheckpoints(c_.state, info.version);
+  learned_ = i + 1;
+  last_window_ = w.window;
+  ++learned_run_;
+  if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);
+  history_[i + 1] = next;
+  while (history_.size() > 1 && history_.begin()->first < w.policy_version) history_.erase(history_.begin());
+  auto actor = c_.set->actor(0, next, c_.config->live.argmax);
+  {
+    std::lock_guard lock(mutex_);
+    handover_ = std::move(actor);
+    handover_version_ = i + 1;
+  }
+  version_ = i + 1;
+  const auto end = Clock::now();
+  tasks_log_.write(Json{{"window", w.window},
+                        {"task", i},
+                        {"cut", w.cut},
+                        {"steps", w.trace->steps()},
+                        {"sim_begin_s", w.sim_begin_s},
+                        {"sim_end_s", w.sim_end_s},
+                        {"deployed", c_.set->at(0).name()},
+                        {"live_packets", w.live_packets},
+                        {"policy_version", w.policy_version},
+                        {"policy_version_replayed", flew.version},
+                        {"methods", methods},
+                        {"meta_update", meta},
+                        {"checkpoint", info.version},
+                        {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
+                        {"learner_s", service::round3(seconds(begin, end))},
+                        {"waited_s", service::round3(seconds(w.queued_at, begin))}});
+}
+
+}  // namespace uabs::live

@@ -1,0 +1,91 @@
+#pragma once
+// Internal to `uabs live`: the learner thread. It takes flown windows from a queue and,
+// for each: replays every method's flying policy on the window (shadow evaluation, with
+// the live episode's seeds), adapts the learners for N episodes on the replayed window
+// (CoMPS also meta-updates), commits one checkpoint for all of them, then hands the
+// deployed method's new policy to the live loop. It never touches SUMO.
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "learner_set.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/env/state_encoder.hpp"
+#include "uabs/runner/task_runner.hpp"
+#include "window_task.hpp"
+
+namespace uabs::live {
+
+struct LearnerContext {
+  const service::ExperimentConfig* config = nullptr;
+  LearnerSet* set = nullptr;
+  const env::StateEncoder* encoder = nullptr;
+  env::TaskParams params;                ///< every window's task parameters (start and T set per window)
+  std::filesystem::path state;
+  std::filesystem::path logs;            ///< <state>/live
+  std::uint64_t seed = 0;
+  int episodes = 50;                     ///< N
+  int learned = 0;                       ///< windows in the checkpoint
+  int last_window = -1;                  ///< the checkpoint's last window
+  const std::atomic<bool>* stop = nullptr;
+};
+
+class LiveLearner {
+ public:
+  explicit LiveLearner(LearnerContext context);
+  ~LiveLearner();
+  LiveLearner(const LiveLearner&) = delete;
+  LiveLearner& operator=(const LiveLearner&) = delete;
+
+  /// Queues a flown window (its files are in <state>/windows already). When more than
+  /// live.max_backlog windows wait, the oldest waiting one is skipped (logged); returns
+  /// how many were skipped by this call.
+  int push(WindowTask window);
+  /// The deployed policy handed over since `version` (null if none newer); sets `version`.
+  std::unique_ptr<env::Actor> handover(int& version);
+  /// Ends the thread: `drain` learns what is queued first; otherwise the window being
+  /// learned is abandoned (not committed: it is learned after a restart).
+  void finish(bool drain);
+
+  int learned() const { return learned_.load(); }       ///< windows in the checkpoint
+  int learnedThisRun() const { return learned_run_.load(); }
+  int skipped() const { return skipped_.load(); }
+  int queued() const;
+  int busyWith() const { return busy_with_.load(); }    ///< window being learned, -1 if idle
+  int version() const { return version_.load(); }
+  int lastWindow() const { return last_window_.load(); }  ///< the last window learned (-1: none)
+  /// The failure that stopped the learner thread, if any (it stops on an error).
+  std::optional<std::string> failure() const;
+
+ private:
+  void loop();
+  void learn(WindowTask& w);
+  double replay(std::size_t k, const Flying& flying, const WindowTask& w, double* coverage) const;
+  const Flying& flyingFor(int version) const;
+
+  LearnerContext c_;
+  std::vector<std::unique_ptr<service::TaskRunner>> runners_;
+  JsonlWriter tasks_log_;
+  std::map<int, Flying> history_;  ///< what each method flew after v learned windows
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<WindowTask> queue_;
+  bool finishing_ = false;
+  bool drain_ = false;
+  std::unique_ptr<env::Actor> handover_;
+  int handover_version_ = 0;
+  std::atomic<int> learned_{0}, learned_run_{0}, skipped_{0}, busy_with_{-1}, version_{0}, last_window_{-1};
+  std::atomic<bool> abandon_{false};
+  std::optional<std::string> failure_;
+  std::thread thread_;
+};
+
+}  // namespace uabs::live

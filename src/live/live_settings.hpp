@@ -1,0 +1,45 @@
+#pragma once
+// Internal to `uabs live`: the settings of a state folder (live.json), the SUMO source the
+// options ask for, and where a restarted stream resumes.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "uabs/live/live.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/traffic/sumo_config.hpp"
+
+namespace uabs::live {
+
+struct LiveSettings {
+  service::ExperimentConfig config;
+  std::uint64_t seed = 0;
+  bool connect = false;
+  std::string sumocfg;  ///< launch: absolute path
+  std::string host;     ///< connect
+  int port = 0;
+};
+
+/// The options, else <state>/live.json, else the default preset (urban-bologna when its
+/// scenario is present, else urban); written to live.json on the first start and checked
+/// against it on every restart (ConfigError naming the first differing key).
+LiveSettings resolveLiveSettings(const LiveOptions& o);
+
+/// The SUMO source of the run: the scenario's own vehicles at live.penetration_rate,
+/// never reloaded; launch mode warms up `warmup_s`.
+traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions& o, double warmup_s);
+
+/// The operating area: live.area_size centred in `net` (clipped to it), or the net.
+Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size);
+
+/// Where a stream resumes: the window after the last one flown (from live/windows.jsonl
+/// and the pending window files), the simulated seconds it had run, the UABS position.
+struct ResumePoint {
+  int next_window = 0;
+  double elapsed_s = 0.0;
+  std::optional<Vec2> position;
+};
+ResumePoint resumePoint(const std::filesystem::path& state, int last_learned_window);
+
+}  // namespace uabs::live
