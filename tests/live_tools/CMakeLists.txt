@@ -1,0 +1,11 @@
+# The tools for `uabs live` (one continuous SUMO simulation cut into windows): the day-long
+# scenario maker, a TraCI position recorder for several clients of one SUMO server, and a
+# TraCI proxy that counts the commands a client sends. Python (stdlib + SUMO's traci);
+# Bologna tests exit 77 (skipped) when ../shared/scenarios/bologna is absent.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(live_dir ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME LiveTools.DayScenario.Default COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py default)
+add_test(NAME LiveTools.DayScenario.Bologna COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py bologna)
+set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna)
+set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
