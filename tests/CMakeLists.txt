@@ -17,8 +17,10 @@ function(uabs_add_test name)
     ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 endfunction()
 
-foreach(layer core traffic radio env policy learn service cli layers live_tools)
+foreach(layer core traffic radio env policy learn service cli layers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# Python tools for `uabs live` (no C++ target; see tests/live_tools/CMakeLists.txt).
+add_subdirectory(live_tools)
