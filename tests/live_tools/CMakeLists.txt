@@ -6,6 +6,9 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(live_dir ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME LiveTools.DayScenario.Default COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py default)
 add_test(NAME LiveTools.DayScenario.Bologna COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py bologna)
-set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna)
+add_test(NAME LiveTools.TraciClients.Default COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py default)
+add_test(NAME LiveTools.TraciClients.Bologna COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py bologna)
+set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna
+  LiveTools.TraciClients.Default LiveTools.TraciClients.Bologna)
 set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
