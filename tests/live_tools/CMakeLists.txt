@@ -8,7 +8,10 @@ add_test(NAME LiveTools.DayScenario.Default COMMAND Python3::Interpreter ${live_
 add_test(NAME LiveTools.DayScenario.Bologna COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py bologna)
 add_test(NAME LiveTools.TraciClients.Default COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py default)
 add_test(NAME LiveTools.TraciClients.Bologna COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py bologna)
+add_test(NAME LiveTools.TraciProxy.Default COMMAND Python3::Interpreter ${live_dir}/test_traci_proxy.py default)
+add_test(NAME LiveTools.TraciProxy.Bologna COMMAND Python3::Interpreter ${live_dir}/test_traci_proxy.py bologna)
 set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna
-  LiveTools.TraciClients.Default LiveTools.TraciClients.Bologna)
+  LiveTools.TraciClients.Default LiveTools.TraciClients.Bologna
+  LiveTools.TraciProxy.Default LiveTools.TraciProxy.Bologna)
 set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
