@@ -207,11 +207,12 @@ def main(argv=None):
                 for t in ("begin", "end"):
                     if num(c.get(t)) is not None:
                         c.set(t, fmt(num(c.get(t)) + dt))
-                for attr, op in (("vehsPerHour", lambda v: v * f), ("perHour", lambda v: v * f),
-                                 ("probability", lambda v: min(1.0, v * f)), ("period", lambda v: v / f),
-                                 ("number", lambda v: round(v * f))):
+                scaled = {"vehsPerHour": lambda v: fmt(v * f), "perHour": lambda v: fmt(v * f),
+                          "probability": lambda v: fmt(min(1.0, v * f)), "period": lambda v: fmt(v / f),
+                          "number": lambda v: str(round(v * f))}
+                for attr, op in scaled.items():
                     if num(c.get(attr)) is not None:
-                        c.set(attr, fmt(op(num(c.get(attr)))) if attr != "number" else str(op(num(c.get(attr)))))
+                        c.set(attr, op(num(c.get(attr))))
                 shift_times(c, dt)
                 items.append((start_time(c), h, i, 0, c))
                 continue

@@ -9,7 +9,10 @@
   configuration names no output and nothing of the scenario is copied;
 - profile "flat" gives exactly the scenario's vehicles every hour, --scale 2 twice as many;
 - a profile file "1 0" over 3 hours gives no vehicle in hour 1 and all of them in hours 0, 2;
-- the same --seed gives byte-identical files, another seed a different route file.
+- the same --seed gives byte-identical files, another seed a different route file;
+- (default only) a demand of every kind on the default net: a named route, a route
+  distribution, an inline route with a timed stop, a trip, a flow, a vType: ids and
+  references suffixed consistently, times shifted, and sumo runs both hours of it.
 Exit 77 (ctest: skipped) when the scenario is absent (Bologna lives in ../shared/scenarios,
 or $UABS_BOLOGNA_DIR).
 """
@@ -66,6 +69,59 @@ def per_hour(rou):
             h = int(re.search(r"#h(\d+)", el.get("id")).group(1))
             counts[h] = counts.get(h, 0) + 1
     return counts
+
+
+SYNTHETIC = """<routes>
+    <vType id="slow" maxSpeed="5"/>
+    <route id="r0" edges="A0A1 A1A2"/>
+    <routeDistribution id="rd"><route refId="r0" probability="1"/></routeDistribution>
+    <flow id="f0" begin="0" end="3000" vehsPerHour="60" route="r0"/>
+    <vehicle id="v0" depart="10" route="r0" type="slow"/>
+    <vehicle id="v1" depart="20" route="rd"/>
+    <vehicle id="v2" depart="30"><route id="inl" edges="A0A1 A1A2"/><stop lane="A1A2_0" endPos="60" until="100"/></vehicle>
+    <trip id="t0" depart="40" from="A0A1" to="A1A2"/>
+    <vehicle id="v3" depart="3590" route="r0"/>
+</routes>
+"""
+
+
+def demand_kinds(default_cfg, tmp):
+    src = os.path.join(tmp, "kinds")
+    os.makedirs(src)
+    with open(os.path.join(src, "kinds.rou.xml"), "w") as f:
+        f.write(SYNTHETIC)
+    net = os.path.join(os.path.dirname(default_cfg), "default.net.xml.gz")
+    with open(os.path.join(src, "kinds.sumocfg"), "w") as f:
+        f.write('<configuration><input><net-file value="%s"/><route-files value="kinds.rou.xml"/></input>'
+                '<output><tripinfo-output value="never.xml"/></output></configuration>\n' % net)
+    out = os.path.join(tmp, "kinds_day")
+    make(os.path.join(src, "kinds.sumocfg"), out, "--hours", "2", "--profile", "flat")
+    root = ET.parse(os.path.join(out, "day.rou.xml")).getroot()
+    els = {el.get("id"): el for el in root}
+    want = {"slow", "r0#h0", "r0#h1", "rd#h0", "rd#h1", "f0#h0", "f0#h1", "t0#h1", "v0#h1", "v1#h1", "v2#h1", "v3#h1"}
+    if not want <= set(els) or sum(1 for el in root if el.tag == "vType") != 1:
+        fail("synthetic demand: ids %s, want %s and one vType" % (sorted(els), sorted(want)))
+    checks = [(els["v0#h1"].get("route"), "r0#h1"), (els["v1#h1"].get("route"), "rd#h1"),
+              (els["rd#h1"][0].get("refId"), "r0#h1"), (els["f0#h1"].get("route"), "r0#h1"),
+              (els["f0#h1"].get("begin"), "3600"), (els["f0#h1"].get("end"), "6600"),
+              (els["v2#h1"].find("route").get("id"), "inl#h1"), (els["v2#h1"].find("stop").get("until"), "3700"),
+              (els["v3#h0"].get("depart"), "3590"), (els["v0#h1"].get("depart"), "3610")]
+    for got, expected in checks:
+        if got != expected:
+            fail("synthetic demand: %r where %r was expected" % (got, expected))
+    trip = os.path.join(tmp, "kinds_tripinfo.xml")
+    p = subprocess.run(["sumo", "-c", os.path.join(out, "day.sumocfg"), "--no-step-log", "--tripinfo-output", trip,
+                        "--tripinfo-output.write-unfinished"],
+                       capture_output=True, text=True)
+    if p.returncode != 0 or "Error" in p.stderr:
+        fail("sumo on the synthetic day exited %d: %s" % (p.returncode, p.stderr))
+    if os.path.exists(os.path.join(src, "never.xml")):
+        fail("the original tripinfo-output was kept")
+    ids = {t.get("id"): float(t.get("depart")) for t in ET.parse(trip).getroot().iter("tripinfo")}
+    h1 = [d for i, d in ids.items() if "#h1" in i]
+    if not {"v2#h1", "t0#h1", "v3#h1"} <= set(ids) or not any(i.startswith("f0#h1.") for i in ids) or min(h1) < 3600:
+        fail("synthetic day: vehicles run %s" % sorted(ids))
+    print("synthetic demand of every kind: %d trips over two hours, references consistent" % len(ids))
 
 
 def main():
@@ -146,6 +202,8 @@ def main():
             fail("the same --seed gave different files")
         if files["a"][0] == files["c"][0]:
             fail("another --seed gave the same route file")
+        if name == "default":
+            demand_kinds(cfg, tmp)
     if sorted(os.listdir(os.path.dirname(cfg))) != scen_before:
         fail("the scenario folder changed")
     print("PASS: make_day_scenario on %s (%d vehicles per hour of demand)" % (name, n))
