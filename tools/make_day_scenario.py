@@ -8,9 +8,9 @@ Writes DIR/day.sumocfg and DIR/day.rou.xml. The demand of SCENARIO (every vehicl
 flow, person of its route-files, plain or gzip) is repeated once per hour h = 0..hours-1:
 ids get the suffix "#h<h>" (named routes and route distributions too, and the references
 to them), departures (and stop until/arrival times, flow begin/end) are shifted by
-h * P, where P is the demand's period: the span of its departures rounded up to a whole
-minute (3600 s for both bundled scenarios; --period overrides it). Each copy is thinned or
-duplicated by the factor f = profile[(start-hour + h) % len(profile)] * scale: a vehicle
+h * P, where P is the demand's period: the span of its departures (and flow ends) rounded
+up to a whole minute (3600 s for both bundled scenarios; --period overrides it). Each copy
+is thinned or duplicated by the factor f = profile[(start-hour + h) % len(profile)] * scale: a vehicle
 is written floor(f) times plus once more with probability frac(f) (copies after the first
 get ".<c>" after the suffix), sampled with a random stream seeded by (seed, h), so every
 hour differs and the same seed gives byte-identical files; flows get their rate scaled.
@@ -173,7 +173,9 @@ def main(argv=None):
     if not demand:
         sys.exit("make_day_scenario: no vehicles/trips/flows in the route files of %s" % cfg)
     starts = [start_time(el) for el in demand]
-    period = a.period or max(60.0, math.ceil((max(starts) - min(starts)) / 60.0) * 60.0)
+    ends = starts + [num(el.get("end")) for el in demand if num(el.get("end")) is not None]  # flows
+    period = a.period or max(60.0, math.ceil((max(ends) - min(starts)) / 60.0) * 60.0)
+    flows = sum(1 for el in demand if el.tag.endswith("Flow") or el.tag == "flow")
     route_ids = {r.get("id") for r in routes}
 
     def suffixed(el, tag_suffix):
@@ -269,9 +271,9 @@ def main(argv=None):
     ET.ElementTree(root).write(os.path.join(a.out, "day.sumocfg"), encoding="UTF-8", xml_declaration=True)
     if dropped_out:
         print("make_day_scenario: note: left out the output options %s" % ", ".join(dropped_out))
-    print("make_day_scenario: %s -> %s: %d hours x %s s, vehicles per hour %s, total %d"
+    print("make_day_scenario: %s -> %s: %d hours x %s s, vehicles per hour %s, total %d%s"
           % (cfg, os.path.join(a.out, "day.sumocfg"), a.hours, fmt(period),
-             " ".join(map(str, per_hour)), sum(per_hour)))
+             " ".join(map(str, per_hour)), sum(per_hour), " (plus %d flows per hour)" % flows if flows else ""))
     return 0
 
 
