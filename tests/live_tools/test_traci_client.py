@@ -8,7 +8,8 @@ same traffic as a standalone run.
   (compare_positions.py exits 0), a run with another --seed differs (exits non-zero);
 - a server `sumo -c CFG --remote-port P --num-clients 2` with two traci_client.py (orders 1
   and 2): both exit 0 and record the positions of the standalone run, exactly;
-- a client whose server is killed mid-run exits with code 3 and says so.
+- a client whose server is killed mid-run exits with code 3 and says so, as does a client
+  that finds no server.
 Exit 77 (skipped) for bologna when the scenario is absent.
 """
 import os
@@ -87,6 +88,10 @@ def run(tmp, name):
         if rc != 3 or "went away" not in msg:
             fail("a client of a killed server must exit 3 with a message; exit %d: %s" % (rc, msg))
         print("client of a killed server: exit 3, %s" % msg.strip().splitlines()[-1])
+        p = subprocess.run([sys.executable, CLIENT, "--port", str(lu.free_port()), "--retries", "2", "--steps", "5",
+                            "--out", j("none.jsonl")], capture_output=True, text=True, timeout=60)
+        if p.returncode != 3 or "could not connect" not in p.stderr:
+            fail("a client without a server must exit 3 with a message; exit %d: %s" % (p.returncode, p.stderr))
     finally:
         procs.stop()
     print("PASS: TraCI clients on %s" % name)

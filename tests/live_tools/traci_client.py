@@ -11,7 +11,7 @@ Each of the S steps (traci.simulationStep) appends one JSON line to FILE:
 {"t": simulation time, "vehicles": {id: [x, y], ...}} (keys sorted, floats exact). The
 connection is closed with traci.close() at the end. Exit 0 when all S steps are recorded,
 3 (with a message on stderr) when the server goes away before (it closed the connection,
-was killed, or reached its end time), 2 on bad arguments.
+was killed) or cannot be reached (--retries attempts, 1 s apart), 2 on bad arguments.
 """
 import argparse
 import json
@@ -28,6 +28,7 @@ def main():
     ap.add_argument("--port", type=int, help="port of a running SUMO server")
     ap.add_argument("--host", default="localhost")
     ap.add_argument("--order", type=int, default=1, help="client order (traci.setOrder)")
+    ap.add_argument("--retries", type=int, default=60, help="connection attempts, 1 s apart")
     ap.add_argument("--sumocfg", help="launch sumo -c CFG instead (standalone run)")
     ap.add_argument("--seed", type=int, help="--seed for the launched sumo")
     ap.add_argument("--sumo-arg", action="append", default=[], help="extra argument for the launched sumo")
@@ -43,7 +44,7 @@ def main():
             cmd = ["sumo", "-c", a.sumocfg, "--no-step-log"] + (["--seed", str(a.seed)] if a.seed is not None else [])
             traci.start(cmd + a.sumo_arg)
         else:
-            traci.init(port=a.port, host=a.host)
+            traci.init(port=a.port, host=a.host, numRetries=a.retries)
             traci.setOrder(a.order)
         with open(a.out, "w") as out:
             for _ in range(a.steps):
@@ -55,7 +56,8 @@ def main():
         traci.close()
     except (FatalTraCIError, TraCIException, ConnectionError, OSError) as e:
         print("traci_client: %s went away after %d of %d steps (%s: %s)"
-              % (where, done, a.steps, type(e).__name__, e), file=sys.stderr)
+              % (where, done, a.steps, type(e).__name__, e) if traci.isLoaded() or done else
+              "traci_client: could not connect to %s (%s: %s)" % (where, type(e).__name__, e), file=sys.stderr)
         try:
             traci.close(wait=False)
         except Exception:  # noqa: BLE001 - the connection is gone already
