@@ -22,3 +22,5 @@ foreach(layer core traffic radio env policy learn service cli layers)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# Python tools for `uabs live` (no C++ target; see tests/live_tools/CMakeLists.txt).
+add_subdirectory(live_tools)

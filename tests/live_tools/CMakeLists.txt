@@ -1,0 +1,17 @@
+# The tools for `uabs live` (one continuous SUMO simulation cut into windows): the day-long
+# scenario maker, a TraCI position recorder for several clients of one SUMO server, and a
+# TraCI proxy that counts the commands a client sends. Python (stdlib + SUMO's traci);
+# Bologna tests exit 77 (skipped) when ../shared/scenarios/bologna is absent.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(live_dir ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME LiveTools.DayScenario.Default COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py default)
+add_test(NAME LiveTools.DayScenario.Bologna COMMAND Python3::Interpreter ${live_dir}/test_day_scenario.py bologna)
+add_test(NAME LiveTools.TraciClients.Default COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py default)
+add_test(NAME LiveTools.TraciClients.Bologna COMMAND Python3::Interpreter ${live_dir}/test_traci_client.py bologna)
+add_test(NAME LiveTools.TraciProxy.Default COMMAND Python3::Interpreter ${live_dir}/test_traci_proxy.py default)
+add_test(NAME LiveTools.TraciProxy.Bologna COMMAND Python3::Interpreter ${live_dir}/test_traci_proxy.py bologna)
+set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna
+  LiveTools.TraciClients.Default LiveTools.TraciClients.Bologna
+  LiveTools.TraciProxy.Default LiveTools.TraciProxy.Bologna)
+set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
