@@ -130,6 +130,8 @@ LiveResult runLive(const LiveOptions& o) {
   const auto run_start = Clock::now();
   long long paced_steps = 0;
   Ending ending;
+  WindowStats run_stats;  // every step of this run: latency over the whole run
+  double simulated_s = 0.0;
   int w = resume.next_window;
   const int last_reloads = source.reloads();
   int reloads_seen = last_reloads;
@@ -175,8 +177,11 @@ LiveResult runLive(const LiveOptions& o) {
         ending = {cut, e.what(), true};
         break;
       }
-      stats.step(std::chrono::duration<double>(Clock::now() - t0).count(), static_cast<int>(recorder.vehicles().size()));
+      const double latency = std::chrono::duration<double>(Clock::now() - t0).count();
+      stats.step(latency, static_cast<int>(recorder.vehicles().size()));
+      run_stats.step(latency, static_cast<int>(recorder.vehicles().size()));
       elapsed += step_s;
+      simulated_s += step_s;
       if (o.realtime > 0 && !o.gui) {
         ++paced_steps;
         const auto due = run_start + std::chrono::duration_cast<Clock::duration>(
@@ -248,6 +253,7 @@ LiveResult runLive(const LiveOptions& o) {
                        {"max_late_s", service::round3(stats.maxLate())}};
     windows_log.write(line);
     if (learnable) result.windows_skipped += learner.push(std::move(task));
+    if (live.synchronous && cut != "stopped") learner.waitIdle();
     ++result.windows_flown;
     if (o.progress != nullptr)
       *o.progress << "live: window " << w << " (" << e.steps() << " steps, " << cut << ", sim " << task.sim_end_s
@@ -275,6 +281,10 @@ LiveResult runLive(const LiveOptions& o) {
                      {"windows_learned", result.windows_learned},
                      {"windows_skipped", result.windows_skipped},
                      {"learned_total", result.learned_total},
+                     {"simulated_s", simulated_s},
+                     {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - run_start).count())},
+                     {"step_latency_ms", run_stats.latencyJson()},
+                     {"ground_users", run_stats.usersJson()},
                      {"learner_failure", learner.failure() ? Json(*learner.failure()) : Json(nullptr)}});
   return result;
 }

@@ -98,6 +98,17 @@ std::optional<std::string> LiveLearner::failure() const {
   return failure_;
 }
 
+void LiveLearner::waitIdle() {
+  std::unique_lock lock(mutex_);
+  while (!idle_.wait_for(lock, std::chrono::milliseconds(100),
+                         [&] { return (queue_.empty() && busy_with_.load() < 0) || failure_ || stopped_; })) {
+    if (c_.stop != nullptr && c_.stop->load()) {  // a signal: abandon the window being learned
+      abandon_ = true;
+      return;
+    }
+  }
+}
+
 void LiveLearner::finish(bool drain) {
   {
     std::lock_guard lock(mutex_);
@@ -115,7 +126,11 @@ void LiveLearner::loop() {
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [&] { return !queue_.empty() || finishing_; });
-      if (queue_.empty() || (finishing_ && !drain_)) return;
+      if (queue_.empty() || (finishing_ && !drain_)) {
+        stopped_ = true;
+        idle_.notify_all();
+        return;
+      }
       w = std::move(queue_.front());
       queue_.pop_front();
       busy_with_ = w.window;
@@ -127,9 +142,16 @@ void LiveLearner::loop() {
       std::lock_guard lock(mutex_);
       failure_ = "window " + std::to_string(w.window) + ": " + e.what();
       busy_with_ = -1;
+      stopped_ = true;
+      idle_.notify_all();
       return;
     }
-    busy_with_ = -1;
+    {
+      std::lock_guard lock(mutex_);
+      busy_with_ = -1;
+      if (abandon_) stopped_ = true;
+    }
+    idle_.notify_all();
     if (abandon_) return;
   }
 }

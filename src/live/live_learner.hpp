@@ -51,6 +51,8 @@ class LiveLearner {
   int push(WindowTask window);
   /// The deployed policy handed over since `version` (null if none newer); sets `version`.
   std::unique_ptr<env::Actor> handover(int& version);
+  /// Waits until the queue is empty and nothing is being learned (or the learner stopped).
+  void waitIdle();
   /// Ends the thread: `drain` learns what is queued first; otherwise the window being
   /// learned is abandoned (not committed: it is learned after a restart).
   void finish(bool drain);
@@ -77,9 +79,11 @@ class LiveLearner {
   std::map<int, Flying> history_;  ///< what each method flew after v learned windows
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable idle_;
   std::deque<WindowTask> queue_;
   bool finishing_ = false;
   bool drain_ = false;
+  bool stopped_ = false;  ///< the thread has returned (or is about to)
   std::unique_ptr<env::Actor> handover_;
   int handover_version_ = 0;
   std::atomic<int> learned_{0}, learned_run_{0}, skipped_{0}, busy_with_{-1}, version_{0}, last_window_{-1};

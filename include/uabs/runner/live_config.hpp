@@ -36,6 +36,7 @@ struct LiveConfig {
   int max_backlog = 2;                    ///< windows waiting for the learner; beyond, the oldest is skipped
   int windows = 0;                        ///< stop after this many windows; 0 = until the simulation ends
   bool keep_traces = false;               ///< keep every window's trace (else only until it is learned)
+  bool synchronous = false;               ///< the loop waits for the learner's handover after each window
   double learner_delay_s = 0.0;           ///< test knob: the learner sleeps this long per window
 
   template <class V>
@@ -60,6 +61,9 @@ struct LiveConfig {
       "windows queued for the learner; when a new one would exceed it, the oldest queued is skipped (logged)");
     v("windows", windows, between(0, 1e9), "stop after this many windows in this run; 0 = when the simulation ends");
     v("keep_traces", keep_traces, any(), "keep every window's trace in <state>/windows (else deleted once learned)");
+    v("synchronous", synchronous, any(),
+      "wait at the end of each window until the learner has handed over its policy (reproducible runs; the "
+      "simulation waits meanwhile, and so do the other TraCI clients)");
     v("learner_delay_s", learner_delay_s, between(0.0, 1e6), "testing: extra seconds the learner takes per window");
   }
   template <class R>
