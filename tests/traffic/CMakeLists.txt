@@ -12,3 +12,4 @@ uabs_add_test(test_sumo_bologna SOURCES test_sumo_bologna.cpp LIBS uabs_sumo uab
 uabs_add_test(test_sumo_gui SOURCES test_sumo_gui.cpp LIBS uabs_sumo uabs_radio GTest::gmock LABELS sumo)
 target_include_directories(test_sumo_gui PRIVATE ${PROJECT_SOURCE_DIR}/src/traffic/sumo)
 uabs_add_test(test_sumo_osm SOURCES test_sumo_osm.cpp LIBS uabs_sumo GTest::gmock LABELS sumo)
+uabs_add_test(test_window_recorder SOURCES test_window_recorder.cpp LIBS uabs_sumo LABELS sumo)
