@@ -22,6 +22,10 @@ const std::atomic<bool>& stopFlag() { return g_stop; }
 void installStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = onStopSignal;
+  // Restart interrupted reads: a signal that arrives while a TraCI step waits for the
+  // server must not break the connection mid-message (the step completes, then the loop
+  // sees the flag and closes the connection cleanly, so other clients go on).
+  sa.sa_flags = SA_RESTART;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

@@ -46,7 +46,7 @@ def run_live(uabs, state, *args, timeout=600):
 def quick(window_steps=60, episodes=5, penetration=None, extra=()):
     """--set options of a quick run (T, N, penetration)."""
     s = ["--set", "live.window_steps=%d" % window_steps, "--set", "live.episodes=%d" % episodes,
-         "--set", "live.min_window_steps=%d" % min(window_steps, 30)]
+         "--set", "live.min_window_steps=%d" % min(window_steps, 30), "--set", "live.abrupt_factor=1000000"]
     if penetration is not None:
         s += ["--set", "live.penetration_rate=%s" % penetration]
     for e in extra:

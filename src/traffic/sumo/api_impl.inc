@@ -181,9 +181,10 @@ class ApiImpl final : public Api {
     if (sub_time_ >= 0.0 && sub_expected_ >= 0) {
       time = sub_time_;
       expected = sub_expected_;
+      sub_seen_ = true;
       return;
     }
-    subscribeSimulation();
+    if (sub_seen_) subscribeSimulation();  // results stopped coming: the subscription was dropped by a reload
 #endif
     call("clock", [&] {
       time = S::Simulation::getTime();
@@ -442,6 +443,7 @@ class ApiImpl final : public Api {
   std::string context_junction_;
   double sub_time_ = -1.0;  ///< VAR_TIME of the last subscription results (-1: none)
   int sub_expected_ = -1;   ///< VAR_MIN_EXPECTED_VEHICLES of the last results (-1: none)
+  bool sub_seen_ = false;   ///< clock values have come from the subscription before
 #endif
 
   Connection c_;
