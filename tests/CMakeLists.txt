@@ -24,3 +24,4 @@ foreach(layer core traffic radio env policy learn service cli layers)
 endforeach()
 # Python tools for `uabs live` (no C++ target; see tests/live_tools/CMakeLists.txt).
 add_subdirectory(live_tools)
+add_subdirectory(live)

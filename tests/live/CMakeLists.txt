@@ -1,0 +1,19 @@
+# `uabs live` end to end (docs/live.md): real SUMO (libsumo, and `sumo` servers over TraCI
+# with a Python traci client beside uabs), on the bundled scenario and on Bologna joined
+# (exit 77, skipped, when ../shared/scenarios/bologna is absent).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(live_tests_dir ${CMAKE_CURRENT_SOURCE_DIR})
+foreach(scenario default bologna)
+  string(SUBSTRING ${scenario} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${scenario} 1 -1 rest)
+  set(tag "${first}${rest}")
+  add_test(NAME Live.Windows.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_windows.py $<TARGET_FILE:uabs> ${scenario})
+  add_test(NAME Live.Connect.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_connect.py $<TARGET_FILE:uabs> ${scenario})
+  list(APPEND live_e2e Live.Windows.${tag} Live.Connect.${tag})
+endforeach()
+add_test(NAME Live.Resume COMMAND Python3::Interpreter ${live_tests_dir}/test_live_resume.py $<TARGET_FILE:uabs>)
+add_test(NAME Live.Lag COMMAND Python3::Interpreter ${live_tests_dir}/test_live_lag.py $<TARGET_FILE:uabs>)
+list(APPEND live_e2e Live.Resume Live.Lag)
+set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
