@@ -119,7 +119,8 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
     t.sumo.client_order = 1;
     t.sumo.output_dir = (o.state / "sumo").string();
   }
-  if (o.gui) {
+  if (o.gui) {  // the scenario's GUI settings (colours, screenshots, ...), switched on
+    if (s.config.scenario.sumo) t.sumo.gui = s.config.scenario.sumo->traffic.sumo.gui;
     t.sumo.gui.enabled = true;
     t.sumo.gui.realtime = o.realtime;
   }

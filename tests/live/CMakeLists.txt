@@ -14,6 +14,7 @@ foreach(scenario default bologna)
 endforeach()
 add_test(NAME Live.Resume COMMAND Python3::Interpreter ${live_tests_dir}/test_live_resume.py $<TARGET_FILE:uabs>)
 add_test(NAME Live.Lag COMMAND Python3::Interpreter ${live_tests_dir}/test_live_lag.py $<TARGET_FILE:uabs>)
-list(APPEND live_e2e Live.Resume Live.Lag)
+add_test(NAME Live.Gui COMMAND Python3::Interpreter ${live_tests_dir}/test_live_gui.py $<TARGET_FILE:uabs>)
+list(APPEND live_e2e Live.Resume Live.Lag Live.Gui)
 set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
