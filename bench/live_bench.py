@@ -1,0 +1,266 @@
+#!/usr/bin/env python3
+"""`uabs live` against its goals, from one run (see live_bench.sh).
+
+Every uabs run is a separate process with its own state folder, at full penetration
+(live.penetration_rate = 1), the same run seed (hence the same SUMO seed) and the same
+WINDOWS x T span:
+  embedded_learner  libsumo, default methods and N, the learner asynchronous (the real thing)
+  traci_learner     the same over TraCI (a sumo server)
+  embedded_minimal  libsumo, no shadows, live.episodes = 1: the live loop's own overhead
+The plain `sumo` binary then runs the very same simulation (the arguments, begin time,
+warm-up and seed read from embedded_learner's run.jsonl start line; its output options
+sent to a temporary folder), ROUNDS times round-robin with a run that stops at the end of
+the warm-up; the medians' difference is the stepping part, comparable to the live loop's
+wall time (which starts after SUMO's start and warm-up).
+"""
+import json
+import os
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+uabs, cfg, windows, T, out, preset = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], sys.argv[6]
+ROUNDS = int(os.environ.get("LIVE_BENCH_ROUNDS", "3"))
+SEED = 1
+GOAL_LEARNER = 1.0 / 20.0  # learner seconds per window <= T/20
+GOAL_OVERHEAD = 1.15       # live loop wall <= 1.15 x plain sumo's stepping wall
+
+
+def fail(msg):
+    print(f"live_bench: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def jsonl(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def run_uabs(name, backend, sets):
+    state = os.path.join(out, name)
+    cmd = [uabs, "live"] + ([preset] if preset else []) + [
+        "--state", state, "--sumocfg", cfg, "--backend", backend, "--windows", str(windows), "--seed", str(SEED),
+        "--set", f"live.window_steps={T}", "--set", "live.penetration_rate=1"]
+    for s in sets:
+        cmd += ["--set", s]
+    print(f"live_bench: {name} ({' '.join(sets) or 'defaults'})", file=sys.stderr, flush=True)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    process_s = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.stderr.write(p.stdout.decode(errors="replace")[-3000:])
+        fail(f"{name}: uabs live exited with {p.returncode}: {' '.join(cmd)}")
+    logs = os.path.join(state, "live")
+    run = jsonl(os.path.join(logs, "run.jsonl"))
+    start = next((r for r in run if r.get("event") == "start"), None)
+    end = next((r for r in run if r.get("event") == "end"), None)
+    if start is None or end is None or "sumo" not in start:
+        fail(f"{name}: run.jsonl has no start or end line")
+    if end.get("cause") != "windows":
+        fail(f"{name}: the run ended by {end.get('cause')}: {end.get('message')}")
+    with open(os.path.join(state, "live.json")) as f:
+        config = json.load(f)["config"]
+    tasks_path = os.path.join(logs, "tasks.jsonl")
+    return {"name": name, "state": state, "start": start, "end": end, "config": config, "process_s": process_s,
+            "windows": jsonl(os.path.join(logs, "windows.jsonl")),
+            "tasks": jsonl(tasks_path) if os.path.exists(tasks_path) else []}
+
+
+def output_options(path):
+    """The cfg's options that write files (so that plain sumo is sent elsewhere)."""
+    names = []
+    for el in ET.parse(path).getroot().iter():
+        tag = el.tag.split("}")[-1]
+        if el.get("value") is None:
+            continue
+        if tag.endswith("-output") or tag in ("log", "message-log", "error-log", "log-file") or tag.startswith("save-state") \
+                or tag == "output-prefix":
+            names.append(tag)
+    return names
+
+
+def plain_sumo_args(start, state, scratch):
+    args = list(start["sumo"]["arguments"])
+    args = [a.replace(state, scratch) if isinstance(a, str) else a for a in args]
+    # drop any --begin/--end: we set them
+    clean, i = [], 0
+    while i < len(args):
+        if args[i] in ("--begin", "-b", "--end", "-e"):
+            i += 2
+            continue
+        clean.append(args[i])
+        i += 1
+    given = {a.lstrip("-") for a in clean if a.startswith("--")}
+    for opt in output_options(cfg):
+        if opt in given:
+            continue
+        if opt == "save-state.prefix" or opt.startswith("save-state"):
+            if opt == "save-state.prefix":
+                clean += ["--save-state.prefix", os.path.join(scratch, "state")]
+            continue
+        clean += ["--" + opt, os.path.join(scratch, opt + ".out")]
+    for a in clean:  # the folders of the redirected outputs
+        if isinstance(a, str) and a.startswith(scratch):
+            os.makedirs(os.path.dirname(a), exist_ok=True)
+    return clean
+
+
+def timed(cmd):
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    t1 = time.perf_counter()
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        sys.stderr.write(p.stderr.decode(errors="replace")[-3000:])
+        fail(f"plain sumo exited with {p.returncode}: {' '.join(cmd)}")
+    return t1 - t0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def fmt(x, d=3):
+    return "n/a" if x is None else f"{x:.{d}f}"
+
+
+def verdict(ok):
+    return "met" if ok else "MISSED"
+
+
+load_before = os.getloadavg()
+t_begin = time.time()
+
+learner = run_uabs("embedded_learner", "embedded", ["live.synchronous=false"])
+traci = run_uabs("traci_learner", "traci", ["live.synchronous=false"])
+minimal = run_uabs("embedded_minimal", "embedded", ["live.synchronous=false", "live.shadows=[]", "live.episodes=1"])
+
+runs = [learner, traci, minimal]
+seeds = {r["name"]: r["start"]["sumo"]["seed"] for r in runs}
+if len(set(seeds.values())) != 1:
+    fail(f"the runs got different SUMO seeds: {seeds}")
+spans = {r["name"]: r["end"]["simulated_s"] for r in runs}
+if len(set(spans.values())) != 1:
+    fail(f"the runs simulated different spans: {spans}")
+
+sumo_info = learner["start"]["sumo"]
+sumo_seed = sumo_info["seed"]
+warmup = float(sumo_info["warmup_s"])
+live_begin = float(sumo_info["begin_s"])
+span = float(learner["end"]["simulated_s"])
+sumo_begin = live_begin - warmup
+scratch = os.path.join(out, "plain_sumo")
+os.makedirs(scratch, exist_ok=True)
+base = plain_sumo_args(learner["start"], learner["state"], scratch)
+if "--seed" not in base:
+    base += ["--seed", str(sumo_seed)]
+
+
+def g(v):
+    return f"{v:g}"
+
+
+full_cmd = ["sumo"] + base + ["--begin", g(sumo_begin), "--end", g(live_begin + span)]
+startup_cmd = ["sumo"] + base + ["--begin", g(sumo_begin), "--end", g(live_begin)]
+full_w, full_c, start_w, start_c = [], [], [], []
+for r in range(ROUNDS):
+    print(f"live_bench: plain sumo, round {r + 1} of {ROUNDS}", file=sys.stderr, flush=True)
+    w, c = timed(startup_cmd)
+    start_w.append(w)
+    start_c.append(c)
+    w, c = timed(full_cmd)
+    full_w.append(w)
+    full_c.append(c)
+sumo_full = statistics.median(full_w)
+sumo_start = statistics.median(start_w)
+sumo_step = sumo_full - sumo_start
+sumo_step_cpu = statistics.median(full_c) - statistics.median(start_c)
+
+load_after = os.getloadavg()
+try:
+    sumo_version = subprocess.run(["sumo", "--version"], capture_output=True).stdout.decode().splitlines()[0]
+except Exception:  # noqa: BLE001
+    sumo_version = "?"
+cpu_model = "?"
+try:
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                cpu_model = line.split(":", 1)[1].strip()
+                break
+except OSError:
+    pass
+
+# ---- report ----
+cfgj = learner["config"]
+live_cfg = cfgj.get("live", {})
+N = live_cfg.get("episodes", 0) or cfgj.get("experiment", {}).get("episodes")
+deployed = live_cfg.get("deployed")
+shadows = live_cfg.get("shadows", [])
+step_s = span / (windows * T) if windows * T else 1.0
+T_s = T * step_s
+
+print(f"uabs live benchmark: {cfg}")
+print(f"  {windows} windows x T = {T} steps ({g(T_s)} s simulated each), full penetration, run seed {SEED}, "
+      f"SUMO seed {sumo_seed}, warm-up {g(warmup)} s (SUMO begins at {g(sumo_begin)} s, the live loop at {g(live_begin)} s)")
+print(f"  machine: nproc {os.cpu_count()}, {cpu_model}; load average {' '.join(f'{x:.2f}' for x in load_before)} "
+      f"before, {' '.join(f'{x:.2f}' for x in load_after)} after ({time.time() - t_begin:.0f} s); {sumo_version}")
+print(f"  uabs: {uabs} (preset {cfgj.get('name')}); ground users per step, mean {fmt(learner['end']['ground_users']['mean'], 1)}")
+print()
+
+print("1. live-loop latency per step (run.jsonl end line, every step of the run; ms)")
+print(f"   {'run':<18} {'median':>8} {'p99':>8} {'max':>8}")
+for r in runs:
+    lat = r["end"]["step_latency_ms"]
+    print(f"   {r['name']:<18} {fmt(lat['median']):>8} {fmt(lat['p99']):>8} {fmt(lat['max']):>8}")
+le, lt = learner["end"]["step_latency_ms"], traci["end"]["step_latency_ms"]
+if le["median"]:
+    print(f"   TraCI / embedded: median {lt['median'] / le['median']:.2f}x, p99 {lt['p99'] / le['p99']:.2f}x "
+          f"(no goal stated; for scale, real time allows {1000 * step_s:g} ms a step)")
+print()
+
+print(f"2. the learner's seconds per window (tasks.jsonl learner_s), methods {deployed} + shadows "
+      f"{','.join(shadows) or 'none'}, N = {N} episodes; goal <= T/20 = {T_s * GOAL_LEARNER:g} s")
+print(f"   {'run':<18} {'windows':>7} {'median s':>9} {'max s':>8} {'median/T':>9} {'max/T':>8}  goal")
+for r in (learner, traci, minimal):
+    ls = [t["learner_s"] for t in r["tasks"] if "learner_s" in t]
+    if not ls:
+        print(f"   {r['name']:<18} {0:>7}  (no window learned)")
+        continue
+    med, mx = statistics.median(ls), max(ls)
+    tag = verdict(mx <= T_s * GOAL_LEARNER)
+    if r is minimal:
+        tag = "(not the goal's set-up: no shadows, N = 1)"
+    print(f"   {r['name']:<18} {len(ls):>7} {med:>9.3f} {mx:>8.3f} {med / T_s:>9.4f} {mx / T_s:>8.4f}  {tag}")
+    skipped = r["end"].get("windows_skipped", 0)
+    if skipped:
+        print(f"   {'':<18} {skipped} window(s) skipped: the learner fell behind (live.max_backlog)")
+print()
+
+print("3. unpaced real-time factor (simulated s / wall s) and the overhead against plain sumo")
+print(f"   plain sumo, same arguments, seed {sumo_seed}, --begin {g(sumo_begin)} --end {g(live_begin + span)}; "
+      f"medians of {ROUNDS} rounds:")
+print(f"     whole process (start + {g(warmup)} s warm-up + {g(span)} s)  {sumo_full:8.3f} s wall")
+print(f"     startup: the same, --end {g(live_begin)} (start + warm-up)    {sumo_start:8.3f} s wall")
+print(f"     stepping part = difference ({g(span)} s simulated)              {sumo_step:8.3f} s wall, "
+      f"{sumo_step_cpu:.3f} s CPU; real-time factor {span / sumo_step if sumo_step > 0 else float('nan'):.1f}")
+print("   uabs: the end line's wall_s = the live loop after SUMO's start and warm-up, to the end of the run")
+print("   (it includes closing SUMO and draining the learner's queue after the last window); windows' wall_s")
+print("   summed = the stepping of the windows alone, without the per-window saving between windows.")
+print(f"   {'run':<18} {'loop s':>8} {'RTF':>7} {'x sumo':>7}  goal<={GOAL_OVERHEAD:g}x   "
+      f"{'windows s':>9} {'x sumo':>7}   {'process s':>9}")
+for r in (learner, minimal, traci):
+    wall = r["end"]["wall_s"]
+    wsum = sum(w["wall_s"] for w in r["windows"])
+    rtf = span / wall if wall > 0 else float("nan")
+    ratio = wall / sumo_step if sumo_step > 0 else float("nan")
+    ratio_w = wsum / sumo_step if sumo_step > 0 else float("nan")
+    tag = verdict(ratio <= GOAL_OVERHEAD) if r is not traci else "(TraCI)"
+    print(f"   {r['name']:<18} {wall:>8.3f} {rtf:>7.1f} {ratio:>7.2f}  {tag:<13} {wsum:>9.3f} {ratio_w:>7.2f}   "
+          f"{r['process_s']:>9.3f}")
+print("   (x sumo = uabs wall / plain sumo's stepping wall; process s = the whole uabs process, SUMO start,")
+print("   warm-up and learner drain included. embedded_learner is the real thing, the learner on the other core;")
+print("   embedded_minimal isolates the live loop's own overhead.)")
+if sumo_step <= 0:
+    print("   note: plain sumo's stepping part came out <= 0 s (too short a span for the noise): lengthen WINDOWS or T")
