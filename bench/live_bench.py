@@ -48,13 +48,28 @@ def run_uabs(name, backend, sets):
     for s in sets:
         cmd += ["--set", s]
     print(f"live_bench: {name} ({' '.join(sets) or 'defaults'})", file=sys.stderr, flush=True)
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    process_s = time.perf_counter() - t0
-    if p.returncode != 0:
-        sys.stderr.write(p.stdout.decode(errors="replace")[-3000:])
-        fail(f"{name}: uabs live exited with {p.returncode}: {' '.join(cmd)}")
     logs = os.path.join(state, "live")
+    run_path = os.path.join(logs, "run.jsonl")
+    console_path = os.path.join(out, name + ".console")
+    console = open(console_path, "wb")
+    t0 = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=console, stderr=subprocess.STDOUT)
+    # The live loop starts right after run.jsonl's start line (SUMO started and warmed up):
+    # watch for it, cheaply, so that the loop's wall time can end at the last window's line
+    # rather than after the learner has drained its queue (the end line's wall_s).
+    loop_start = None
+    while p.poll() is None:
+        if loop_start is None and os.path.exists(run_path) and os.path.getsize(run_path) > 0:
+            loop_start = time.time()
+        time.sleep(0.005 if loop_start is None else 0.05)
+    process_s = time.perf_counter() - t0
+    console.close()
+    if p.returncode != 0:
+        with open(console_path, "rb") as f:
+            sys.stderr.write(f.read().decode(errors="replace")[-3000:])
+        fail(f"{name}: uabs live exited with {p.returncode}: {' '.join(cmd)}")
+    windows_path = os.path.join(logs, "windows.jsonl")
+    loop_s = os.stat(windows_path).st_mtime - loop_start if loop_start is not None else None
     run = jsonl(os.path.join(logs, "run.jsonl"))
     start = next((r for r in run if r.get("event") == "start"), None)
     end = next((r for r in run if r.get("event") == "end"), None)
@@ -65,7 +80,7 @@ def run_uabs(name, backend, sets):
     with open(os.path.join(state, "live.json")) as f:
         config = json.load(f)["config"]
     tasks_path = os.path.join(logs, "tasks.jsonl")
-    return {"name": name, "state": state, "start": start, "end": end, "config": config, "process_s": process_s,
+    return {"name": name, "state": state, "start": start, "end": end, "config": config, "process_s": process_s, "loop_s": loop_s,
             "windows": jsonl(os.path.join(logs, "windows.jsonl")),
             "tasks": jsonl(tasks_path) if os.path.exists(tasks_path) else []}
 
@@ -245,22 +260,27 @@ print(f"     whole process (start + {g(warmup)} s warm-up + {g(span)} s)  {sumo_
 print(f"     startup: the same, --end {g(live_begin)} (start + warm-up)    {sumo_start:8.3f} s wall")
 print(f"     stepping part = difference ({g(span)} s simulated)              {sumo_step:8.3f} s wall, "
       f"{sumo_step_cpu:.3f} s CPU; real-time factor {span / sumo_step if sumo_step > 0 else float('nan'):.1f}")
-print("   uabs: the end line's wall_s = the live loop after SUMO's start and warm-up, to the end of the run")
-print("   (it includes closing SUMO and draining the learner's queue after the last window); windows' wall_s")
-print("   summed = the stepping of the windows alone, without the per-window saving between windows.")
-print(f"   {'run':<18} {'loop s':>8} {'RTF':>7} {'x sumo':>7}  goal<={GOAL_OVERHEAD:g}x   "
-      f"{'windows s':>9} {'x sumo':>7}   {'process s':>9}")
+print("   uabs, three wall times of the same run (none includes SUMO's start and warm-up):")
+print("     loop s    = the live loop, from run.jsonl's start line to the last window's line in windows.jsonl")
+print("                 (file times; all windows stepped, recorded and saved: the figure for the goal)")
+print("     end s     = the end line's wall_s: the loop plus closing SUMO and draining the learner's queue")
+print("                 after the last window (so up to one learner_s more)")
+print("     windows s = windows.jsonl wall_s summed: the steps alone, without the saving between windows")
+print(f"   {'run':<18} {'loop s':>8} {'RTF':>7} {'x sumo':>7}  {'goal<=' + format(GOAL_OVERHEAD, 'g') + 'x':<12} "
+      f"{'end s':>8} {'x sumo':>7} {'windows s':>9} {'x sumo':>7} {'process s':>9}")
 for r in (learner, minimal, traci):
     wall = r["end"]["wall_s"]
+    loop = r["loop_s"]
     wsum = sum(w["wall_s"] for w in r["windows"])
-    rtf = span / wall if wall > 0 else float("nan")
-    ratio = wall / sumo_step if sumo_step > 0 else float("nan")
-    ratio_w = wsum / sumo_step if sumo_step > 0 else float("nan")
-    tag = verdict(ratio <= GOAL_OVERHEAD) if r is not traci else "(TraCI)"
-    print(f"   {r['name']:<18} {wall:>8.3f} {rtf:>7.1f} {ratio:>7.2f}  {tag:<13} {wsum:>9.3f} {ratio_w:>7.2f}   "
-          f"{r['process_s']:>9.3f}")
-print("   (x sumo = uabs wall / plain sumo's stepping wall; process s = the whole uabs process, SUMO start,")
-print("   warm-up and learner drain included. embedded_learner is the real thing, the learner on the other core;")
-print("   embedded_minimal isolates the live loop's own overhead.)")
+
+    def x(v):
+        return v / sumo_step if sumo_step > 0 and v is not None else float("nan")
+    rtf = span / loop if loop else float("nan")
+    tag = verdict(x(loop) <= GOAL_OVERHEAD) if r is not traci else "(TraCI)"
+    print(f"   {r['name']:<18} {fmt(loop):>8} {rtf:>7.1f} {x(loop):>7.2f}  {tag:<12} {wall:>8.3f} {x(wall):>7.2f} "
+          f"{wsum:>9.3f} {x(wsum):>7.2f} {r['process_s']:>9.3f}")
+print("   (RTF = simulated s / loop s; x sumo = uabs wall / plain sumo's stepping wall; process s = the whole uabs")
+print("   process. embedded_learner is the real thing, the learner on the other core; embedded_minimal isolates")
+print("   the live loop's own overhead. The goal is stated for the embedded runs.)")
 if sumo_step <= 0:
     print("   note: plain sumo's stepping part came out <= 0 s (too short a span for the noise): lengthen WINDOWS or T")
