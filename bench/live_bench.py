@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`uabs live` against its goals, from one run (see live_bench.sh).
 
-Every uabs run is a separate process with its own state folder, at full penetration
+Each kind below runs LIVE_BENCH_UABS_ROUNDS (1) times, round-robin. Every uabs run is a separate process with its own state folder, at full penetration
 (live.penetration_rate = 1), the same run seed (hence the same SUMO seed) and the same
 WINDOWS x T span:
   embedded_learner  libsumo, default methods and N, the learner asynchronous (the real thing)
@@ -24,7 +24,8 @@ import time
 import xml.etree.ElementTree as ET
 
 uabs, cfg, windows, T, out, preset = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], sys.argv[6]
-ROUNDS = int(os.environ.get("LIVE_BENCH_ROUNDS", "3"))
+ROUNDS = int(os.environ.get("LIVE_BENCH_ROUNDS", "3"))            # plain sumo: cheap
+UABS_ROUNDS = int(os.environ.get("LIVE_BENCH_UABS_ROUNDS", "1"))  # each uabs kind: not cheap
 SEED = 1
 GOAL_LEARNER = 1.0 / 20.0  # learner seconds per window <= T/20
 GOAL_OVERHEAD = 1.15       # live loop wall <= 1.15 x plain sumo's stepping wall
@@ -40,17 +41,18 @@ def jsonl(path):
         return [json.loads(line) for line in f if line.strip()]
 
 
-def run_uabs(name, backend, sets):
-    state = os.path.join(out, name)
+def run_uabs(name, backend, sets, round_):
+    state = os.path.join(out, f"{name}.{round_}")
     cmd = [uabs, "live"] + ([preset] if preset else []) + [
         "--state", state, "--sumocfg", cfg, "--backend", backend, "--windows", str(windows), "--seed", str(SEED),
         "--set", f"live.window_steps={T}", "--set", "live.penetration_rate=1"]
     for s in sets:
         cmd += ["--set", s]
-    print(f"live_bench: {name} ({' '.join(sets) or 'defaults'})", file=sys.stderr, flush=True)
+    print(f"live_bench: {name} ({' '.join(sets) or 'defaults'}), round {round_ + 1} of {UABS_ROUNDS}", file=sys.stderr,
+          flush=True)
     logs = os.path.join(state, "live")
     run_path = os.path.join(logs, "run.jsonl")
-    console_path = os.path.join(out, name + ".console")
+    console_path = state + ".console"
     console = open(console_path, "wb")
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=console, stderr=subprocess.STDOUT)
@@ -147,17 +149,42 @@ def verdict(ok):
 load_before = os.getloadavg()
 t_begin = time.time()
 
-learner = run_uabs("embedded_learner", "embedded", ["live.synchronous=false"])
-traci = run_uabs("traci_learner", "traci", ["live.synchronous=false"])
-minimal = run_uabs("embedded_minimal", "embedded", ["live.synchronous=false", "live.shadows=[]", "live.episodes=1"])
+KINDS = [("embedded_learner", "embedded", ["live.synchronous=false"]),
+         ("traci_learner", "traci", ["live.synchronous=false"]),
+         ("embedded_minimal", "embedded", ["live.synchronous=false", "live.shadows=[]", "live.episodes=1"])]
+rounds_of = {}
+for i in range(UABS_ROUNDS):  # round-robin, so that a change of load hits every kind alike
+    for name, backend, sets in KINDS:
+        r = run_uabs(name, backend, sets, i)
+        rounds_of.setdefault(name, []).append(r)
 
-runs = [learner, traci, minimal]
-seeds = {r["name"]: r["start"]["sumo"]["seed"] for r in runs}
+every = [r for rs in rounds_of.values() for r in rs]
+seeds = {r["state"]: r["start"]["sumo"]["seed"] for r in every}
 if len(set(seeds.values())) != 1:
     fail(f"the runs got different SUMO seeds: {seeds}")
-spans = {r["name"]: r["end"]["simulated_s"] for r in runs}
+spans = {r["state"]: r["end"]["simulated_s"] for r in every}
 if len(set(spans.values())) != 1:
     fail(f"the runs simulated different spans: {spans}")
+
+
+def merged(rs):
+    """One kind's rounds as one run: medians of the wall times and latencies, learner_s pooled."""
+    m = dict(rs[0])
+    med = statistics.median
+    m["end"] = dict(rs[0]["end"])
+    m["end"]["wall_s"] = med(r["end"]["wall_s"] for r in rs)
+    m["end"]["step_latency_ms"] = {k: med(r["end"]["step_latency_ms"][k] for r in rs) for k in ("median", "p99", "max")}
+    m["end"]["windows_skipped"] = sum(r["end"].get("windows_skipped", 0) for r in rs)
+    loops = [r["loop_s"] for r in rs if r["loop_s"] is not None]
+    m["loop_s"] = med(loops) if loops else None
+    m["process_s"] = med(r["process_s"] for r in rs)
+    m["windows"] = [{"wall_s": med(sum(w["wall_s"] for w in r["windows"]) for r in rs)}]
+    m["tasks"] = [t for r in rs for t in r["tasks"]]
+    return m
+
+
+learner, traci, minimal = (merged(rounds_of[name]) for name, _, _ in KINDS)
+runs = [learner, traci, minimal]
 
 sumo_info = learner["start"]["sumo"]
 sumo_seed = sumo_info["seed"]
@@ -219,6 +246,8 @@ T_s = T * step_s
 print(f"uabs live benchmark: {cfg}")
 print(f"  {windows} windows x T = {T} steps ({g(T_s)} s simulated each), full penetration, run seed {SEED}, "
       f"SUMO seed {sumo_seed}, warm-up {g(warmup)} s (SUMO begins at {g(sumo_begin)} s, the live loop at {g(live_begin)} s)")
+print(f"  {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime(t_begin))}; uabs runs: {UABS_ROUNDS} round(s) of each kind"
+      f"{' (medians; learner_s pooled)' if UABS_ROUNDS > 1 else ''}; plain sumo: medians of {ROUNDS} rounds")
 print(f"  machine: nproc {os.cpu_count()}, {cpu_model}; load average {' '.join(f'{x:.2f}' for x in load_before)} "
       f"before, {' '.join(f'{x:.2f}' for x in load_after)} after ({time.time() - t_begin:.0f} s); {sumo_version}")
 print(f"  uabs: {uabs} (preset {cfgj.get('name')}); ground users per step, mean {fmt(learner['end']['ground_users']['mean'], 1)}")
