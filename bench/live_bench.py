@@ -293,7 +293,7 @@ print("   uabs, three wall times of the same run (none includes SUMO's start and
 print("     loop s    = the live loop, from run.jsonl's start line to the last window's line in windows.jsonl")
 print("                 (file times; all windows stepped, recorded and saved: the figure for the goal)")
 print("     end s     = the end line's wall_s: the loop plus closing SUMO and draining the learner's queue")
-print("                 after the last window (so up to one learner_s more)")
+print("                 (every window still queued or being learned when the loop stops)")
 print("     windows s = windows.jsonl wall_s summed: the steps alone, without the saving between windows")
 print(f"   {'run':<18} {'loop s':>8} {'RTF':>7} {'x sumo':>7}  {'goal<=' + format(GOAL_OVERHEAD, 'g') + 'x':<12} "
       f"{'end s':>8} {'x sumo':>7} {'windows s':>9} {'x sumo':>7} {'process s':>9}")
