@@ -1,17 +1,18 @@
 #!/usr/bin/env python3
 """`uabs live` against its goals, from one run (see live_bench.sh).
 
-Each kind below runs LIVE_BENCH_UABS_ROUNDS (1) times, round-robin. Every uabs run is a separate process with its own state folder, at full penetration
-(live.penetration_rate = 1), the same run seed (hence the same SUMO seed) and the same
-WINDOWS x T span:
+Each kind below runs LIVE_BENCH_UABS_ROUNDS (1) times, round-robin. Every uabs run is a
+separate process with its own state folder, at full penetration (live.penetration_rate = 1),
+the same run seed (hence the same SUMO seed) and the same WINDOWS x T span:
   embedded_learner  libsumo, default methods and N, the learner asynchronous (the real thing)
   traci_learner     the same over TraCI (a sumo server)
   embedded_minimal  libsumo, no shadows, live.episodes = 1: the live loop's own overhead
 The plain `sumo` binary then runs the very same simulation (the arguments, begin time,
 warm-up and seed read from embedded_learner's run.jsonl start line; its output options
-sent to a temporary folder), ROUNDS times round-robin with a run that stops at the end of
-the warm-up; the medians' difference is the stepping part, comparable to the live loop's
-wall time (which starts after SUMO's start and warm-up).
+sent to a temporary folder), together with a run that stops at the end of the warm-up:
+LIVE_BENCH_ROUNDS (1) such pairs after every uabs run, so that load changes hit both sides.
+The medians' difference is the stepping part, comparable to the live loop's wall time
+(which starts after SUMO's start and warm-up).
 """
 import json
 import os
@@ -24,7 +25,7 @@ import time
 import xml.etree.ElementTree as ET
 
 uabs, cfg, windows, T, out, preset = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], sys.argv[6]
-ROUNDS = int(os.environ.get("LIVE_BENCH_ROUNDS", "3"))            # plain sumo: cheap
+ROUNDS = int(os.environ.get("LIVE_BENCH_ROUNDS", "1"))            # plain sumo pairs after each uabs run
 UABS_ROUNDS = int(os.environ.get("LIVE_BENCH_UABS_ROUNDS", "1"))  # each uabs kind: not cheap
 SEED = 1
 GOAL_LEARNER = 1.0 / 20.0  # learner seconds per window <= T/20
@@ -152,11 +153,47 @@ t_begin = time.time()
 KINDS = [("embedded_learner", "embedded", ["live.synchronous=false"]),
          ("traci_learner", "traci", ["live.synchronous=false"]),
          ("embedded_minimal", "embedded", ["live.synchronous=false", "live.shadows=[]", "live.episodes=1"])]
+def g(v):
+    return f"{v:g}"
+
+
+full_w, full_c, start_w, start_c = [], [], [], []
+plain = {}
+
+
+def plain_sumo_pairs(first):
+    """ROUNDS pairs of plain sumo runs (startup only, then the whole span), the same simulation as
+    `first`'s; run after every uabs run, so that a change of load hits both sides alike."""
+    if not plain:
+        info = first["start"]["sumo"]
+        plain["seed"] = info["seed"]
+        plain["warmup"] = float(info["warmup_s"])
+        plain["live_begin"] = float(info["begin_s"])
+        plain["span"] = float(first["end"]["simulated_s"])
+        plain["begin"] = plain["live_begin"] - plain["warmup"]
+        scratch = os.path.join(out, "plain_sumo")
+        os.makedirs(scratch, exist_ok=True)
+        base = plain_sumo_args(first["start"], first["state"], scratch)
+        if "--seed" not in base:
+            base += ["--seed", str(plain["seed"])]
+        plain["full"] = ["sumo"] + base + ["--begin", g(plain["begin"]), "--end", g(plain["live_begin"] + plain["span"])]
+        plain["startup"] = ["sumo"] + base + ["--begin", g(plain["begin"]), "--end", g(plain["live_begin"])]
+    for _ in range(ROUNDS):
+        print(f"live_bench: plain sumo, pair {len(full_w) + 1}", file=sys.stderr, flush=True)
+        w, c = timed(plain["startup"])
+        start_w.append(w)
+        start_c.append(c)
+        w, c = timed(plain["full"])
+        full_w.append(w)
+        full_c.append(c)
+
+
 rounds_of = {}
 for i in range(UABS_ROUNDS):  # round-robin, so that a change of load hits every kind alike
     for name, backend, sets in KINDS:
         r = run_uabs(name, backend, sets, i)
         rounds_of.setdefault(name, []).append(r)
+        plain_sumo_pairs(rounds_of[KINDS[0][0]][0])
 
 every = [r for rs in rounds_of.values() for r in rs]
 seeds = {r["state"]: r["start"]["sumo"]["seed"] for r in every}
@@ -185,35 +222,8 @@ def merged(rs):
 
 learner, traci, minimal = (merged(rounds_of[name]) for name, _, _ in KINDS)
 runs = [learner, traci, minimal]
-
-sumo_info = learner["start"]["sumo"]
-sumo_seed = sumo_info["seed"]
-warmup = float(sumo_info["warmup_s"])
-live_begin = float(sumo_info["begin_s"])
-span = float(learner["end"]["simulated_s"])
-sumo_begin = live_begin - warmup
-scratch = os.path.join(out, "plain_sumo")
-os.makedirs(scratch, exist_ok=True)
-base = plain_sumo_args(learner["start"], learner["state"], scratch)
-if "--seed" not in base:
-    base += ["--seed", str(sumo_seed)]
-
-
-def g(v):
-    return f"{v:g}"
-
-
-full_cmd = ["sumo"] + base + ["--begin", g(sumo_begin), "--end", g(live_begin + span)]
-startup_cmd = ["sumo"] + base + ["--begin", g(sumo_begin), "--end", g(live_begin)]
-full_w, full_c, start_w, start_c = [], [], [], []
-for r in range(ROUNDS):
-    print(f"live_bench: plain sumo, round {r + 1} of {ROUNDS}", file=sys.stderr, flush=True)
-    w, c = timed(startup_cmd)
-    start_w.append(w)
-    start_c.append(c)
-    w, c = timed(full_cmd)
-    full_w.append(w)
-    full_c.append(c)
+sumo_seed, warmup, live_begin = plain["seed"], plain["warmup"], plain["live_begin"]
+span, sumo_begin = plain["span"], plain["begin"]
 sumo_full = statistics.median(full_w)
 sumo_start = statistics.median(start_w)
 sumo_step = sumo_full - sumo_start
@@ -247,7 +257,8 @@ print(f"uabs live benchmark: {cfg}")
 print(f"  {windows} windows x T = {T} steps ({g(T_s)} s simulated each), full penetration, run seed {SEED}, "
       f"SUMO seed {sumo_seed}, warm-up {g(warmup)} s (SUMO begins at {g(sumo_begin)} s, the live loop at {g(live_begin)} s)")
 print(f"  {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime(t_begin))}; uabs runs: {UABS_ROUNDS} round(s) of each kind"
-      f"{' (medians; learner_s pooled)' if UABS_ROUNDS > 1 else ''}; plain sumo: medians of {ROUNDS} rounds")
+      f"{' (medians; learner_s pooled)' if UABS_ROUNDS > 1 else ''}; plain sumo: medians of {len(full_w)} pairs,"
+      f" {ROUNDS} after each uabs run")
 print(f"  machine: nproc {os.cpu_count()}, {cpu_model}; load average {' '.join(f'{x:.2f}' for x in load_before)} "
       f"before, {' '.join(f'{x:.2f}' for x in load_after)} after ({time.time() - t_begin:.0f} s); {sumo_version}")
 print(f"  uabs: {uabs} (preset {cfgj.get('name')}); ground users per step, mean {fmt(learner['end']['ground_users']['mean'], 1)}")
@@ -284,7 +295,7 @@ print()
 
 print("3. unpaced real-time factor (simulated s / wall s) and the overhead against plain sumo")
 print(f"   plain sumo, same arguments, seed {sumo_seed}, --begin {g(sumo_begin)} --end {g(live_begin + span)}; "
-      f"medians of {ROUNDS} rounds:")
+      f"medians of {len(full_w)} runs each:")
 print(f"     whole process (start + {g(warmup)} s warm-up + {g(span)} s)  {sumo_full:8.3f} s wall")
 print(f"     startup: the same, --end {g(live_begin)} (start + warm-up)    {sumo_start:8.3f} s wall")
 print(f"     stepping part = difference ({g(span)} s simulated)              {sumo_step:8.3f} s wall, "

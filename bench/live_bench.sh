@@ -13,8 +13,8 @@
 # SUMOCFG defaults to ../shared/scenarios/bologna/joined/run.sumocfg (or
 # $UABS_BOLOGNA_DIR/joined/run.sumocfg), else the default scenario; WINDOWS = 3, T = 300.
 # The binary is $UABS_BIN (default build/uabs); a preset can be given in
-# $UABS_LIVE_PRESET (default: uabs's own). Plain sumo runs $LIVE_BENCH_ROUNDS (3) rounds,
-# each uabs kind $LIVE_BENCH_UABS_ROUNDS (1) rounds, round-robin; medians are reported.
+# $UABS_LIVE_PRESET (default: uabs's own). $LIVE_BENCH_ROUNDS (1) pairs of plain sumo runs
+# follow every uabs run; each uabs kind runs $LIVE_BENCH_UABS_ROUNDS (1) times; medians.
 # Goals missed are printed, not failed: the exit status is non-zero only on errors. Needs
 # sumo and python3 (bench/live_bench.py); see docs/live_bench.md. The machine is shared:
 # run it as `nice -n 5 bash bench/live_bench.sh`.
