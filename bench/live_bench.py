@@ -17,7 +17,6 @@ The medians' difference is the stepping part, comparable to the live loop's wall
 import json
 import os
 import resource
-import shutil
 import statistics
 import subprocess
 import sys
