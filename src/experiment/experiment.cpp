@@ -131,15 +131,7 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
   } else {
     writeFileAtomic(config_file, resolved.dump(2) + "\n");
   }
-  {
-    // What the plot script needs to know about the methods (names, labels, colours).
-    config::Json methods = config::Json::array();
-    for (const auto& name : config.experiment.methods) {
-      const learn::MethodInfo& m = *learn::findMethod(name);
-      methods.push_back({{"name", m.name}, {"label", m.label}, {"colour", m.colour}, {"learns", m.learns}});
-    }
-    writeFileAtomic(out / "methods.json", methods.dump(2) + "\n");
-  }
+  writeMethodsFile(out / "methods.json", config.experiment.methods);
   ExperimentResult result;
   auto elapsed = [&start]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   if (options.phase == ExperimentPhase::Summarize) {

@@ -60,6 +60,7 @@ LiveResult runLive(const LiveOptions& o) {
   makeDirectories(logs);
   JsonlWriter run_log(logs / "run.jsonl");
   JsonlWriter windows_log(logs / "windows.jsonl");
+  service::writeMethodsFile(logs / "methods.json", liveMethods(live));
 
   // The learners, as the last committed window left them.
   const auto checkpoint = service::currentCheckpoint(o.state);
@@ -267,6 +268,7 @@ LiveResult runLive(const LiveOptions& o) {
     if (cut == "end" || cut == "sumo_failed" || cut == "server_closed") break;
   }
   (void)last_reloads;
+  const double loop_s = std::chrono::duration<double>(Clock::now() - run_start).count();
   source.close();  // connect mode: the other clients go on without us
   learner.finish(ending.drain);
   result.windows_learned = learner.learnedThisRun();
@@ -282,6 +284,7 @@ LiveResult runLive(const LiveOptions& o) {
                      {"windows_skipped", result.windows_skipped},
                      {"learned_total", result.learned_total},
                      {"simulated_s", simulated_s},
+                     {"loop_s", service::round3(loop_s)},
                      {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - run_start).count())},
                      {"step_latency_ms", run_stats.latencyJson()},
                      {"ground_users", run_stats.usersJson()},

@@ -23,15 +23,18 @@ class WindowStats {
     ++late_steps_;
     max_late_ = std::max(max_late_, s);
   }
-  /// True when the last step's ground users are more than `factor` times the mean of the
-  /// window's earlier steps, or less than 1/factor of it, and the larger of the two is at
-  /// least `min_users` (so that 1 -> 3 users is no abrupt change).
-  bool abrupt(double factor, int min_users) const {
-    if (users_.size() < 2) return false;
-    const double g = users_.back();
-    const double mean = (sum_ - g) / static_cast<double>(users_.size() - 1);
-    if (std::max(g, mean) < min_users) return false;
-    return g > factor * mean || g * factor < mean;
+  /// True when the ground users of the last `recent` steps are, on average, more than
+  /// `factor` times those of the window's earlier steps, or less than 1/factor of them,
+  /// and the larger of the two means is at least `min_users` (a sustained jump, not a
+  /// one-step fluctuation of a few vehicles).
+  bool abrupt(double factor, int min_users, std::size_t recent = 30) const {
+    if (users_.size() < 2 * recent) return false;
+    double late = 0.0;
+    for (std::size_t k = users_.size() - recent; k < users_.size(); ++k) late += users_[k];
+    const double before = (sum_ - late) / static_cast<double>(users_.size() - recent);
+    late /= static_cast<double>(recent);
+    if (std::max(late, before) < min_users) return false;
+    return late > factor * before || late * factor < before;
   }
   int lateSteps() const { return late_steps_; }
   double maxLate() const { return max_late_; }

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "uabs/env/action.hpp"
+#include "uabs/learn/method_registry.hpp"
 
 namespace uabs::service {
 
@@ -140,6 +141,15 @@ config::Json taskLine(const LineContext& context, const tasks::TaskInstance& tas
   j["seconds"] = round3(o.seconds);
   j["description"] = task.description();
   return j;
+}
+
+void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods) {
+  config::Json list = config::Json::array();
+  for (const auto& name : methods) {
+    const learn::MethodInfo& m = *learn::findMethod(name);
+    list.push_back({{"name", m.name}, {"label", m.label}, {"colour", m.colour}, {"learns", m.learns}});
+  }
+  writeFileAtomic(file, list.dump(2) + "\n");
 }
 
 }  // namespace uabs::service

@@ -26,7 +26,7 @@ struct LiveConfig {
   std::vector<std::string> shadows{"transfer", "conventional", "greedy", "hover", "random", "centroid"};
   Handover handover = Handover::Adapted;
   bool argmax = false;                    ///< fly argmax pi_theta instead of sampling it
-  double penetration_rate = 0.05;         ///< scenario vehicles that are ground users
+  double penetration_rate = 0.1;          ///< scenario vehicles that are ground users
   std::optional<std::array<double, 2>> area_size{{1500.0, 900.0}};  ///< [w, h] centred in the net; null = the net
   double warmup_s = 300.0;                ///< simulated before window 0 (launch mode)
   std::optional<std::uint32_t> sumo_seed;  ///< launch: SUMO --seed; null = derived from the run seed
@@ -54,8 +54,9 @@ struct LiveConfig {
     v("warmup_s", warmup_s, between(0.0, 1e7), "seconds simulated before window 0 (launch mode; connect: none)");
     v("sumo_seed", sumo_seed, between(0, 2147483646), "launch: SUMO --seed; null = derived from the run seed");
     v("abrupt_factor", abrupt_factor, between(1.0, 1e6),
-      "start a new window early when the ground users in the area jump by this factor from the window's mean");
-    v("abrupt_min_users", abrupt_min_users, between(0, 1e9), "... and the larger count is at least this many");
+      "start a new window early when the ground users in the area over the last 30 steps are this factor above (or "
+      "below) those of the window's earlier steps");
+    v("abrupt_min_users", abrupt_min_users, between(0, 1e9), "... and the larger of the two means is at least this");
     v("min_window_steps", min_window_steps, between(1, 1e7), "shortest window an abrupt change may cut");
     v("max_backlog", max_backlog, between(0, 1e6),
       "windows queued for the learner; when a new one would exceed it, the oldest queued is skipped (logged)");

@@ -103,6 +103,10 @@ class ObserverList final : public env::StepObserver {
   std::vector<env::StepObserver*> list_;
 };
 
+/// methods.json: what the plot scripts need to know about a run's methods (name, label,
+/// colour, whether it learns), from the method registry.
+void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods);
+
 /// The tasks.jsonl line of a finished task.
 config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& outcome);
 
