@@ -77,6 +77,8 @@ def run_uabs(name, backend, sets, round_):
     end = next((r for r in run if r.get("event") == "end"), None)
     if start is None or end is None or "sumo" not in start:
         fail(f"{name}: run.jsonl has no start or end line")
+    if end.get("loop_s") is not None:  # builds that log it: the loop's own clock, not file times
+        loop_s = end["loop_s"]
     if end.get("cause") != "windows":
         fail(f"{name}: the run ended by {end.get('cause')}: {end.get('message')}")
     with open(os.path.join(state, "live.json")) as f:
