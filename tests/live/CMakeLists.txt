@@ -18,3 +18,7 @@ add_test(NAME Live.Gui COMMAND Python3::Interpreter ${live_tests_dir}/test_live_
 list(APPEND live_e2e Live.Resume Live.Lag Live.Gui)
 set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+
+# Unit tests of the live loop's internals.
+uabs_add_test(test_window_stats SOURCES test_window_stats.cpp LIBS uabs_core)
+target_include_directories(test_window_stats PRIVATE ${PROJECT_SOURCE_DIR}/src/live)
