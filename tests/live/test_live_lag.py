@@ -1,8 +1,8 @@
 """ctest Live.Lag: a learner slower than the window does not slow the live loop.
 
-    python3 tests/live/test_live_lag.py UABS
+    python3 tests/live/test_live_lag.py UABS default|bologna
 
-Windows of T = 20 steps at --realtime 20 (1 s each) with a learner that takes 4 s more per
+On the bundled scenario or Bologna joined, windows of T = 20 steps at --realtime 20 (1 s each) with a learner that takes 4 s more per
 window (live.learner_delay_s) and live.max_backlog = 1:
 - all 8 windows are flown: the loop never waits for the learner;
 - windows fly policies older than the previous window (windows_behind > 1 in the lag
@@ -17,8 +17,11 @@ import live_test_util as t
 
 
 def main():
-    uabs = sys.argv[1]
-    cfg, rate = t.scenario_args("default")
+    uabs, name = sys.argv[1], (sys.argv[2] if len(sys.argv) > 2 else "default")
+    sc = t.scenario_args(name)
+    if sc is None:
+        return t.lu.skip_bologna()
+    cfg, rate = sc
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         t.run_live(uabs, state, "--sumocfg", cfg, "--windows", "8", "--realtime", "20",

@@ -1,8 +1,8 @@
 """ctest Live.Resume: `kill -9` of `uabs live` during window 2, then a restart.
 
-    python3 tests/live/test_live_resume.py UABS
+    python3 tests/live/test_live_resume.py UABS default|bologna
 
-On the bundled scenario, T = 60, synchronous, paced (--realtime) so that window 2 is
+On the bundled scenario or Bologna joined, T = 60, synchronous, paced (--realtime) so that window 2 is
 being flown when the kill comes:
 - windows committed before the kill (0 and 1) are not learned again after the restart;
 - the restart says where the stream resumed (run.jsonl: the next window, the learned
@@ -24,8 +24,11 @@ lu = t.lu
 
 
 def main():
-    uabs = sys.argv[1]
-    cfg, rate = t.scenario_args("default")
+    uabs, name = sys.argv[1], (sys.argv[2] if len(sys.argv) > 2 else "default")
+    sc = t.scenario_args(name)
+    if sc is None:
+        return t.lu.skip_bologna()
+    cfg, rate = sc
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         args = ["--sumocfg", cfg, *t.quick(60, 3, rate, ["live.synchronous=true"])]
