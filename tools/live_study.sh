@@ -38,4 +38,5 @@ printf "%s\n" $SEEDS | xargs -P "$JOBS" -I{} bash -c 'run_seed {}'
 STATES=()
 for s in $SEEDS; do STATES+=("$OUT/seed_$s"); done
 python3 "$ROOT/tools/live_summary.py" "${STATES[@]}" --from-window 10 --out "$OUT/summary.md"
+python3 "$ROOT/tools/live_summary.py" "${STATES[@]}" --from-window 0 --max-users 30 --out "$OUT/summary_max30.md"
 /usr/bin/python3 "$ROOT/tools/plot_live.py" "${STATES[@]}" --out "$ROOT/docs/figures/live_bologna"

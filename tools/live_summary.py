@@ -2,7 +2,7 @@
 """Summary of `uabs live` runs, one state folder per seed: every method's packets per window
 on the same windows (live/tasks.jsonl), mean +- std over seeds, paired comparisons.
 
-    python3 tools/live_summary.py STATE [STATE ...] [--from-window 10] [--out summary.md]
+    python3 tools/live_summary.py STATE [STATE ...] [--from-window 10] [--max-users G] [--out summary.md]
     python3 tools/live_summary.py --self-test
 
 Per seed, a method's score is its packets per window normalised to 300 s (a window cut
@@ -12,6 +12,9 @@ deployed method against each other gives the per-seed differences (same windows,
 traffic, same seeds: a paired design), how many seeds it wins, and the exact two-sided
 sign-flip permutation p-value over the seeds (as docs/results.md). Also: the learner's
 seconds per window (median, max), ground users per window, windows skipped.
+--max-users G keeps only the windows whose mean ground users in the area are at most G
+(e.g. the paper's 15-30: windows where C_max = 10 packets per step does not bind for most
+steps); the same windows for every method, as the traffic does not depend on them.
 """
 import itertools
 import json
@@ -49,8 +52,18 @@ def per_300s(packets, steps):
     return packets * 300.0 / steps if steps > 0 else 0.0
 
 
+MAX_USERS = [None]
+
+
+def kept(run, t, first):
+    if t["window"] < first:
+        return False
+    g = MAX_USERS[0]
+    return g is None or run["windows"].get(t["window"], {}).get("ground_users", {}).get("mean", 0) <= g
+
+
 def scores(run, method, first):
-    return [per_300s(t["methods"][method]["packets"], t["steps"]) for t in run["tasks"] if t["window"] >= first]
+    return [per_300s(t["methods"][method]["packets"], t["steps"]) for t in run["tasks"] if kept(run, t, first)]
 
 
 def sign_flip_p(diffs):
@@ -80,8 +93,11 @@ def summarize(runs, first):
     per_seed_all = {m: [statistics.fmean(scores(r, m, 0)) for r in runs if scores(r, m, 0)] for m in names}
     windows = [len(r["tasks"]) for r in runs]
     out = []
+    kept_n = sum(1 for r in runs for t in r["tasks"] if kept(r, t, first))
     out.append("%d seeds (%s), %d-%d windows learned per seed; scores: packets per window (per 300 s), "
-               "windows w >= %d" % (len(runs), ", ".join(str(r["seed"]) for r in runs), min(windows), max(windows), first))
+               "windows w >= %d%s (%d windows over all seeds)" % (
+                   len(runs), ", ".join(str(r["seed"]) for r in runs), min(windows), max(windows), first,
+                   "" if MAX_USERS[0] is None else " with at most %g ground users on average" % MAX_USERS[0], kept_n))
     out.append("")
     out.append("| method | packets/window, w >= %d | all windows |" % first)
     out.append("|---|---|---|")
@@ -137,6 +153,8 @@ def main(argv):
             first = int(next(it))
         elif a == "--out":
             out = next(it)
+        elif a == "--max-users":
+            MAX_USERS[0] = float(next(it))
         else:
             states.append(a)
     if not states:
