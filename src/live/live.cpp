@@ -99,7 +99,9 @@ LiveResult runLive(const LiveOptions& o) {
   }
   const Area area = centredArea(source.area(), live.area_size);
   start["sumo"] = Json{{"seed", source.sumoSeed()}, {"warmup_s", tc.sumo.warmup_s}, {"arguments", source.arguments()},
-                       {"describe", source.describe()}, {"begin_s", source.simulationTime()}};
+                       {"describe", source.describe()}, {"begin_s", source.simulationTime()},
+                       {"port", source.port() > 0 ? Json(source.port()) : Json(nullptr)},
+                       {"server_pid", source.serverPid() > 0 ? Json(source.serverPid()) : Json(nullptr)}};
   start["area"] = Json{{"x_min", area.x_min}, {"y_min", area.y_min}, {"x_max", area.x_max}, {"y_max", area.y_max}};
   run_log.write(start);
 

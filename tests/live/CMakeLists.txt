@@ -15,7 +15,8 @@ foreach(scenario default bologna)
   list(APPEND live_e2e Live.Windows.${tag} Live.Connect.${tag} Live.Resume.${tag} Live.Lag.${tag})
 endforeach()
 add_test(NAME Live.Gui COMMAND Python3::Interpreter ${live_tests_dir}/test_live_gui.py $<TARGET_FILE:uabs>)
-list(APPEND live_e2e Live.Gui)
+add_test(NAME Live.Faults COMMAND Python3::Interpreter ${live_tests_dir}/test_live_faults.py $<TARGET_FILE:uabs>)
+list(APPEND live_e2e Live.Gui Live.Faults)
 set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 
