@@ -59,7 +59,7 @@ constexpr const char* kUrban = R"json({
 
 }  // namespace
 
-std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna"}; }
+std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna", "urban-conflicting"}; }
 
 bool isPreset(const std::string& name) {
   for (const auto& n : presetNames())
@@ -77,6 +77,16 @@ config::Json presetJson(const std::string& name) {
     config::Json j = config::Json::parse(kUrban);
     j["name"] = "urban-bologna";
     j["scenario"]["sumo"]["traffic"]["sumo"]["sumocfg"] = "../shared/scenarios/bologna/joined/run.sumocfg";
+    return j;
+  }
+  if (name == "urban-conflicting") {
+    // Urban tasks that conflict by construction, the urban analogue of the toy
+    // (docs/model.md): every ground user drives one corridor across the area, from A to B
+    // on even tasks and from B to A on odd tasks. Everything else is `urban`.
+    config::Json j = config::Json::parse(kUrban);
+    j["name"] = "urban-conflicting";
+    j["scenario"]["sumo"]["demand"]["corridors"] = 1;
+    j["scenario"]["sumo"]["demand"]["corridor_min_length_m"] = 1000;
     return j;
   }
   throw ConfigError("", "preset", "unknown preset \"" + name + "\"");

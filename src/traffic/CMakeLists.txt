@@ -5,6 +5,7 @@ add_library(uabs_traffic STATIC
   trace.cpp
   penetration.cpp
   synthetic_demand.cpp
+  corridors.cpp
   sumo_config.cpp)
 target_link_libraries(uabs_traffic PUBLIC uabs_core PRIVATE uabs_warnings)
 

@@ -7,6 +7,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/traffic/corridors.hpp"
 
 namespace uabs::traffic {
 
@@ -32,7 +33,7 @@ struct TaskStream {
 }  // namespace
 
 SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, const SyntheticDemandConfig& config,
-                                    std::uint64_t seed, int index) {
+                                    std::uint64_t seed, int index, const std::vector<Corridor>* corridors) {
   if (!route) throw Error("synthetic demand: no router given");
   const Area area = config.area.value_or(net.boundary);
   const std::string where = (net.source.empty() ? std::string("net") : net.source) + ": synthetic task " + std::to_string(index);
@@ -65,6 +66,13 @@ SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, con
     v.id = config.id_prefix + std::to_string(index) + "_" + std::to_string(k);
     v.vtype = config.vtype;
     bool found = false;
+    if (corridors != nullptr && !corridors->empty()) {  // conflicting tasks: the corridor's route of this direction
+      const RouteFound& r = (*corridors)[static_cast<std::size_t>(k) % corridors->size()].route(index);
+      v.from = r.edges.front();
+      v.to = r.edges.back();
+      v.edges = r.edges;
+      found = true;
+    }
     for (int attempt = 0; attempt < config.max_tries && !found; ++attempt) {
       const NetEdge* from = candidates[rng.uniformInt(n)];
       const NetEdge* to = candidates[rng.uniformInt(n)];
@@ -102,8 +110,10 @@ std::vector<SyntheticTask> generateSyntheticTasks(const NetInfo& net, const Rout
   if (k < 0) throw Error("synthetic demand: the number of tasks must be >= 0");
   std::vector<SyntheticTask> tasks;
   tasks.reserve(static_cast<std::size_t>(k));
+  const std::vector<Corridor> corridors =
+      config.corridors > 0 ? pickCorridors(net, route, config, config.area.value_or(net.boundary)) : std::vector<Corridor>{};
   for (int i = 0; i < k; ++i)
-    tasks.push_back(generateSyntheticTask(net, route, config, deriveSeed(seed, static_cast<std::uint64_t>(i)), i));
+    tasks.push_back(generateSyntheticTask(net, route, config, deriveSeed(seed, static_cast<std::uint64_t>(i)), i, &corridors));
   return tasks;
 }
 

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "process.hpp"
 #include "uabs/core/config_fields.hpp"
@@ -213,6 +215,31 @@ TEST(CliSumo, ConventionalRlOnBolognaJoined) {
   if (!fs::exists(fs::path(UABS_SOURCE_DIR) / ".." / "shared" / "scenarios" / "bologna" / "joined" / "run.sumocfg"))
     GTEST_SKIP() << "../shared/scenarios/bologna/joined is absent (fetch it with tools/fetch_bologna.sh)";
   runUrbanConventional("urban-bologna", "urban_bologna");
+}
+
+}  // namespace
+
+namespace {
+
+// The conflicting urban preset: every ground user of a task on the same route, task 1 the
+// way back of task 0 (its first edge is the opposite of task 0's last and vice versa).
+TEST(CliSumo, ConflictingUrbanTasksGoBackAndForthOnOneCorridor) {
+  runUrbanConventional("urban-conflicting", "urban_conflicting");
+  const fs::path out = fs::temp_directory_path() / ("uabs_test_cli_" + std::to_string(::getpid())) / "urban_conflicting";
+  const auto tasks = uabs::config::loadJsonFile((out / "sumo_tasks.json").string())["tasks"];
+  ASSERT_EQ(tasks.size(), 2u);
+  std::vector<std::vector<std::string>> routes;
+  for (const auto& t : tasks) {
+    const auto& vehicles = t["demand"]["vehicles"];
+    ASSERT_GE(vehicles.size(), 15u);
+    for (const auto& v : vehicles) EXPECT_EQ(v["edges"], vehicles[0]["edges"]) << v["id"];
+    routes.push_back(vehicles[0]["edges"].get<std::vector<std::string>>());
+  }
+  EXPECT_NE(routes[0].front(), routes[1].front());
+  // The default net names an edge by its junctions ("B1C1"); its opposite swaps them.
+  const auto opposite = [](const std::string& e) { return e.substr(e.size() / 2) + e.substr(0, e.size() / 2); };
+  EXPECT_EQ(routes[1].front(), opposite(routes[0].back()));
+  EXPECT_EQ(routes[1].back(), opposite(routes[0].front()));
 }
 
 }  // namespace

@@ -3,13 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <queue>
+#include <sstream>
 #include <set>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/traffic/corridors.hpp"
 #include "uabs/traffic/penetration.hpp"
 #include "uabs/traffic/synthetic_demand.hpp"
 
@@ -154,6 +159,102 @@ TEST(SyntheticDemand, JsonRoundTripAndErrorsNameTheField) {
   const auto ok = demandFromJson(config::parseJson(R"({"vehicles": [{"id": "a", "from": "x", "to": "y"}]})", "t"), "t");
   EXPECT_EQ(ok.vehicles.at(0).max_speed_mps, 10.0);
   EXPECT_TRUE(ok.vehicles.at(0).edges.empty());
+}
+
+/// FNV-1a of a string (a fixed hash, unlike std::hash).
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+TEST(SyntheticDemand, DefaultTasksFileIsTheOneBeforeCorridors) {
+  // The bytes of the tasks file the generator wrote before the corridor option existed
+  // (commit 440c9ed, this grid, 50 tasks from seed 99): corridors = 0 must not change them.
+  const Grid g;
+  const SyntheticDemandConfig cfg;
+  EXPECT_EQ(cfg.corridors, 0);
+  const auto file = std::filesystem::temp_directory_path() / "uabs_test_default_tasks.json";
+  writeTasksFile(file.string(), generateSyntheticTasks(g.net, g.router(), cfg, 50, 99));
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  std::filesystem::remove(file);
+  EXPECT_EQ(bytes.str().size(), 335112u);
+  EXPECT_EQ(fnv1a(bytes.str()), 17777601282471214411ULL);
+}
+
+/// "x1y1_x2y2" -> "x2y2_x1y1": the opposite street of the grid.
+std::string opposite(const std::string& e) { return e.substr(3, 2) + "_" + e.substr(0, 2); }
+
+TEST(SyntheticDemand, ConflictingTasksDriveOneCorridorInAlternatingDirections) {
+  const Grid g;
+  SyntheticDemandConfig cfg;
+  cfg.corridors = 1;
+  cfg.corridor_min_length_m = 400;
+  const auto tasks = generateSyntheticTasks(g.net, g.router(), cfg, 6, 99);
+  const auto& a = tasks[0].demand.vehicles.front();
+  const auto& first = *std::find_if(g.net.edges.begin(), g.net.edges.end(), [&](const NetEdge& e) { return e.id == a.from; });
+  const auto& last = *std::find_if(g.net.edges.begin(), g.net.edges.end(), [&](const NetEdge& e) { return e.id == a.to; });
+  EXPECT_GE((last.end - first.start).norm(), 400.0) << "the corridor crosses the area";
+  for (const auto& t : tasks) {
+    EXPECT_GE(t.demand.vehicles.size(), 15u);
+    for (const auto& v : t.demand.vehicles) {
+      if (t.index % 2 == 0) {  // A -> B
+        EXPECT_EQ(v.from, a.from) << v.id;
+        EXPECT_EQ(v.to, a.to) << v.id;
+        EXPECT_EQ(v.edges, a.edges) << v.id;
+      } else {  // B -> A on the opposite streets
+        EXPECT_EQ(v.from, opposite(a.to)) << v.id;
+        EXPECT_EQ(v.to, opposite(a.from)) << v.id;
+      }
+      EXPECT_EQ(v.edges.front(), v.from);
+      EXPECT_EQ(v.edges.back(), v.to);
+    }
+  }
+  // The corridors depend on corridor_seed only: another stream seed, the same corridor;
+  // speeds, departures, G and the UABS start still come from the task's seed.
+  const auto other = generateSyntheticTasks(g.net, g.router(), cfg, 2, 7);
+  EXPECT_EQ(other[0].demand.vehicles.front().edges, a.edges);
+  EXPECT_NE(config::toJson(other[0]).dump(), config::toJson(tasks[0]).dump());
+  cfg.corridor_seed = 2;
+  bool moved = false;
+  for (std::uint64_t s = 2; s < 12 && !moved; ++s) {
+    cfg.corridor_seed = s;
+    moved = generateSyntheticTasks(g.net, g.router(), cfg, 1, 99)[0].demand.vehicles.front().edges != a.edges;
+  }
+  EXPECT_TRUE(moved) << "corridor_seed draws the corridor";
+}
+
+TEST(SyntheticDemand, GroundUserKTakesCorridorKModC) {
+  const Grid g;
+  SyntheticDemandConfig cfg;
+  cfg.corridors = 2;
+  cfg.corridor_min_length_m = 300;
+  cfg.area = Area{0, 0, 500, 300};
+  const auto corridors = pickCorridors(g.net, g.router(), cfg, *cfg.area);
+  ASSERT_EQ(corridors.size(), 2u);
+  for (const auto& c : corridors) {
+    EXPECT_EQ(c.forward.edges.front(), opposite(c.backward.edges.back()));
+    EXPECT_EQ(c.forward.edges.back(), opposite(c.backward.edges.front()));
+  }
+  const auto tasks = generateSyntheticTasks(g.net, g.router(), cfg, 2, 5);
+  for (const auto& t : tasks)
+    for (std::size_t k = 0; k < t.demand.vehicles.size(); ++k)
+      EXPECT_EQ(t.demand.vehicles[k].edges, corridors[k % 2].route(t.index).edges) << t.index << " " << k;
+  // No corridor that long: an error naming the net and the way out.
+  cfg.corridor_min_length_m = 5000;
+  cfg.max_tries = 50;
+  try {
+    pickCorridors(g.net, g.router(), cfg, *cfg.area);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.net.xml: conflicting corridors"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("corridor_min_length_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SyntheticDemand, ConfigValidation) {

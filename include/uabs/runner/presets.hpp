@@ -4,6 +4,8 @@
 ///   toy            Section IV-A, Table I toy column, toy radio values of docs/model.md
 ///   urban          Section IV-B, Table I urban column, on sumo_scenarios/default
 ///   urban-bologna  the same on ../shared/scenarios/bologna/joined (when present)
+///   urban-conflicting  urban with conflicting tasks: all ground users on one corridor,
+///                  A -> B on even tasks, B -> A on odd ones (docs/model.md)
 /// Every value not named in a preset is the default of its config struct.
 
 #include <string>

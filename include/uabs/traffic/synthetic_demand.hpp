@@ -112,6 +112,11 @@ struct SyntheticDemandConfig {
   int max_tries = 400;             ///< draws per ground user before giving up
   std::string id_prefix = "gue";   ///< ids: <prefix><task index>_<k>
   std::string vtype;               ///< SUMO vType of the ground users; empty = default
+  /// Conflicting tasks (corridors.hpp): 0 = routes between random edges (the paper); C > 0 =
+  /// ground user k of task i drives corridor k mod C, from A to B on even i, B to A on odd i.
+  int corridors = 0;
+  double corridor_min_length_m = 1000.0;  ///< straight-line length of a corridor, at least
+  std::uint64_t corridor_seed = 1;        ///< the corridors' draw (the same for stream and held-out tasks)
 
   template <class V>
   void fields(V& v) {
@@ -133,6 +138,12 @@ struct SyntheticDemandConfig {
     v("max_tries", max_tries, between(1, 100000000), "route draws per ground user before the generator gives up");
     v("id_prefix", id_prefix, any(), "vehicle ids are <id_prefix><task>_<k>");
     v("vtype", vtype, any(), "SUMO vType of the ground users; empty = DEFAULT_VEHTYPE");
+    v("corridors", corridors, between(0, 1000),
+      "0 = routes between random edges (the paper); C > 0 = conflicting tasks: ground users drive C corridors "
+      "fixed per net, from A to B on even tasks and from B to A on odd tasks (docs/model.md)");
+    v("corridor_min_length_m", corridor_min_length_m, nonNegative(),
+      "corridors > 0: shortest straight-line distance from a corridor's start to its end [m]");
+    v("corridor_seed", corridor_seed, any(), "corridors > 0: seed of the corridors' draw (not of the tasks)");
   }
   template <class R>
   void validate(const R& r) const {
@@ -171,13 +182,17 @@ struct SyntheticTask {
   }
 };
 
+struct Corridor;  // corridors.hpp
+
 /// Draws task `index` from `seed` (the generator is deterministic given both, the net and
 /// the router). Throws Error naming the net when it cannot find enough routable ground
-/// users (e.g. an area with no passenger road).
+/// users (e.g. an area with no passenger road). With `corridors` (non-null and non-empty, from
+/// pickCorridors) ground user k takes (*corridors)[k mod C].route(index) instead of a drawn route.
 SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, const SyntheticDemandConfig& config,
-                                    std::uint64_t seed, int index);
+                                    std::uint64_t seed, int index, const std::vector<Corridor>* corridors = nullptr);
 
-/// K tasks from one seed: task i is drawn with deriveSeed(seed, i).
+/// K tasks from one seed: task i is drawn with deriveSeed(seed, i); with config.corridors > 0
+/// over the corridors pickCorridors draws once for the stream.
 std::vector<SyntheticTask> generateSyntheticTasks(const NetInfo& net, const Router& route,
                                                   const SyntheticDemandConfig& config, int k, std::uint64_t seed);
 

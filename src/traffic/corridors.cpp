@@ -1,0 +1,76 @@
+// The corridors of the conflicting urban task distribution (corridors.hpp).
+#include "uabs/traffic/corridors.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "uabs/core/error.hpp"
+#include "uabs/core/rng.hpp"
+
+namespace uabs::traffic {
+
+namespace {
+
+bool inside(const Area& a, const NetEdge& e) { return a.contains(e.start) && a.contains(e.end); }
+
+}  // namespace
+
+const NetEdge* oppositeEdge(const NetInfo& net, const NetEdge& e) {
+  const NetEdge* best = nullptr;
+  double best_d = 2.0 * kOppositeTolerance_m;
+  for (const auto& o : net.edges) {
+    if (&o == &e || !o.passenger) continue;
+    const double a = (o.start - e.end).norm(), b = (o.end - e.start).norm();
+    if (a > kOppositeTolerance_m || b > kOppositeTolerance_m || a + b >= best_d) continue;
+    best = &o;
+    best_d = a + b;
+  }
+  return best;
+}
+
+std::vector<Corridor> pickCorridors(const NetInfo& net, const Router& route, const SyntheticDemandConfig& config,
+                                    const Area& area) {
+  const std::string where = (net.source.empty() ? std::string("net") : net.source) + ": conflicting corridors";
+  if (!route) throw Error(where + ": no router given");
+  std::unordered_map<std::string, const NetEdge*> by_id;
+  std::vector<const NetEdge*> candidates;
+  for (const auto& e : net.edges) {
+    by_id.emplace(e.id, &e);
+    if (e.passenger && e.length_m > 0.0 && inside(area, e)) candidates.push_back(&e);
+  }
+  if (candidates.size() < 2) throw Error(where + ": fewer than two passenger edges lie inside the operating area");
+  const auto routeOk = [&](const RouteFound& r) {
+    if (r.edges.empty()) return false;
+    if (!config.routes_inside_area) return true;
+    return std::all_of(r.edges.begin(), r.edges.end(), [&](const std::string& id) {
+      const auto it = by_id.find(id);
+      return it != by_id.end() && inside(area, *it->second);
+    });
+  };
+  Rng rng(config.corridor_seed);
+  const auto n = static_cast<std::uint64_t>(candidates.size());
+  std::vector<Corridor> out;
+  for (int c = 0; c < config.corridors; ++c) {
+    bool found = false;
+    for (int attempt = 0; attempt < config.max_tries && !found; ++attempt) {
+      const NetEdge* a = candidates[rng.uniformInt(n)];
+      const NetEdge* b = candidates[rng.uniformInt(n)];
+      if (a == b || (b->end - a->start).norm() < config.corridor_min_length_m) continue;
+      const NetEdge* a_back = oppositeEdge(net, *a);
+      const NetEdge* b_back = oppositeEdge(net, *b);
+      if (a_back == nullptr || b_back == nullptr || !inside(area, *a_back) || !inside(area, *b_back)) continue;
+      Corridor k{route(a->id, b->id), route(b_back->id, a_back->id)};
+      if (!routeOk(k.forward) || !routeOk(k.backward)) continue;
+      out.push_back(std::move(k));
+      found = true;
+    }
+    if (!found)
+      throw Error(where + ": corridor " + std::to_string(c) + " not found in " + std::to_string(config.max_tries) +
+                  " tries (two-way edges at least " + std::to_string(config.corridor_min_length_m) +
+                  " m apart with routes both ways" + (config.routes_inside_area ? " inside the area" : "") +
+                  "; lower corridor_min_length_m or set routes_inside_area false)");
+  }
+  return out;
+}
+
+}  // namespace uabs::traffic
