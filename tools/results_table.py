@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""The tables of docs/results.md "When does CoMPS beat transfer RL?" from run folders.
+
+  results_table.py SCENARIO/ENCODER=RUN_DIR [...]
+
+Prints three Markdown tables, one row per run, in the order given:
+  1. packets/episode over tasks i >= skip (summary.json): CoMPS, transfer RL, conventional
+     RL (mean +- std over seeds), CoMPS minus transfer paired by seed, wins, sign-flip p;
+  2. the held-out evaluation (summary.json "heldout"): packets after n episodes on unseen
+     tasks from the initialisation after the last stream position of heldout.after, per
+     learner, and CoMPS minus transfer with its sign-flip p;
+  3. time: wall seconds per (seed, method) pair per learner (summary.json), and the run's
+     whole-process CPU and wall seconds (process_cpu.txt in the run folder, when present:
+     "cpu_s=... wall_s=...", sampled from /proc while the run went).
+"""
+import json
+import os
+import sys
+
+LEARNERS = ["comps", "transfer", "conventional"]
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def pm(cell):
+    return "%.1f +- %.1f" % (cell["mean"], cell["std"])
+
+
+def main():
+    runs = [a.split("=", 1) for a in sys.argv[1:]]
+    if not runs or any(len(r) != 2 for r in runs):
+        sys.exit(__doc__)
+    summaries = [(label, d, load(os.path.join(d, "summary.json"))) for label, d in runs]
+
+    skip = summaries[0][2].get("skip_tasks", 10)
+    print("| scenario / encoder | CoMPS | transfer RL | conventional RL | CoMPS - transfer | CoMPS wins | sign-flip p |")
+    print("|---|---|---|---|---|---|---|")
+    for label, _, s in summaries:
+        m = s["methods"]
+        p = s["paired"].get("comps_vs_transfer")
+        cells = [pm(m[k]["tasks_from_skip"]) if k in m else "not run" for k in LEARNERS]
+        tail = (["%+.1f" % p["mean_difference"], "%d/%d" % (p["comps_wins"], p["seeds"]), "%.3f" % p["p_value_sign_flip"]]
+                if p else ["-", "-", "-"])
+        print("| %s | %s |" % (label, " | ".join(cells + tail)))
+    print("\n(packets/episode, tasks i >= %d, mean +- std over seeds)\n" % skip)
+
+    print("| scenario / encoder | after task i | n | CoMPS | transfer RL | conventional RL | CoMPS - transfer | CoMPS wins | sign-flip p |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for label, _, s in summaries:
+        h = s.get("heldout")
+        if not h:
+            continue
+        last = max(r["after_task"] for r in h["rows"])
+        for n in sorted({r["episodes_n"] for r in h["rows"]}):
+            row = {r["method"]: r for r in h["rows"] if r["after_task"] == last and r["episodes_n"] == n}
+            p = [q for q in h["paired"] if q["comparison"] == "comps_vs_transfer" and q["after_task"] == last
+                 and q["episodes_n"] == n]
+            cells = [pm(row[k]) if k in row else "-" for k in LEARNERS]
+            tail = (["%+.1f" % p[0]["mean_difference"], "%d/%d" % (p[0]["comps_wins"], p[0]["seeds"]),
+                     "%.3f" % p[0]["p_value_sign_flip"]] if p else ["-", "-", "-"])
+            print("| %s | %d | %d | %s |" % (label, last, n, " | ".join(cells + tail)))
+
+    print("\n| scenario / encoder | wall s/pair: CoMPS | transfer RL | conventional RL | whole run: CPU s | wall s |")
+    print("|---|---|---|---|---|---|")
+    for label, d, s in summaries:
+        m = s["methods"]
+        cells = ["%.1f" % m[k]["wall_seconds_per_pair"] if k in m else "-" for k in LEARNERS]
+        cpu = wall = "-"
+        path = os.path.join(d, "process_cpu.txt")
+        if os.path.exists(path):
+            kv = dict(x.split("=") for x in open(path).read().split())
+            cpu, wall = kv["cpu_s"], kv["wall_s"]
+        print("| %s | %s | %s | %s |" % (label, " | ".join(cells), cpu, wall))
+
+
+if __name__ == "__main__":
+    main()
