@@ -63,11 +63,14 @@ def main():
                      "%.3f" % p[0]["p_value_sign_flip"]] if p else ["-", "-", "-"])
             print("| %s | %d | %d | %s |" % (label, last, n, " | ".join(cells + tail)))
 
-    print("\n| scenario / encoder | wall s/pair: CoMPS | transfer RL | conventional RL | whole run: CPU s | wall s |")
-    print("|---|---|---|---|---|---|")
+    print("\n| scenario / encoder | wall s/pair: CoMPS | transfer RL | conventional RL | CoMPS / transfer | "
+          "whole run: CPU s | wall s |")
+    print("|---|---|---|---|---|---|---|")
     for label, d, s in summaries:
         m = s["methods"]
         cells = ["%.1f" % m[k]["wall_seconds_per_pair"] if k in m else "-" for k in LEARNERS]
+        cells.append("%.0f x" % (m["comps"]["wall_seconds_per_pair"] / m["transfer"]["wall_seconds_per_pair"])
+                     if "comps" in m and "transfer" in m else "-")
         cpu = wall = "-"
         path = os.path.join(d, "process_cpu.txt")
         if os.path.exists(path):
