@@ -9,7 +9,9 @@ Prints three Markdown tables, one row per run, in the order given:
   2. the held-out evaluation (summary.json "heldout"): packets after n episodes on unseen
      tasks from the initialisation after the last stream position of heldout.after, per
      learner, and CoMPS minus transfer with its sign-flip p;
-  3. time: wall seconds per (seed, method) pair per learner (summary.json), and the run's
+  3. within-task adaptation: packets of episodes 1-5 and 46-50 (first and last five of
+     N = 50) of tasks i >= skip per learner, mean over tasks and seeds (episodes.jsonl);
+  4. time: wall seconds per (seed, method) pair per learner (summary.json), and the run's
      whole-process CPU and wall seconds (process_cpu.txt in the run folder, when present:
      "cpu_s=... wall_s=...", sampled from /proc while the run went).
 """
@@ -27,6 +29,25 @@ def load(path):
 
 def pm(cell):
     return "%.1f +- %.1f" % (cell["mean"], cell["std"])
+
+
+def early_late(run_dir, method, skip, summary):
+    """Mean packets of the first and of the last five episodes of tasks i >= skip, over
+    tasks and seeds, or None when the method has no episodes.jsonl."""
+    first, last = [], []
+    n = summary["episodes"]
+    for seed in range(1000):
+        path = os.path.join(run_dir, method, "seed_%d" % seed, "episodes.jsonl")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            for line in f:
+                e = json.loads(line)
+                if e["task"] >= skip and e["episode"] < 5:
+                    first.append(e["packets"])
+                elif e["task"] >= skip and e["episode"] >= n - 5:
+                    last.append(e["packets"])
+    return (sum(first) / len(first), sum(last) / len(last)) if first and last else None
 
 
 def main():
@@ -62,6 +83,15 @@ def main():
             tail = (["%+.1f" % p[0]["mean_difference"], "%d/%d" % (p[0]["comps_wins"], p[0]["seeds"]),
                      "%.3f" % p[0]["p_value_sign_flip"]] if p else ["-", "-", "-"])
             print("| %s | %d | %d | %s |" % (label, last, n, " | ".join(cells + tail)))
+
+    print("\n| scenario / encoder | CoMPS episodes 1-5 / 46-50 | transfer RL | conventional RL |")
+    print("|---|---|---|---|")
+    for label, d, s in summaries:
+        cells = []
+        for k in LEARNERS:
+            e = early_late(d, k, skip, s)
+            cells.append("%.0f / %.0f" % e if e else "-")
+        print("| %s | %s |" % (label, " | ".join(cells)))
 
     print("\n| scenario / encoder | wall s/pair: CoMPS | transfer RL | conventional RL | CoMPS / transfer | "
           "whole run: CPU s | wall s |")
