@@ -51,34 +51,25 @@ def run_uabs(name, backend, sets, round_):
     print(f"live_bench: {name} ({' '.join(sets) or 'defaults'}), round {round_ + 1} of {UABS_ROUNDS}", file=sys.stderr,
           flush=True)
     logs = os.path.join(state, "live")
-    run_path = os.path.join(logs, "run.jsonl")
     console_path = state + ".console"
     console = open(console_path, "wb")
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=console, stderr=subprocess.STDOUT)
-    # The live loop starts right after run.jsonl's start line (SUMO started and warmed up):
-    # watch for it, cheaply, so that the loop's wall time can end at the last window's line
-    # rather than after the learner has drained its queue (the end line's wall_s).
-    loop_start = None
-    while p.poll() is None:
-        if loop_start is None and os.path.exists(run_path) and os.path.getsize(run_path) > 0:
-            loop_start = time.time()
-        time.sleep(0.005 if loop_start is None else 0.05)
+    p.wait()
     process_s = time.perf_counter() - t0
     console.close()
     if p.returncode != 0:
         with open(console_path, "rb") as f:
             sys.stderr.write(f.read().decode(errors="replace")[-3000:])
         fail(f"{name}: uabs live exited with {p.returncode}: {' '.join(cmd)}")
-    windows_path = os.path.join(logs, "windows.jsonl")
-    loop_s = os.stat(windows_path).st_mtime - loop_start if loop_start is not None else None
     run = jsonl(os.path.join(logs, "run.jsonl"))
     start = next((r for r in run if r.get("event") == "start"), None)
     end = next((r for r in run if r.get("event") == "end"), None)
     if start is None or end is None or "sumo" not in start:
         fail(f"{name}: run.jsonl has no start or end line")
-    if end.get("loop_s") is not None:  # builds that log it: the loop's own clock, not file times
-        loop_s = end["loop_s"]
+    loop_s = end.get("loop_s")  # the live loop's own clock: after SUMO's start and warm-up, before the learner drains
+    if loop_s is None:
+        fail(f"{name}: the end line of run.jsonl has no loop_s")
     if end.get("cause") != "windows":
         fail(f"{name}: the run ended by {end.get('cause')}: {end.get('message')}")
     with open(os.path.join(state, "live.json")) as f:
@@ -302,8 +293,8 @@ print(f"     startup: the same, --end {g(live_begin)} (start + warm-up)    {sumo
 print(f"     stepping part = difference ({g(span)} s simulated)              {sumo_step:8.3f} s wall, "
       f"{sumo_step_cpu:.3f} s CPU; real-time factor {span / sumo_step if sumo_step > 0 else float('nan'):.1f}")
 print("   uabs, three wall times of the same run (none includes SUMO's start and warm-up):")
-print("     loop s    = the live loop, from run.jsonl's start line to the last window's line in windows.jsonl")
-print("                 (file times; all windows stepped, recorded and saved: the figure for the goal)")
+print("     loop s    = the end line's loop_s: the live loop from after SUMO's start and warm-up to its last window")
+print("                 (all windows stepped, recorded and saved; the learner's drain after it excluded: the figure for the goal)")
 print("     end s     = the end line's wall_s: the loop plus closing SUMO and draining the learner's queue")
 print("                 (every window still queued or being learned when the loop stops)")
 print("     windows s = windows.jsonl wall_s summed: the steps alone, without the saving between windows")

@@ -40,8 +40,6 @@ env::EpisodeSeeds liveSeeds(std::uint64_t seed, int w, std::uint64_t sumo_seed) 
   return {deriveSeed(base, 1), sumo_seed, deriveSeed(base, 2)};
 }
 
-Json pointJson(const Vec2& p) { return Json::array({service::round3(p.x()), service::round3(p.y())}); }
-
 /// The end of a run: why, and whether the learner may finish what is queued.
 struct Ending {
   std::string cause;    ///< windows, simulation_end, server_closed, stopped, sumo_failed, learner_failed
@@ -71,7 +69,7 @@ LiveResult runLive(const LiveOptions& o) {
   const int learned = checkpoint ? checkpoint->tasks_done : 0;
   const int last_learned = checkpoint ? checkpoint->last_seq : -1;
   auto pending = pendingWindows(o.state / "windows", last_learned);
-  const ResumePoint resume = resumePoint(o.state, last_learned);
+  const ResumePoint resume = resumePoint(o.state, last_learned, pending);
 
   // The simulation: launch mode fast-forwards a restarted stream to where it stopped.
   const double warmup = live.warmup_s + resume.elapsed_s;
@@ -79,7 +77,7 @@ LiveResult runLive(const LiveOptions& o) {
   LiveResult result;
   Json start{{"event", "start"},
              {"time", nowIso8601()},
-                          {"mode", s.connect ? "connect" : "launch"},
+             {"mode", s.connect ? "connect" : "launch"},
              {"sumocfg", s.sumocfg},
              {"connect", s.connect ? Json(s.host + ":" + std::to_string(s.port)) : Json(nullptr)},
              {"seed", s.seed},
@@ -111,8 +109,7 @@ LiveResult runLive(const LiveOptions& o) {
   const int episodes = live.episodes > 0 ? live.episodes : cfg.experiment.episodes;
 
   // The deployed policy at the start, then the learner thread.
-  Flying flying = set.loaded();
-  auto actor = set.actor(0, flying, live.argmax);
+  auto actor = set.actor(0, set.loaded(), live.argmax);
   int version = learned;
   std::atomic<bool> never{false};
   LearnerContext lc{&cfg, &set, encoder.get(), params, o.state, logs, s.seed, episodes, learned, last_learned,
@@ -134,10 +131,8 @@ LiveResult runLive(const LiveOptions& o) {
   long long paced_steps = 0;
   Ending ending;
   WindowStats run_stats;  // every step of this run: latency over the whole run
-  double simulated_s = 0.0;
   int w = resume.next_window;
-  const int last_reloads = source.reloads();
-  int reloads_seen = last_reloads;
+  int reloads_seen = source.reloads();
   for (int flown = 0;; ++flown, ++w) {
     if (live.windows > 0 && flown >= live.windows) {
       ending = {"windows", "flew live.windows = " + std::to_string(live.windows) + " windows", true};
@@ -152,13 +147,13 @@ LiveResult runLive(const LiveOptions& o) {
     p.uabs.start = {position.x(), position.y()};
     env::UabsEnv env(p, recorder);
     const auto seeds = liveSeeds(s.seed, w, source.sumoSeed());
-    tasks::TaskInstance stub;
-    stub.index = w;
-    stub.id = "window-" + std::to_string(w);
-    stub.kind = "live";
     service::ObserverList observers;
     if (steps) {
-      steps->beginTask(stub);
+      tasks::TaskInstance window;  // what a step line names: the window
+      window.index = w;
+      window.id = "window-" + std::to_string(w);
+      window.kind = "live";
+      steps->beginTask(window);
       observers.add(steps.get());
     }
     if (o.gui) observers.add(&view);
@@ -182,9 +177,7 @@ LiveResult runLive(const LiveOptions& o) {
       }
       const double latency = std::chrono::duration<double>(Clock::now() - t0).count();
       stats.step(latency, static_cast<int>(recorder.vehicles().size()));
-      run_stats.step(latency, static_cast<int>(recorder.vehicles().size()));
       elapsed += step_s;
-      simulated_s += step_s;
       if (o.realtime > 0 && !o.gui) {
         ++paced_steps;
         const auto due = run_start + std::chrono::duration_cast<Clock::duration>(
@@ -210,6 +203,7 @@ LiveResult runLive(const LiveOptions& o) {
         break;
       }
     }
+    run_stats.add(stats);
     const env::Experience e = stepper.finish();
     position = env.uabsPosition();
     WindowTask task;
@@ -235,15 +229,15 @@ LiveResult runLive(const LiveOptions& o) {
               {"packets", e.packets()},
               {"coverage", service::round3(e.coverageRatio())},
               {"ground_users", stats.usersJson()},
-              {"start", pointJson(task.start)},
-              {"end_position", pointJson(position)},
+              {"start", service::pointJson(task.start)},
+              {"end_position", service::pointJson(position)},
               {"sumo", {{"seed", task.sumo_seed}, {"warmup_s", tc.sumo.warmup_s}}},
               {"seeds", {{"env", seeds.env}, {"actor", seeds.actor}}},
               {"step_latency_ms", stats.latencyJson()},
               {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - window_start).count())},
               {"task", learnable ? Json("queued") : Json("too_short")}};
     if (learnable) {
-      task.trace = std::make_shared<const traffic::Trace>(recorder.trace(tc.name, task.sumo_seed));
+      task.trace = std::make_shared<const traffic::Trace>(recorder.takeTrace(tc.name, task.sumo_seed));
       saveWindow(o.state / "windows", task);
     }
     line["lag"] = Json{{"learned", learner.learned()},
@@ -269,7 +263,6 @@ LiveResult runLive(const LiveOptions& o) {
     }
     if (cut == "end" || cut == "sumo_failed" || cut == "server_closed") break;
   }
-  (void)last_reloads;
   const double loop_s = std::chrono::duration<double>(Clock::now() - run_start).count();
   source.close();  // connect mode: the other clients go on without us
   learner.finish(ending.drain);
@@ -285,7 +278,7 @@ LiveResult runLive(const LiveOptions& o) {
                      {"windows_learned", result.windows_learned},
                      {"windows_skipped", result.windows_skipped},
                      {"learned_total", result.learned_total},
-                     {"simulated_s", simulated_s},
+                     {"simulated_s", elapsed - resume.elapsed_s},
                      {"loop_s", service::round3(loop_s)},
                      {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - run_start).count())},
                      {"step_latency_ms", run_stats.latencyJson()},

@@ -33,12 +33,10 @@ double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks_log_(c_.logs / "tasks.jsonl") {
   learned_ = c_.learned;
   last_window_ = c_.last_window;
-  version_ = c_.learned;
   handover_version_ = c_.learned;
-  Flying f = c_.set->loaded();
+  Flying f = c_.set->loaded();  // what the checkpoint flew (the set saves the same until a window is learned)
   f.version = c_.learned;
-  c_.set->setFlying(f);
-  history_[c_.learned] = f;
+  history_[c_.learned] = std::move(f);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!c_.set->learns(k)) {
       runners_.push_back(nullptr);
@@ -162,28 +160,22 @@ const Flying& LiveLearner::flyingFor(int version) const {
   return it->second;
 }
 
-double LiveLearner::replay(std::size_t k, const Flying& flying, const WindowTask& w, double* coverage) const {
-  traffic::TraceReplay traffic(w.trace);
-  env::TaskParams p = c_.params;
-  p.horizon_steps = w.trace->steps();
-  p.uabs.start = {w.start.x(), w.start.y()};
-  env::UabsEnv env(p, traffic);
-  const auto actor = c_.set->actor(k, flying, c_.config->live.argmax);
-  const env::Experience e = env::runEpisode(env, *c_.encoder, *actor, w.seeds);
-  if (coverage != nullptr) *coverage = e.coverageRatio();
-  return e.packets();
+config::Json LiveLearner::replayAll(const Flying& flying, const WindowTask& w, const env::TaskParams& params) const {
+  traffic::TraceReplay traffic(w.trace);  // one replay for every method: its frames are prepared once
+  env::UabsEnv env(params, traffic);
+  Json methods = Json::object();
+  for (std::size_t k = 0; k < c_.set->size(); ++k) {
+    const auto actor = c_.set->actor(k, flying, c_.config->live.argmax);
+    const env::Experience e = env::runEpisode(env, *c_.encoder, *actor, w.seeds);
+    methods[c_.set->at(k).name()] = Json{{"packets", e.packets()}, {"coverage", service::round3(e.coverageRatio())}};
+  }
+  return methods;
 }
 
 void LiveLearner::learn(WindowTask& w) {
   const auto begin = Clock::now();
   const int i = learned_.load();
-  const Flying& flew = flyingFor(w.policy_version);
-  Json methods = Json::object();
-  for (std::size_t k = 0; k < c_.set->size(); ++k) {
-    double coverage = 0.0;
-    const double packets = replay(k, flew, w, &coverage);
-    methods[c_.set->at(k).name()] = Json{{"packets", packets}, {"coverage", service::round3(coverage)}};
-  }
+  const int flew_version = flyingFor(w.policy_version).version;
   tasks::TaskInstance task;
   task.index = i;
   task.id = "window-" + std::to_string(w.window);
@@ -196,7 +188,7 @@ void LiveLearner::learn(WindowTask& w) {
   task.fixed_traffic = true;
   task.traffic_seed = w.sumo_seed;
   task.details = Json{{"window", w.window}, {"sim_begin_s", w.sim_begin_s}, {"sim_end_s", w.sim_end_s}, {"cut", w.cut}};
-  Json meta = nullptr;
+  Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!runners_[k]) continue;
     auto& m = c_.set->at(k);
@@ -206,10 +198,7 @@ void LiveLearner::learn(WindowTask& w) {
     line["learned"] = Json{{"mean_packets", service::round3(out.meanPackets())},
                            {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
                            {"seconds", service::round3(out.seconds)}};
-    if (out.meta) {
-      line["meta_update"] = true;
-      if (k == 0) meta = Json{{"method", m.name()}};
-    }
+    if (out.meta) line["meta_update"] = service::metaUpdateJson(*out.meta);
   }
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -228,7 +217,6 @@ void LiveLearner::learn(WindowTask& w) {
   service::pruneCheckpoints(c_.state, info.version);
   learned_ = i + 1;
   last_window_ = w.window;
-  ++learned_run_;
   if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);
   history_[i + 1] = next;
   while (history_.size() > 1 && history_.begin()->first < w.policy_version) history_.erase(history_.begin());
@@ -238,7 +226,6 @@ void LiveLearner::learn(WindowTask& w) {
     handover_ = std::move(actor);
     handover_version_ = i + 1;
   }
-  version_ = i + 1;
   const auto end = Clock::now();
   tasks_log_.write(Json{{"window", w.window},
                         {"task", i},
@@ -249,9 +236,8 @@ void LiveLearner::learn(WindowTask& w) {
                         {"deployed", c_.set->at(0).name()},
                         {"live_packets", w.live_packets},
                         {"policy_version", w.policy_version},
-                        {"policy_version_replayed", flew.version},
+                        {"policy_version_replayed", flew_version},
                         {"methods", methods},
-                        {"meta_update", meta},
                         {"checkpoint", info.version},
                         {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
                         {"learner_s", service::round3(seconds(begin, end))},

@@ -58,11 +58,10 @@ class LiveLearner {
   void finish(bool drain);
 
   int learned() const { return learned_.load(); }       ///< windows in the checkpoint
-  int learnedThisRun() const { return learned_run_.load(); }
+  int learnedThisRun() const { return learned_.load() - c_.learned; }
   int skipped() const { return skipped_.load(); }
   int queued() const;
   int busyWith() const { return busy_with_.load(); }    ///< window being learned, -1 if idle
-  int version() const { return version_.load(); }
   int lastWindow() const { return last_window_.load(); }  ///< the last window learned (-1: none)
   /// The failure that stopped the learner thread, if any (it stops on an error).
   std::optional<std::string> failure() const;
@@ -70,7 +69,8 @@ class LiveLearner {
  private:
   void loop();
   void learn(WindowTask& w);
-  double replay(std::size_t k, const Flying& flying, const WindowTask& w, double* coverage) const;
+  /// Every method's flying policy replayed on the window: {packets, coverage} per method.
+  config::Json replayAll(const Flying& flying, const WindowTask& w, const env::TaskParams& params) const;
   const Flying& flyingFor(int version) const;
 
   LearnerContext c_;
@@ -86,7 +86,7 @@ class LiveLearner {
   bool stopped_ = false;  ///< the thread has returned (or is about to)
   std::unique_ptr<env::Actor> handover_;
   int handover_version_ = 0;
-  std::atomic<int> learned_{0}, learned_run_{0}, skipped_{0}, busy_with_{-1}, version_{0}, last_window_{-1};
+  std::atomic<int> learned_{0}, skipped_{0}, busy_with_{-1}, last_window_{-1};
   std::atomic<bool> abandon_{false};
   std::optional<std::string> failure_;
   std::thread thread_;

@@ -136,7 +136,7 @@ Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& si
   return Area{cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h};
 }
 
-ResumePoint resumePoint(const fs::path& state, int last_learned_window) {
+ResumePoint resumePoint(const fs::path& state, int last_learned_window, const std::vector<WindowTask>& pending) {
   ResumePoint r;
   r.next_window = last_learned_window + 1;
   auto consider = [&r](int w, double elapsed, std::optional<Vec2> pos) {
@@ -157,7 +157,7 @@ ResumePoint resumePoint(const fs::path& state, int last_learned_window) {
       // a line of another format or a torn last line: skip
     }
   }
-  for (const auto& w : pendingWindows(state / "windows", last_learned_window)) consider(w.window, w.elapsed_end_s, std::nullopt);
+  for (const auto& w : pending) consider(w.window, w.elapsed_end_s, std::nullopt);
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include "uabs/live/live.hpp"
 #include "uabs/runner/experiment_config.hpp"
 #include "uabs/traffic/sumo_config.hpp"
+#include "window_task.hpp"
 
 namespace uabs::live {
 
@@ -34,12 +35,14 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
 Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size);
 
 /// Where a stream resumes: the window after the last one flown (from live/windows.jsonl
-/// and the pending window files), the simulated seconds it had run, the UABS position.
+/// and the `pending` windows, flown but not learned), the simulated seconds it had run,
+/// the UABS position.
 struct ResumePoint {
   int next_window = 0;
   double elapsed_s = 0.0;
   std::optional<Vec2> position;
 };
-ResumePoint resumePoint(const std::filesystem::path& state, int last_learned_window);
+ResumePoint resumePoint(const std::filesystem::path& state, int last_learned_window,
+                        const std::vector<WindowTask>& pending);
 
 }  // namespace uabs::live

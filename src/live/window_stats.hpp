@@ -18,6 +18,14 @@ class WindowStats {
     users_.push_back(users);
     sum_ += users;
   }
+  /// Appends another window's steps (the run's statistics from its windows').
+  void add(const WindowStats& other) {
+    latency_.insert(latency_.end(), other.latency_.begin(), other.latency_.end());
+    users_.insert(users_.end(), other.users_.begin(), other.users_.end());
+    sum_ += other.sum_;
+    late_steps_ += other.late_steps_;
+    max_late_ = std::max(max_late_, other.max_late_);
+  }
   /// The pacer found this step `s` seconds behind its due time.
   void late(double s) {
     ++late_steps_;

@@ -10,6 +10,13 @@ namespace uabs::service {
 
 double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
 
+config::Json metaUpdateJson(const learn::MetaUpdateStats& m) {
+  return {{"iterations", m.iterations},
+          {"first_loss", round3(m.first_loss)},
+          {"last_loss", round3(m.last_loss)},
+          {"seconds", round3(m.seconds)}};
+}
+
 config::Json pointJson(const Vec2& p) { return config::Json::array({round3(p.x()), round3(p.y())}); }
 
 config::Json trajectoryJson(const std::vector<Vec2>& trajectory) {
@@ -133,11 +140,7 @@ config::Json taskLine(const LineContext& context, const tasks::TaskInstance& tas
   j["best_episode"] = o.best_episode;
   j["aborted"] = o.aborted;
   if (!o.initial_trajectory.empty()) j["initial_trajectory"] = trajectoryJson(o.initial_trajectory);
-  if (o.meta)
-    j["meta_update"] = {{"iterations", o.meta->iterations},
-                        {"first_loss", round3(o.meta->first_loss)},
-                        {"last_loss", round3(o.meta->last_loss)},
-                        {"seconds", round3(o.meta->seconds)}};
+  if (o.meta) j["meta_update"] = metaUpdateJson(*o.meta);
   j["seconds"] = round3(o.seconds);
   j["description"] = task.description();
   return j;

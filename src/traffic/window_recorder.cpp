@@ -67,14 +67,15 @@ void WindowRecorder::record() {
   frames_.push_back(std::move(frame));
 }
 
-Trace WindowRecorder::trace(std::string key, std::uint64_t sumo_seed) const {
+Trace WindowRecorder::takeTrace(std::string key, std::uint64_t sumo_seed) {
   Trace t;
   t.step_length_s = live_.stepLength();
   t.sumo_seed = sumo_seed;
   t.key = std::move(key);
   t.source = live_.describe();
-  t.names = names_;
-  t.frames = frames_;
+  t.names = std::move(names_);
+  t.frames = std::move(frames_);
+  reset(0);
   return t;
 }
 

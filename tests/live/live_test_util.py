@@ -60,3 +60,14 @@ def scenario_args(name):
         return os.path.join(lu.ROOT, "sumo_scenarios", "default", "default.sumocfg"), 0.3
     cfg = bologna_run_cfg()
     return (cfg, 0.05) if cfg else None
+
+
+def launch_args(argv):
+    """(uabs, scenario name, sumocfg, penetration) of a test's command line
+    `UABS [default|bologna]`; exits 77 (skipped) when Bologna is asked for and absent."""
+    uabs, name = argv[1], (argv[2] if len(argv) > 2 else "default")
+    sc = scenario_args(name)
+    if sc is None:
+        sys.exit(lu.skip_bologna())
+    return (uabs, name) + sc
+

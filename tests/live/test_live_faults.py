@@ -20,8 +20,7 @@ lu = t.lu
 
 
 def main():
-    uabs = sys.argv[1]
-    cfg, rate = t.scenario_args("default")
+    uabs, _, cfg, rate = t.launch_args(sys.argv)
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         args = ["--sumocfg", cfg, "--backend", "traci", *t.quick(60, 3, rate, ["live.synchronous=true"])]

@@ -16,12 +16,11 @@ import live_test_util as t
 
 
 def main():
-    uabs = sys.argv[1]
     xvfb = shutil.which("xvfb-run")
     if xvfb is None or shutil.which("sumo-gui") is None:
         print("SKIP: xvfb-run or sumo-gui is not installed")
         return 77
-    cfg, rate = t.scenario_args("default")
+    uabs, _, cfg, rate = t.launch_args(sys.argv)
     with tempfile.TemporaryDirectory() as tmp:
         shots = os.path.join(tmp, "shots")
         p = subprocess.run([xvfb, "-a"] + t.live_cmd(uabs, os.path.join(tmp, "state"), "--sumocfg", cfg, "--gui",

@@ -17,11 +17,7 @@ import live_test_util as t
 
 
 def main():
-    uabs, name = sys.argv[1], (sys.argv[2] if len(sys.argv) > 2 else "default")
-    sc = t.scenario_args(name)
-    if sc is None:
-        return t.lu.skip_bologna()
-    cfg, rate = sc
+    uabs, _, cfg, rate = t.launch_args(sys.argv)
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         t.run_live(uabs, state, "--sumocfg", cfg, "--windows", "8", "--realtime", "20",

@@ -24,11 +24,7 @@ lu = t.lu
 
 
 def main():
-    uabs, name = sys.argv[1], (sys.argv[2] if len(sys.argv) > 2 else "default")
-    sc = t.scenario_args(name)
-    if sc is None:
-        return t.lu.skip_bologna()
-    cfg, rate = sc
+    uabs, _, cfg, rate = t.launch_args(sys.argv)
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         args = ["--sumocfg", cfg, *t.quick(60, 3, rate, ["live.synchronous=true"])]

@@ -24,11 +24,7 @@ SHADOWS = ["transfer", "conventional", "greedy", "hover", "random", "centroid"]
 
 
 def main():
-    uabs, name = sys.argv[1], sys.argv[2]
-    sc = t.scenario_args(name)
-    if sc is None:
-        return t.lu.skip_bologna()
-    cfg, rate = sc
+    uabs, name, cfg, rate = t.launch_args(sys.argv)
     with tempfile.TemporaryDirectory() as tmp:
         state = os.path.join(tmp, "state")
         t.run_live(uabs, state, "--sumocfg", cfg, "--windows", "3", *t.quick(60, 5, rate, ["live.synchronous=true"]))

@@ -27,7 +27,7 @@ std::vector<std::pair<std::vector<NamedFrame>, Trace>> windows(TrafficSource& li
       recorder.step();
       frames.push_back(named(recorder));
     }
-    out.emplace_back(std::move(frames), recorder.trace("test", 0));
+    out.emplace_back(std::move(frames), recorder.takeTrace("test", 0));
   }
   return out;
 }
@@ -83,34 +83,32 @@ TEST(WindowRecorder, ClipKeepsOnlyTheVehiclesInsideTheArea) {
       for (const auto& [name, x, y] : f) EXPECT_TRUE(area.contains(Vec2(x, y))) << name;
 }
 
-TEST(WindowRecorder, ReplayEqualsLiveOnTheBundledScenario) {
+/// 3 windows of 60 steps over a live SUMO source on `sumocfg`, clipped to `area` (null: the
+/// net): each replays as seen, at least `min_steps` vehicle-steps in window `w_check`, and
+/// the source ran on without a reload.
+void replayEqualsLiveOn(const std::string& sumocfg, double rate, double warmup_s, std::optional<Area> area,
+                        std::size_t w_check, std::size_t min_steps) {
   TempDir out;
-  auto c = onScenario(defaultScenario(), out.str());
-  c.penetration_rate = 0.5;
-  c.sumo.warmup_s = 120;
+  auto c = onScenario(sumocfg, out.str());
+  c.penetration_rate = rate;
+  c.sumo.warmup_s = warmup_s;
   SumoTraffic live(c);
   live.reset(0);
-  const auto ws = windows(live, 3, 60, live.area());
-  EXPECT_GT(vehicleSteps(ws[2].first), 100u);
+  const auto ws = windows(live, 3, 60, area ? *area : live.area());
+  EXPECT_GT(vehicleSteps(ws[w_check].first), min_steps);
   expectReplayEqualsLive(ws);
-  // The live source ran on without a reload: 3 x 60 steps after the warm-up.
-  EXPECT_EQ(live.time(), 180);
+  EXPECT_EQ(live.time(), 180);  // 3 x 60 steps after the warm-up
   EXPECT_EQ(live.reloads(), 0);
+}
+
+TEST(WindowRecorder, ReplayEqualsLiveOnTheBundledScenario) {
+  replayEqualsLiveOn(defaultScenario(), 0.5, 120, std::nullopt, 2, 100);
 }
 
 TEST(WindowRecorder, ReplayEqualsLiveOnBolognaJoined) {
   UABS_REQUIRE_BOLOGNA();
-  TempDir out;
-  auto c = onScenario(bolognaJoined(), out.str());
-  c.penetration_rate = 0.2;
-  c.sumo.warmup_s = 300;
-  SumoTraffic live(c);
-  live.reset(0);
-  const Area centre{332.0, 508.0, 1832.0, 1408.0};  // the paper's 1500 m x 900 m in the middle
-  const auto ws = windows(live, 3, 60, centre);
-  EXPECT_GT(vehicleSteps(ws[0].first), 500u);
-  expectReplayEqualsLive(ws);
-  EXPECT_EQ(live.time(), 180);
+  // The paper's 1500 m x 900 m in the middle of the joined net.
+  replayEqualsLiveOn(bolognaJoined(), 0.2, 300, Area{332.0, 508.0, 1832.0, 1408.0}, 0, 500);
 }
 
 }  // namespace

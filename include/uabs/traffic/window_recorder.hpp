@@ -3,7 +3,7 @@
 /// One continuous simulation cut into windows (the live mode, docs/live.md). The recorder
 /// is the traffic source the env sees during a window: reset() starts a window at the live
 /// source's current step without touching the live source (nothing reloads, rewinds or
-/// pauses), step() steps it and records what it yields. At the end of a window take()
+/// pauses), step() steps it and records what it yields. At the end of a window takeTrace()
 /// gives its trace, which TraceReplay replays exactly (UABS actions do not change traffic).
 ///
 /// Vehicle ids are the window's own, numbered in order of first appearance within the
@@ -43,8 +43,9 @@ class WindowRecorder final : public TrafficSource {
   /// The live source's view, with this window's ids translated to the live source's.
   LiveView* liveView() const override;
 
-  /// The window so far (frames 0..time()) as a trace.
-  Trace trace(std::string key, std::uint64_t sumo_seed) const;
+  /// The window so far (frames 0..time()) as a trace, moved out (not copied); the
+  /// recorder then starts a new window at the live source's current step, as reset() does.
+  Trace takeTrace(std::string key, std::uint64_t sumo_seed);
   /// The live source's id of a window id.
   VehicleId liveId(VehicleId id) const { return live_ids_.at(id); }
 

@@ -344,7 +344,6 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
         ++reloads;
         spdlog::warn("{}: the simulation was reloaded by another client (clock {} s -> {} s)", owner, before, sim_time);
         active.clear();
-        api->departedArrived(departed, arrived);
       }
       fillFrame();
     } catch (...) {
