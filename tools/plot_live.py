@@ -16,13 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from live_summary import load_run, per_300s  # noqa: E402
-
-
-def percentile(xs, q):
-    s = sorted(xs)
-    k = (len(s) - 1) * q
-    lo, hi = int(k), min(int(k) + 1, len(s) - 1)
-    return s[lo] + (s[hi] - s[lo]) * (k - lo)
+from plot_results import percentile  # noqa: E402
 
 
 def main(argv):

@@ -2,7 +2,6 @@
 #include "uabs/traffic/corridors.hpp"
 
 #include <algorithm>
-#include <unordered_map>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
@@ -11,7 +10,6 @@ namespace uabs::traffic {
 
 namespace {
 
-bool inside(const Area& a, const NetEdge& e) { return a.contains(e.start) && a.contains(e.end); }
 
 }  // namespace
 
@@ -32,20 +30,11 @@ std::vector<Corridor> pickCorridors(const NetInfo& net, const Router& route, con
                                     const Area& area) {
   const std::string where = (net.source.empty() ? std::string("net") : net.source) + ": conflicting corridors";
   if (!route) throw Error(where + ": no router given");
-  std::unordered_map<std::string, const NetEdge*> by_id;
-  std::vector<const NetEdge*> candidates;
-  for (const auto& e : net.edges) {
-    by_id.emplace(e.id, &e);
-    if (e.passenger && e.length_m > 0.0 && inside(area, e)) candidates.push_back(&e);
-  }
+  const AreaEdges edges(net, area);
+  const auto& candidates = edges.candidates();
   if (candidates.size() < 2) throw Error(where + ": fewer than two passenger edges lie inside the operating area");
   const auto routeOk = [&](const RouteFound& r) {
-    if (r.edges.empty()) return false;
-    if (!config.routes_inside_area) return true;
-    return std::all_of(r.edges.begin(), r.edges.end(), [&](const std::string& id) {
-      const auto it = by_id.find(id);
-      return it != by_id.end() && inside(area, *it->second);
-    });
+    return !r.edges.empty() && (!config.routes_inside_area || edges.routeInside(r));
   };
   Rng rng(config.corridor_seed);
   const auto n = static_cast<std::uint64_t>(candidates.size());
@@ -58,7 +47,7 @@ std::vector<Corridor> pickCorridors(const NetInfo& net, const Router& route, con
       if (a == b || (b->end - a->start).norm() < config.corridor_min_length_m) continue;
       const NetEdge* a_back = oppositeEdge(net, *a);
       const NetEdge* b_back = oppositeEdge(net, *b);
-      if (a_back == nullptr || b_back == nullptr || !inside(area, *a_back) || !inside(area, *b_back)) continue;
+      if (a_back == nullptr || b_back == nullptr || !a_back->inside(area) || !b_back->inside(area)) continue;
       Corridor k{route(a->id, b->id), route(b_back->id, a_back->id)};
       if (!routeOk(k.forward) || !routeOk(k.backward)) continue;
       out.push_back(std::move(k));

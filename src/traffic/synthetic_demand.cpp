@@ -19,7 +19,6 @@ std::string areaText(const Area& a) {
   return s.str();
 }
 
-bool inside(const Area& a, const NetEdge& e) { return a.contains(e.start) && a.contains(e.end); }
 
 /// The file format of a task stream.
 struct TaskStream {
@@ -32,6 +31,21 @@ struct TaskStream {
 
 }  // namespace
 
+AreaEdges::AreaEdges(const NetInfo& net, const Area& area) : area_(area) {
+  by_id_.reserve(net.edges.size());
+  for (const auto& e : net.edges) {
+    by_id_.emplace(e.id, &e);
+    if (e.passenger && e.length_m > 0.0 && e.inside(area)) candidates_.push_back(&e);
+  }
+}
+
+bool AreaEdges::routeInside(const RouteFound& r) const {
+  return std::all_of(r.edges.begin(), r.edges.end(), [&](const std::string& id) {
+    const auto it = by_id_.find(id);
+    return it != by_id_.end() && it->second->inside(area_);
+  });
+}
+
 SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, const SyntheticDemandConfig& config,
                                     std::uint64_t seed, int index, const std::vector<Corridor>* corridors) {
   if (!route) throw Error("synthetic demand: no router given");
@@ -40,13 +54,8 @@ SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, con
   if (!area.valid()) throw Error(where + ": operating area " + areaText(area) + " is empty");
   if (config.g_max < config.g_min || config.g_min < 1) throw Error(where + ": need 1 <= g_min <= g_max");
 
-  std::vector<const NetEdge*> candidates;
-  std::unordered_map<std::string, const NetEdge*> by_id;
-  by_id.reserve(net.edges.size());
-  for (const auto& e : net.edges) {
-    by_id.emplace(e.id, &e);
-    if (e.passenger && e.length_m > 0.0 && inside(area, e)) candidates.push_back(&e);
-  }
+  const AreaEdges edges(net, area);
+  const auto& candidates = edges.candidates();
   if (candidates.size() < 2)
     throw Error(where + ": fewer than two passenger edges lie inside the operating area " + areaText(area) +
                 " (the net boundary is " + areaText(net.boundary) + ")");
@@ -79,13 +88,7 @@ SyntheticTask generateSyntheticTask(const NetInfo& net, const Router& route, con
       if (from == to) continue;
       RouteFound r = route(from->id, to->id);
       if (r.edges.empty() || r.length_m < config.min_route_length_m) continue;
-      if (config.routes_inside_area) {
-        const bool ok = std::all_of(r.edges.begin(), r.edges.end(), [&](const std::string& id) {
-          const auto it = by_id.find(id);
-          return it != by_id.end() && inside(area, *it->second);
-        });
-        if (!ok) continue;
-      }
+      if (config.routes_inside_area && !edges.routeInside(r)) continue;
       v.from = from->id;
       v.to = to->id;
       v.edges = std::move(r.edges);

@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "uabs/core/config_fields.hpp"
@@ -32,6 +33,9 @@ struct NetEdge {
   Vec2 start = Vec2::Zero();  ///< first point of the edge's first lane shape
   Vec2 end = Vec2::Zero();    ///< last point
   bool passenger = true;      ///< some lane allows vClass passenger
+
+  /// Both ends inside `area`.
+  bool inside(const Area& area) const { return area.contains(start) && area.contains(end); }
 };
 
 /// What the generator needs to know about a net.
@@ -45,6 +49,22 @@ struct NetInfo {
 struct RouteFound {
   std::vector<std::string> edges;
   double length_m = 0.0;
+};
+
+/// The edges a ground user may start or end on: the net's passenger edges with both ends
+/// inside the operating area (the synthetic tasks and the conflicting corridors draw from
+/// them), and whether a route keeps inside the area.
+class AreaEdges {
+ public:
+  AreaEdges(const NetInfo& net, const Area& area);
+  const std::vector<const NetEdge*>& candidates() const noexcept { return candidates_; }
+  /// Every edge of `r` is an edge of the net inside the area.
+  bool routeInside(const RouteFound& r) const;
+
+ private:
+  Area area_;
+  std::vector<const NetEdge*> candidates_;
+  std::unordered_map<std::string, const NetEdge*> by_id_;
 };
 /// Finds a route from one edge to another; an empty `edges` means no route.
 using Router = std::function<RouteFound(const std::string& from, const std::string& to)>;
