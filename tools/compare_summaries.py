@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""Compares two run folders' results number for number, ignoring only wall times.
+"""Compares two run folders' results number for number, ignoring only wall and CPU times.
 
     python3 tools/compare_summaries.py RUN_A RUN_B
 
-Compares summary.json (every key but wall_seconds_per_pair), summary.md (every column
-but the last, the wall time per pair) and, for every (method, seed) pair, the packets,
+Compares summary.json (every key but the times per pair), summary.md (every column
+but the last two, the wall and CPU seconds per pair; a summary from before the CPU
+column has only the wall one) and, for every (method, seed) pair, the packets,
 returns, coverage and best episode of every task in tasks.jsonl. Exit 0 when equal.
 """
 import json
@@ -12,24 +13,30 @@ import os
 import sys
 
 
+TIMES = {"wall_seconds_per_pair", "seconds", "cpu_seconds", "cpu_seconds_per_pair", "heldout_cpu_seconds",
+         "heldout_cpu_seconds_per_pair"}
+
+
 def strip(x):
     if isinstance(x, dict):
-        return {k: strip(v) for k, v in x.items() if k not in ("wall_seconds_per_pair", "seconds")}
+        return {k: strip(v) for k, v in x.items() if k not in TIMES}
     if isinstance(x, list):
         return [strip(v) for v in x]
     return x
 
 
 def md_rows(path):
-    """summary.md's lines, the per-method table without its last column (wall s/pair)."""
-    rows, in_method_table = [], False
+    """summary.md's lines, the per-method table without its time columns (wall, CPU s/pair)."""
+    rows, times = [], 0
     with open(path) as f:
         for line in f:
             if line.strip().endswith("wall s/pair |"):
-                in_method_table = True
+                times = 1
+            elif line.strip().endswith("wall s/pair | CPU s/pair |"):
+                times = 2
             elif not line.strip():
-                in_method_table = False
-            rows.append("|".join(line.split("|")[:-2]) if in_method_table else line)
+                times = 0
+            rows.append("|".join(line.split("|")[:-1 - times]) if times else line)
     return rows
 
 

@@ -9,6 +9,7 @@
 
 #include "uabs/core/binary_io.hpp"
 #include "uabs/core/build_info.hpp"
+#include "uabs/core/cpu_time.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
@@ -33,10 +34,13 @@ struct Pair {
   std::uint64_t seed;
 };
 
-/// Runs all K tasks of one (seed, method) pair into its folder.
+/// Runs all K tasks of one (seed, method) pair into its folder. A pair runs on one thread
+/// (traffic was prepared before), so that thread's CPU time is the pair's cost.
 bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
              const Pair& pair, const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = threadCpuSeconds();
+  double heldout_cpu = 0.0;
   std::error_code ec;
   fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
   makeDirectories(folder);
@@ -72,12 +76,18 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
       writeVectorFile(folder / "init" / name, *outcome.theta0);
     }
     tasks.write(taskLine(o.context, task, outcome));
-    if (heldout != nullptr) heldout->afterTask(i, *method, pair.seed, *encoder, heldout_log);  // touches no learner state
+    if (heldout != nullptr) {
+      const double before = threadCpuSeconds();
+      heldout->afterTask(i, *method, pair.seed, *encoder, heldout_log);  // touches no learner state
+      heldout_cpu += threadCpuSeconds() - before;
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu = threadCpuSeconds() - cpu_start - heldout_cpu;
   if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
-  writeFileAtomic(folder / "done.json",
-                  config::Json{{"method", method->name()}, {"seed", pair.seed}, {"seconds", round3(seconds)}}.dump(2));
+  config::Json done{{"method", method->name()}, {"seed", pair.seed}, {"seconds", round3(seconds)}, {"cpu_seconds", round3(cpu)}};
+  if (heldout != nullptr) done["heldout_cpu_seconds"] = round3(heldout_cpu);
+  writeFileAtomic(folder / "done.json", done.dump(2));
   return true;
 }
 

@@ -148,7 +148,7 @@ Json summarize(const fs::path& out, int skip) {
   s["metric"] = "mean packets per episode (over the N episodes of a task), averaged over tasks";
   // per method: per seed: per task mean packets
   std::map<std::string, std::map<std::uint64_t, std::vector<double>>> curves;
-  std::map<std::string, std::vector<double>> wall;
+  std::map<std::string, std::vector<double>> wall, cpu, heldout_cpu;
   for (const auto& m : methods) {
     for (const auto& sd : seeds) {
       const fs::path folder = out / m.get<std::string>() / ("seed_" + std::to_string(sd.get<std::uint64_t>()));
@@ -156,6 +156,10 @@ Json summarize(const fs::path& out, int skip) {
       curves[m.get<std::string>()][sd.get<std::uint64_t>()] = readTaskMeans(folder / "tasks.jsonl");
       const Json done = config::loadJsonFile((folder / "done.json").string());
       wall[m.get<std::string>()].push_back(done.value("seconds", 0.0));
+      // Pairs run before the CPU time was recorded have none; the mean is over those that do.
+      if (done.contains("cpu_seconds")) cpu[m.get<std::string>()].push_back(done["cpu_seconds"].get<double>());
+      if (done.contains("heldout_cpu_seconds"))
+        heldout_cpu[m.get<std::string>()].push_back(done["heldout_cpu_seconds"].get<double>());
     }
   }
   auto metric = [&](const std::vector<double>& per_task, int from) {
@@ -176,6 +180,9 @@ Json summarize(const fs::path& out, int skip) {
     row["all_tasks"] = {{"mean", r3(mean(all))}, {"std", r3(stddev(all))}};
     row["tasks_from_skip"] = {{"mean", r3(mean(from))}, {"std", r3(stddev(from))}};
     row["wall_seconds_per_pair"] = r3(mean(wall[method]));
+    // The pair's own thread: the stream's episodes and updates, without the held-out evaluation.
+    row["cpu_seconds_per_pair"] = cpu[method].empty() ? Json(nullptr) : Json(r3(mean(cpu[method])));
+    if (!heldout_cpu[method].empty()) row["heldout_cpu_seconds_per_pair"] = r3(mean(heldout_cpu[method]));
     // per task curve over seeds
     std::size_t K = 0;
     for (const auto& [seed, per_task] : by_seed) K = std::max(K, per_task.size());
@@ -228,16 +235,21 @@ void writeSummary(const fs::path& out, int skip) {
   const Json s = summarize(out, skip);
   writeFileAtomic(out / "summary.json", s.dump(2) + "\n");
   std::ostringstream md;
-  md << "| method | seeds | packets/episode, tasks i >= " << skip << " | all tasks | ratio to greedy | wall s/pair |\n";
-  md << "|---|---|---|---|---|---|\n";
+  md << "| method | seeds | packets/episode, tasks i >= " << skip
+     << " | all tasks | ratio to greedy | wall s/pair | CPU s/pair |\n";
+  md << "|---|---|---|---|---|---|---|\n";
   for (const auto& [method, row] : s["methods"].items()) {
     char line[256];
     const Json ratio = row.value("ratio_to_greedy", Json(nullptr));
-    std::snprintf(line, sizeof line, "| %s | %d | %.2f +- %.2f | %.2f +- %.2f | %s | %.1f |\n", method.c_str(),
+    const Json cpu = row.value("cpu_seconds_per_pair", Json(nullptr));
+    char cpu_cell[32] = "-";
+    if (cpu.is_number()) std::snprintf(cpu_cell, sizeof cpu_cell, "%.1f", cpu.get<double>());
+    std::snprintf(line, sizeof line, "| %s | %d | %.2f +- %.2f | %.2f +- %.2f | %s | %.1f | %s |\n", method.c_str(),
                   row["seeds"].get<int>(), row["tasks_from_skip"]["mean"].get<double>(),
                   row["tasks_from_skip"]["std"].get<double>(), row["all_tasks"]["mean"].get<double>(),
                   row["all_tasks"]["std"].get<double>(), ratio.is_number() ? std::to_string(ratio.get<double>()).substr(0, 5).c_str() : "-",
-                  row["wall_seconds_per_pair"].get<double>());
+                  row["wall_seconds_per_pair"].get<double>(),
+                  cpu_cell);
     md << line;
   }
   if (!s["paired"].empty()) {

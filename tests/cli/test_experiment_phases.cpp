@@ -108,10 +108,10 @@ TEST(ExperimentPhases, PairsInAnyOrderThenSummarizeEqualOneRun) {
   ASSERT_EQ(summary.exit_code, 0) << summary.output;
   expectSameResults(plainRun(), out);
   // A complete run's summary.json has exactly the keys it always had, in their order, and
-  // is the plain run's text but for the wall times.
+  // is the plain run's text but for the wall and CPU times.
   auto text = [](const fs::path& run) {
     nlohmann::ordered_json s = nlohmann::ordered_json::parse(readText(run / "summary.json"));
-    for (auto& [method, row] : s["methods"].items()) row["wall_seconds_per_pair"] = 0;
+    for (auto& [method, row] : s["methods"].items()) row["wall_seconds_per_pair"] = row["cpu_seconds_per_pair"] = 0;
     return s;
   };
   const auto s = text(out);

@@ -95,6 +95,33 @@ TEST(Heldout, ChangesNoStreamResultNorTheStoreAndLogsEveryCell) {
   EXPECT_EQ(readText(off / "summary.md").find("unseen"), std::string::npos);
 }
 
+// A pair's cost is its own thread's CPU time, split into the stream and the held-out
+// evaluation: with two pairs running at once, each pair's CPU seconds stay within its wall
+// seconds (the process's CPU time would not), and the summary's per-method figure is the
+// pairs' mean.
+TEST(Heldout, CpuTimeIsThePairsOwnThread) {
+  const fs::path out = scratch("cpu");
+  service::runExperiment(small({"heldout.tasks=1", "heldout.after=[5]", "heldout.episodes=[0,2]",
+                                "experiment.workers=2", "experiment.seeds=[3,4]"}),
+                         out, {});
+  const json s = json::parse(readText(out / "summary.json"));
+  for (const std::string method : {"transfer", "comps"}) {
+    double sum = 0;
+    for (const int seed : {3, 4}) {
+      const json done = json::parse(readText(out / method / ("seed_" + std::to_string(seed)) / "done.json"));
+      const double cpu = done.at("cpu_seconds").get<double>();
+      const double heldout_cpu = done.at("heldout_cpu_seconds").get<double>();
+      EXPECT_GT(cpu, 0.0) << method;
+      EXPECT_GT(heldout_cpu, 0.0) << method;
+      EXPECT_LE(cpu + heldout_cpu, done.at("seconds").get<double>() + 0.002) << method << " seed " << seed;
+      sum += cpu;
+    }
+    EXPECT_NEAR(s["methods"][method].at("cpu_seconds_per_pair").get<double>(), sum / 2, 0.001) << method;
+    EXPECT_TRUE(s["methods"][method].contains("heldout_cpu_seconds_per_pair")) << method;
+  }
+  EXPECT_NE(readText(out / "summary.md").find("CPU s/pair"), std::string::npos);
+}
+
 TEST(Heldout, PositionsPastTheStreamAreRejected) {
   EXPECT_THROW(service::runExperiment(small({"heldout.tasks=1", "heldout.after=[6]"}), scratch("past"), {}),
                ConfigError);

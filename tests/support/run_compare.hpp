@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -50,12 +51,14 @@ inline std::string readText(const fs::path& file) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-/// Drops the keys that hold wall times (they differ from run to run).
+/// Drops the keys that hold wall or CPU times (they differ from run to run).
 inline json withoutWallTimes(json j) {
+  static const std::set<std::string> times{"wall_seconds_per_pair", "seconds", "cpu_seconds", "cpu_seconds_per_pair",
+                                           "heldout_cpu_seconds", "heldout_cpu_seconds_per_pair"};
   if (j.is_object()) {
     json out = json::object();
     for (auto& [k, v] : j.items())
-      if (k != "wall_seconds_per_pair" && k != "seconds") out[k] = withoutWallTimes(v);
+      if (!times.count(k)) out[k] = withoutWallTimes(v);
     return out;
   }
   if (j.is_array())

@@ -3,16 +3,17 @@
 
     compare_runs.py RUN_A RUN_B
 
-summary.json must be equal except for the wall times ("wall_seconds_per_pair"), and every
-pair's tasks.jsonl and episodes.jsonl equal line by line except for the keys "seconds"
-(wall time of a task or a meta-update). Exit status 0 when equal, 1 with the first
+summary.json must be equal except for the wall and CPU times ("wall_seconds_per_pair",
+"cpu_seconds_per_pair", ...), and every pair's tasks.jsonl and episodes.jsonl equal line by
+line except for the keys "seconds" (wall time of a task or a meta-update). Exit status 0 when equal, 1 with the first
 differences on stderr.
 """
 import json
 import sys
 from pathlib import Path
 
-RUN_SPECIFIC = {"wall_seconds_per_pair", "seconds"}
+RUN_SPECIFIC = {"wall_seconds_per_pair", "seconds", "cpu_seconds", "cpu_seconds_per_pair", "heldout_cpu_seconds",
+                "heldout_cpu_seconds_per_pair"}
 
 
 def strip(value):
