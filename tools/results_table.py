@@ -11,9 +11,14 @@ Prints three Markdown tables, one row per run, in the order given:
      learner, and CoMPS minus transfer with its sign-flip p;
   3. within-task adaptation: packets of episodes 1-5 and 46-50 (first and last five of
      N = 50) of tasks i >= skip per learner, mean over tasks and seeds (episodes.jsonl);
-  4. time: wall seconds per (seed, method) pair per learner (summary.json), and the run's
-     whole-process CPU and wall seconds (process_cpu.txt in the run folder, when present:
-     "cpu_s=... wall_s=...", sampled from /proc while the run went).
+  4. cost: CPU seconds per (seed, method) pair per learner, the pair's own thread
+     (summary.json cpu_seconds_per_pair: the stream's episodes and updates; and
+     heldout_cpu_seconds_per_pair: the held-out evaluation), and wall seconds per pair.
+
+  --cpu SCENARIO/ENCODER=COST_DIR takes a row's CPU seconds from COST_DIR instead: a run of
+  the same configuration on fewer seeds or methods (for runs made before the CPU time was
+  recorded). Each of its pairs must have the results of the same pair in RUN_DIR, task by
+  task and held-out cell by cell, or the script stops: the CPU time is then of the same work.
 """
 import json
 import os
@@ -50,8 +55,50 @@ def early_late(run_dir, method, skip, summary):
     return (sum(first) / len(first), sum(last) / len(last)) if first and last else None
 
 
+TASK_KEYS = ("task", "packets", "returns", "coverage", "best_episode", "mean_packets")
+
+
+def jsonl(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def same_work(run_dir, cost_dir):
+    """Stops unless every pair of cost_dir has run_dir's results for that pair. Returns the
+    number of pairs compared."""
+    pairs = 0
+    for method in LEARNERS:
+        folder = os.path.join(cost_dir, method)
+        if not os.path.isdir(folder):
+            continue
+        for seed in sorted(os.listdir(folder)):
+            a, b = os.path.join(run_dir, method, seed), os.path.join(folder, seed)
+            if not os.path.exists(os.path.join(b, "done.json")):
+                continue
+            for name, keys in (("tasks.jsonl", TASK_KEYS), ("heldout.jsonl", None)):
+                if not os.path.exists(os.path.join(b, name)):
+                    continue
+                la, lb = (jsonl(os.path.join(x, name)) if os.path.exists(os.path.join(x, name)) else None for x in (a, b))
+                if keys:
+                    la, lb = ([{k: l[k] for k in keys} for l in ls] if ls is not None else None for ls in (la, lb))
+                if la != lb:
+                    sys.exit("%s: %s/%s/%s differs from %s: not the same work" % (cost_dir, method, seed, name, run_dir))
+            pairs += 1
+    if pairs == 0:
+        sys.exit("%s: no finished learner pair" % cost_dir)
+    return pairs
+
+
 def main():
-    runs = [a.split("=", 1) for a in sys.argv[1:]]
+    args, cpu_dirs = sys.argv[1:], {}
+    while "--cpu" in args:
+        i = args.index("--cpu")
+        if i + 1 >= len(args) or "=" not in args[i + 1]:
+            sys.exit(__doc__)
+        label, d = args[i + 1].split("=", 1)
+        cpu_dirs[label] = d
+        del args[i:i + 2]
+    runs = [a.split("=", 1) for a in args]
     if not runs or any(len(r) != 2 for r in runs):
         sys.exit(__doc__)
     summaries = [(label, d, load(os.path.join(d, "summary.json"))) for label, d in runs]
@@ -93,20 +140,29 @@ def main():
             cells.append("%.0f / %.0f" % e if e else "-")
         print("| %s | %s |" % (label, " | ".join(cells)))
 
-    print("\n| scenario / encoder | wall s/pair: CoMPS | transfer RL | conventional RL | CoMPS / transfer | "
-          "whole run: CPU s | wall s |")
-    print("|---|---|---|---|---|---|---|")
+    print("\n| scenario / encoder | CPU s/pair: CoMPS | transfer RL | conventional RL | CoMPS / transfer | "
+          "held-out evaluation CPU s/pair: CoMPS | transfer RL | conventional RL | pairs timed | wall s/pair: CoMPS | transfer RL |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for label, d, s in summaries:
         m = s["methods"]
-        cells = ["%.1f" % m[k]["wall_seconds_per_pair"] if k in m else "-" for k in LEARNERS]
-        cells.append("%.0f x" % (m["comps"]["wall_seconds_per_pair"] / m["transfer"]["wall_seconds_per_pair"])
-                     if "comps" in m and "transfer" in m else "-")
-        cpu = wall = "-"
-        path = os.path.join(d, "process_cpu.txt")
-        if os.path.exists(path):
-            kv = dict(x.split("=") for x in open(path).read().split())
-            cpu, wall = kv["cpu_s"], kv["wall_s"]
-        print("| %s | %s | %s | %s |" % (label, " | ".join(cells), cpu, wall))
+        timed = "all" if any(m.get(k, {}).get("cpu_seconds_per_pair") for k in LEARNERS) else "-"
+        if label in cpu_dirs:
+            timed = "%d (%s)" % (same_work(d, cpu_dirs[label]), os.path.basename(os.path.normpath(cpu_dirs[label])))
+            c = load(os.path.join(cpu_dirs[label], "summary.json"))["methods"]
+        else:
+            c = m
+
+        def cell(k, key):
+            v = c.get(k, {}).get(key)
+            return "%.1f" % v if v is not None else "-"
+
+        cpu = [cell(k, "cpu_seconds_per_pair") for k in LEARNERS]
+        ratio = ("%.0f x" % (c["comps"]["cpu_seconds_per_pair"] / c["transfer"]["cpu_seconds_per_pair"])
+                 if c.get("comps", {}).get("cpu_seconds_per_pair") and c.get("transfer", {}).get("cpu_seconds_per_pair")
+                 else "-")
+        held = [cell(k, "heldout_cpu_seconds_per_pair") for k in LEARNERS]
+        wall = ["%.1f" % m[k]["wall_seconds_per_pair"] if k in m else "-" for k in ("comps", "transfer")]
+        print("| %s | %s |" % (label, " | ".join(cpu + [ratio] + held + [timed] + wall)))
 
 
 if __name__ == "__main__":
