@@ -3,7 +3,7 @@
 
   plot_results.py RUN_DIR --out PREFIX [--title T] [--rollouts 0,10,25,49]
       PREFIX_packets.png       packets per episode (mean over the N episodes of task i)
-                               versus i, mean and std band over seeds, one line per method,
+                               versus i, mean over seeds with a 10th-90th percentile band, one line per method,
                                reference policies dashed; above it, the initial trajectory
                                from CoMPS's theta_i^0 for a few i (the paper's Fig. 3 / 4)
   plot_results.py RUN_DIR --out PREFIX --trajectory METHOD:SEED:TASK [--net NET.xml[.gz]]
