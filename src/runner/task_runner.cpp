@@ -32,7 +32,7 @@ class Pacer final : public env::StepObserver {
 TaskRunner::TaskRunner(TaskRunnerOptions options)
     : o_(std::move(options)),
       episodes_(o_.episodes_file, o_.context, o_.trajectories, o_.episodes),
-      sink_(episodes_, o_.progress, "", o_.episodes) {
+      sink_(episodes_, o_.progress, o_.context.method, o_.episodes) {
   if (o_.steps_file) steps_ = std::make_unique<StepLog>(*o_.steps_file, o_.context);
 }
 

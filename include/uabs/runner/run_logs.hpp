@@ -53,12 +53,12 @@ class EpisodeLog final : public learn::EpisodeSink {
 };
 
 /// Passes every episode on to `inner` and reports it on the progress line as
-/// "<label> episode n/N packets P" (label e.g. "comps s3 task 12/50").
+/// "<label> episode n/N packets P" (label e.g. "comps s3 task 12/50"), timed under `key`
+/// (the method, as in Progress::expect) for the ETA.
 class ProgressSink final : public learn::EpisodeSink {
  public:
-  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string label, int episodes)
-      : inner_(inner), progress_(progress), label_(std::move(label)), episodes_(episodes),
-        key_(label_.substr(0, label_.find(' '))) {}
+  ProgressSink(learn::EpisodeSink& inner, Progress* progress, std::string key, int episodes)
+      : inner_(inner), progress_(progress), episodes_(episodes), key_(std::move(key)) {}
   void setLabel(std::string label) { label_ = std::move(label); }
   void onEpisode(const learn::EpisodeRecord& record) override;
 
@@ -67,7 +67,7 @@ class ProgressSink final : public learn::EpisodeSink {
   Progress* progress_;
   std::string label_;
   int episodes_;
-  std::string key_;  ///< the method: the label's first word
+  std::string key_;  ///< the method
   std::chrono::steady_clock::time_point last_{};
   bool timed_ = false;
 };
