@@ -198,8 +198,8 @@ def plot_packets(run_dir, out, title, rollouts):
             ax_main.fill_between(xs, spread[0], spread[1], color=info["colour"], alpha=0.18, linewidth=0)
     ax_main.set_xlabel("task index i")
     ax_main.set_ylabel("packets per episode (mean over N = %d episodes)" % summary["episodes"])
-    ax_main.text(0.0, -0.13, "lines: mean over seeds; bands: 10th to 90th percentile over seeds",
-                 transform=ax_main.transAxes, fontsize=7, color="0.35")
+    ax_main.text(1.01, 0.0, "lines: mean over seeds\nbands: 10th to 90th\npercentile over seeds",
+                 transform=ax_main.transAxes, fontsize=7, color="0.35", va="bottom")
     ax_main.grid(alpha=0.3)
     ax_main.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     if title:
