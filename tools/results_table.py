@@ -65,8 +65,8 @@ def jsonl(path):
 
 def same_work(run_dir, cost_dir):
     """Stops unless every pair of cost_dir has run_dir's results for that pair. Returns the
-    number of pairs compared."""
-    pairs = 0
+    seeds of the pairs compared."""
+    seeds = set()
     for method in LEARNERS:
         folder = os.path.join(cost_dir, method)
         if not os.path.isdir(folder):
@@ -83,10 +83,10 @@ def same_work(run_dir, cost_dir):
                     la, lb = ([{k: l[k] for k in keys} for l in ls] if ls is not None else None for ls in (la, lb))
                 if la != lb:
                     sys.exit("%s: %s/%s/%s differs from %s: not the same work" % (cost_dir, method, seed, name, run_dir))
-            pairs += 1
-    if pairs == 0:
+            seeds.add(int(seed[len("seed_"):]))
+    if not seeds:
         sys.exit("%s: no finished learner pair" % cost_dir)
-    return pairs
+    return sorted(seeds)
 
 
 def main():
@@ -141,13 +141,13 @@ def main():
         print("| %s | %s |" % (label, " | ".join(cells)))
 
     print("\n| scenario / encoder | CPU s/pair: CoMPS | transfer RL | conventional RL | CoMPS / transfer | "
-          "held-out evaluation CPU s/pair: CoMPS | transfer RL | conventional RL | pairs timed | wall s/pair: CoMPS | transfer RL |")
+          "held-out evaluation CPU s/pair: CoMPS | transfer RL | conventional RL | seeds timed | wall s/pair: CoMPS | transfer RL |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for label, d, s in summaries:
         m = s["methods"]
         timed = "all" if any(m.get(k, {}).get("cpu_seconds_per_pair") for k in LEARNERS) else "-"
         if label in cpu_dirs:
-            timed = "%d (%s)" % (same_work(d, cpu_dirs[label]), os.path.basename(os.path.normpath(cpu_dirs[label])))
+            timed = "%s (%s)" % (", ".join(map(str, same_work(d, cpu_dirs[label]))), cpu_dirs[label])
             c = load(os.path.join(cpu_dirs[label], "summary.json"))["methods"]
         else:
             c = m
