@@ -479,6 +479,33 @@ TEST(SumoDefault, HungServerIsKilledByTheStepTimeout) {
   EXPECT_LT(waited, 8.0);
 }
 
+/// Embedded libsumo cannot be interrupted: a call that does not return within its timeout
+/// ends the process with kEmbeddedHangExitStatus and a message naming the call and the
+/// keys. The slow call is real: SUMO loading a net much larger than the timeout allows.
+TEST(SumoDefaultDeathTest, EmbeddedCallThatDoesNotReturnInTimeEndsTheProcess) {
+  TempDir out;
+  const std::string netgenerate = sumo_detail::findExecutable("netgenerate");
+  if (netgenerate.empty()) GTEST_SKIP() << "netgenerate (package sumo) not installed";
+  const std::string net = out.str() + "/big.net.xml";
+  {
+    sumo_detail::ServerProcess gen(netgenerate, {"--grid", "--grid.number", "60", "--grid.length", "100", "-o", net},
+                                   out.str(), out.str() + "/netgenerate.log");
+    gen.stop(std::chrono::milliseconds(120000));
+    ASSERT_TRUE(std::filesystem::exists(net)) << gen.logTail();
+  }
+  std::ofstream(out.str() + "/big.sumocfg") << "<configuration><input><net-file value=\"big.net.xml\"/></input>"
+                                               "<time><end value=\"100\"/></time></configuration>\n";
+  auto c = onScenario(out.str() + "/big.sumocfg", out.str());
+  c.sumo.connect_timeout_s = 0.1;  // loading this net takes seconds
+  c.sumo.step_timeout_s = 0.1;
+  EXPECT_EXIT(
+      {
+        SumoTraffic s(c);
+        s.reset(0);
+      },
+      ::testing::ExitedWithCode(kEmbeddedHangExitStatus), "did not finish the start within 0.1 s \\(sumo.step_timeout_s");
+}
+
 TEST(SumoDefault, ConnectToNothingTimesOut) {
   TempDir out;
   auto c = onScenario(defaultScenario(), out.str(), SumoBackend::Traci);

@@ -43,6 +43,11 @@
 
 namespace uabs::traffic {
 
+/// Exit status of a process whose embedded SUMO (libsumo) call did not return within
+/// sumo.step_timeout_s (the start: connect_timeout_s): libsumo cannot be interrupted, so the
+/// watchdog ends the process (docs/sumo.md, "Hangs"). TraCI sources fail the call instead.
+inline constexpr int kEmbeddedHangExitStatus = 4;
+
 /// Live SUMO traffic. The ground users are the scenario's own vehicles selected by the
 /// penetration rate plus the demand's vehicles; every other vehicle is background
 /// traffic. Time t = 0 is `warmup_s` after the scenario's begin; each step() advances

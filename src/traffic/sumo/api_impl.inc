@@ -21,7 +21,13 @@
 #ifdef LIBTRACI
 #include "traci_connection.hpp"
 #else
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "process.hpp"
 #include "stderr_capture.hpp"
+#include "uabs/traffic/sumo_traffic.hpp"
 #endif
 
 namespace uabs::traffic::sumo_detail {
@@ -64,7 +70,13 @@ class ApiImpl final : public Api {
 #else
   explicit ApiImpl(const Connection& c) : traci_(c), c_(c) {}
 #endif
-  ~ApiImpl() override { close(); }
+  ~ApiImpl() override {
+    close();
+#ifndef LIBTRACI
+    watchdog_.disarm();
+    if (stderr_fd_ >= 0) ::close(stderr_fd_);
+#endif
+  }
 
   void open(const std::vector<std::string>& args) override {
 #ifndef LIBTRACI
@@ -331,13 +343,32 @@ class ApiImpl final : public Api {
 #ifdef LIBTRACI
     traci_.arm(seconds, what);
 #else
-    (void)seconds;
-    (void)what;
+    // libsumo runs on the caller's thread and a call into it cannot be interrupted: a call
+    // that does not return in time ends the process, which leaves its state as a kill -9
+    // would (every uabs state folder survives that, and a restart resumes).
+    std::string text = c_.owner + ": embedded SUMO (libsumo) did not finish " + what + " within " + numberText(seconds) +
+                       " s (sumo.step_timeout_s / connect_timeout_s); a libsumo call cannot be interrupted, so uabs "
+                       "exits with status " + std::to_string(kEmbeddedHangExitStatus) +
+                       "; its state is as after kill -9 and a restart resumes\n";
+    // The process's own stderr: during a start, fd 2 is SUMO's captured stderr.
+    if (stderr_fd_ < 0) stderr_fd_ = ::dup(STDERR_FILENO);
+    watchdog_.arm(
+        seconds,
+        [text = std::move(text), fd = stderr_fd_ >= 0 ? stderr_fd_ : STDERR_FILENO] {
+          // write(2) and _exit(2) only: the stuck thread may hold the allocator's or the
+          // logger's locks, so nothing here may wait for them.
+          const ssize_t written = ::write(fd, text.data(), text.size());
+          (void)written;
+          ::_exit(kEmbeddedHangExitStatus);
+        },
+        what);
 #endif
   }
   void disarm() override {
 #ifdef LIBTRACI
     traci_.disarm();
+#else
+    watchdog_.disarm();
 #endif
   }
 
@@ -446,6 +477,10 @@ class ApiImpl final : public Api {
   bool sub_seen_ = false;   ///< clock values have come from the subscription before
 #endif
 
+#ifndef LIBTRACI
+  Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
+  int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
+#endif
   Connection c_;
   bool open_ = false;
   std::string captured_;  // SUMO's stderr of a failed embedded start
