@@ -8,11 +8,6 @@
 
 namespace uabs::traffic {
 
-namespace {
-
-
-}  // namespace
-
 const NetEdge* oppositeEdge(const NetInfo& net, const NetEdge& e) {
   const NetEdge* best = nullptr;
   double best_d = 2.0 * kOppositeTolerance_m;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <sstream>
-#include <unordered_map>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
@@ -18,7 +17,6 @@ std::string areaText(const Area& a) {
   s << "[" << a.x_min << ", " << a.x_max << "] x [" << a.y_min << ", " << a.y_max << "] m";
   return s.str();
 }
-
 
 /// The file format of a task stream.
 struct TaskStream {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <set>
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/traffic/corridors.hpp"
@@ -161,16 +162,6 @@ TEST(SyntheticDemand, JsonRoundTripAndErrorsNameTheField) {
   EXPECT_TRUE(ok.vehicles.at(0).edges.empty());
 }
 
-/// FNV-1a of a string (a fixed hash, unlike std::hash).
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 TEST(SyntheticDemand, DefaultTasksFileIsTheOneBeforeCorridors) {
   // The bytes of the tasks file the generator wrote before the corridor option existed
   // (commit 440c9ed, this grid, 50 tasks from seed 99): corridors = 0 must not change them.
@@ -184,7 +175,7 @@ TEST(SyntheticDemand, DefaultTasksFileIsTheOneBeforeCorridors) {
   bytes << in.rdbuf();
   std::filesystem::remove(file);
   EXPECT_EQ(bytes.str().size(), 335112u);
-  EXPECT_EQ(fnv1a(bytes.str()), 17777601282471214411ULL);
+  EXPECT_EQ(fnv1a64(bytes.str()), 8019312969092183381ULL);  // core's FNV-1a of those bytes
 }
 
 /// "x1y1_x2y2" -> "x2y2_x1y1": the opposite street of the grid.
@@ -220,7 +211,6 @@ TEST(SyntheticDemand, ConflictingTasksDriveOneCorridorInAlternatingDirections) {
   const auto other = generateSyntheticTasks(g.net, g.router(), cfg, 2, 7);
   EXPECT_EQ(other[0].demand.vehicles.front().edges, a.edges);
   EXPECT_NE(config::toJson(other[0]).dump(), config::toJson(tasks[0]).dump());
-  cfg.corridor_seed = 2;
   bool moved = false;
   for (std::uint64_t s = 2; s < 12 && !moved; ++s) {
     cfg.corridor_seed = s;
