@@ -24,6 +24,9 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare_summaries import task_lines  # noqa: E402
+
 LEARNERS = ["comps", "transfer", "conventional"]
 
 
@@ -55,35 +58,24 @@ def early_late(run_dir, method, skip, summary):
     return (sum(first) / len(first), sum(last) / len(last)) if first and last else None
 
 
-TASK_KEYS = ("task", "packets", "returns", "coverage", "best_episode", "mean_packets")
-
-
 def jsonl(path):
     with open(path) as f:
         return [json.loads(line) for line in f if line.strip()]
 
 
 def same_work(run_dir, cost_dir):
-    """Stops unless every pair of cost_dir has run_dir's results for that pair. Returns the
-    seeds of the pairs compared."""
-    seeds = set()
-    for method in LEARNERS:
-        folder = os.path.join(cost_dir, method)
-        if not os.path.isdir(folder):
+    """Stops unless every finished learner pair of cost_dir has run_dir's results for that
+    pair: its tasks (compare_summaries.task_lines) and its held-out cells. Returns the seeds
+    of the pairs compared."""
+    main_tasks, seeds = task_lines(run_dir), set()
+    for (method, seed), lines in task_lines(cost_dir).items():
+        if method not in LEARNERS or not os.path.exists(os.path.join(cost_dir, method, seed, "done.json")):
             continue
-        for seed in sorted(os.listdir(folder)):
-            a, b = os.path.join(run_dir, method, seed), os.path.join(folder, seed)
-            if not os.path.exists(os.path.join(b, "done.json")):
-                continue
-            for name, keys in (("tasks.jsonl", TASK_KEYS), ("heldout.jsonl", None)):
-                if not os.path.exists(os.path.join(b, name)):
-                    continue
-                la, lb = (jsonl(os.path.join(x, name)) if os.path.exists(os.path.join(x, name)) else None for x in (a, b))
-                if keys:
-                    la, lb = ([{k: l[k] for k in keys} for l in ls] if ls is not None else None for ls in (la, lb))
-                if la != lb:
-                    sys.exit("%s: %s/%s/%s differs from %s: not the same work" % (cost_dir, method, seed, name, run_dir))
-            seeds.add(int(seed[len("seed_"):]))
+        held = [os.path.join(d, method, seed, "heldout.jsonl") for d in (run_dir, cost_dir)]
+        same_held = not os.path.exists(held[1]) or (os.path.exists(held[0]) and jsonl(held[0]) == jsonl(held[1]))
+        if lines != main_tasks.get((method, seed)) or not same_held:
+            sys.exit("%s: %s/%s differs from %s: not the same work" % (cost_dir, method, seed, run_dir))
+        seeds.add(int(seed[len("seed_"):]))
     if not seeds:
         sys.exit("%s: no finished learner pair" % cost_dir)
     return sorted(seeds)
