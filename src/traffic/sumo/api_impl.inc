@@ -23,8 +23,6 @@
 #else
 #include <unistd.h>
 
-#include <cstdio>
-
 #include "process.hpp"
 #include "stderr_capture.hpp"
 #include "uabs/traffic/sumo_traffic.hpp"
@@ -344,24 +342,11 @@ class ApiImpl final : public Api {
     traci_.arm(seconds, what);
 #else
     // libsumo runs on the caller's thread and a call into it cannot be interrupted: a call
-    // that does not return in time ends the process, which leaves its state as a kill -9
-    // would (every uabs state folder survives that, and a restart resumes).
-    std::string text = c_.owner + ": embedded SUMO (libsumo) did not finish " + what + " within " + numberText(seconds) +
-                       " s (sumo.step_timeout_s / connect_timeout_s); a libsumo call cannot be interrupted, so uabs "
-                       "exits with status " + std::to_string(kEmbeddedHangExitStatus) +
-                       "; its state is as after kill -9 and a restart resumes\n";
-    // The process's own stderr: during a start, fd 2 is SUMO's captured stderr.
-    if (stderr_fd_ < 0) stderr_fd_ = ::dup(STDERR_FILENO);
-    watchdog_.arm(
-        seconds,
-        [text = std::move(text), fd = stderr_fd_ >= 0 ? stderr_fd_ : STDERR_FILENO] {
-          // write(2) and _exit(2) only: the stuck thread may hold the allocator's or the
-          // logger's locks, so nothing here may wait for them.
-          const ssize_t written = ::write(fd, text.data(), text.size());
-          (void)written;
-          ::_exit(kEmbeddedHangExitStatus);
-        },
-        what);
+    // that does not return in time ends the process (hangExit), which leaves its state as a
+    // kill -9 would (every uabs state folder survives that, and a restart resumes). Armed
+    // every step: nothing is built here but what the watchdog keeps.
+    if (stderr_fd_ < 0) stderr_fd_ = ::dup(STDERR_FILENO);  // fd 2 is SUMO's capture during a start
+    watchdog_.arm(seconds, [this] { hangExit(); }, what);
 #endif
   }
   void disarm() override {
@@ -478,6 +463,21 @@ class ApiImpl final : public Api {
 #endif
 
 #ifndef LIBTRACI
+  /// The watchdog's action, on its own thread: the message on the process's own stderr,
+  /// then _exit. It allocates only in that thread's own malloc arena, and takes no lock the
+  /// stuck thread could hold but the watchdog's own (free while the action runs).
+  void hangExit() const {
+    const std::string text = c_.owner + ": embedded SUMO (libsumo) did not finish " + watchdog_.what() + " within " +
+                             numberText(watchdog_.seconds()) +
+                             " s (sumo.step_timeout_s / connect_timeout_s); a libsumo call cannot be interrupted, so "
+                             "uabs exits with status " +
+                             std::to_string(kEmbeddedHangExitStatus) +
+                             "; its state is as after kill -9 and a restart resumes\n";
+    const ssize_t written = ::write(stderr_fd_ >= 0 ? stderr_fd_ : STDERR_FILENO, text.data(), text.size());
+    (void)written;
+    ::_exit(kEmbeddedHangExitStatus);  // no destructors: the stuck thread is inside libsumo
+  }
+
   Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
   int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
 #endif

@@ -313,6 +313,7 @@ Watchdog::~Watchdog() {
 }
 
 void Watchdog::arm(double seconds, std::function<void()> action, std::string what) {
+  bool wake = false;
   {
     std::lock_guard lock(mutex_);
     deadline_ = std::chrono::steady_clock::now() +
@@ -321,8 +322,11 @@ void Watchdog::arm(double seconds, std::function<void()> action, std::string wha
     what_ = std::move(what);
     seconds_ = seconds;
     fired_ = false;
+    // The thread only needs waking when it would sleep past the new deadline; re-arming
+    // every step with a later deadline (the usual case) then costs no thread switch.
+    wake = *deadline_ < sleeping_until_;
   }
-  cv_.notify_all();
+  if (wake) cv_.notify_all();
 }
 
 void Watchdog::disarm() {
@@ -349,10 +353,13 @@ void Watchdog::loop() {
   std::unique_lock lock(mutex_);
   while (!quit_) {
     if (!deadline_) {
+      sleeping_until_ = std::chrono::steady_clock::time_point::max();
       cv_.wait(lock);
       continue;
     }
+    // A deadline moved later (disarm, arm again) is found when the earlier one passes.
     const auto deadline = *deadline_;
+    sleeping_until_ = deadline;
     if (cv_.wait_until(lock, deadline) == std::cv_status::timeout && deadline_ && *deadline_ == deadline && !quit_) {
       deadline_.reset();
       fired_ = true;

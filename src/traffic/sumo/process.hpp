@@ -90,6 +90,8 @@ class Watchdog {
   double seconds_ = 0.0;
   bool fired_ = false;
   bool quit_ = false;
+  /// When the thread wakes by itself next (max: not before a notify).
+  std::chrono::steady_clock::time_point sleeping_until_ = std::chrono::steady_clock::time_point::max();
   std::thread thread_;
 };
 
