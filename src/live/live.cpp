@@ -2,26 +2,24 @@
 // the learner thread (live_learner.hpp) turns into tasks.
 #include "uabs/live/live.hpp"
 
-#include <algorithm>
 #include <chrono>
-#include <ostream>
 #include <spdlog/spdlog.h>
-#include <thread>
 
 #include "learner_set.hpp"
 #include "live_learner.hpp"
+#include "live_lines.hpp"
 #include "live_settings.hpp"
-#include "uabs/core/build_info.hpp"
 #include "uabs/core/error.hpp"
-#include "uabs/core/progress.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/runner/live_view_observer.hpp"
+#include "uabs/runner/pacer.hpp"
 #include "uabs/runner/run_logs.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/service/state_lock.hpp"
 #include "uabs/traffic/sumo_traffic.hpp"
 #include "uabs/traffic/window_recorder.hpp"
+#include "window_cut.hpp"
 #include "window_stats.hpp"
 
 namespace uabs::live {
@@ -40,251 +38,300 @@ env::EpisodeSeeds liveSeeds(std::uint64_t seed, int w, std::uint64_t sumo_seed) 
   return {deriveSeed(base, 1), sumo_seed, deriveSeed(base, 2)};
 }
 
-/// The end of a run: why, and whether the learner may finish what is queued.
-struct Ending {
-  std::string cause;    ///< windows, simulation_end, server_closed, stopped, sumo_failed, learner_failed
-  std::string message;
-  bool drain = true;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// <state>/live: its two logs of the loop (and methods.json).
+struct RunFiles {
+  fs::path logs;
+  JsonlWriter run;
+  JsonlWriter windows;
 };
+
+RunFiles openRunFiles(const fs::path& state, const service::LiveConfig& live) {
+  RunFiles f;
+  f.logs = state / "live";
+  makeDirectories(f.logs);
+  f.run = JsonlWriter(f.logs / "run.jsonl");
+  f.windows = JsonlWriter(f.logs / "windows.jsonl");
+  service::writeMethodsFile(f.logs / "methods.json", liveMethods(live));
+  return f;
+}
+
+/// The learners as the last committed window left them, the windows flown but not
+/// learned, and where the stream resumes.
+struct Learners {
+  std::unique_ptr<env::StateEncoder> encoder;
+  std::unique_ptr<LearnerSet> set;
+  int learned = 0;        ///< windows in the checkpoint
+  int last_learned = -1;  ///< the checkpoint's last window
+  std::vector<WindowTask> pending;
+  ResumePoint resume;
+};
+
+Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
+  Learners l;
+  const auto checkpoint = service::currentCheckpoint(state);
+  service::restoreStore(state, checkpoint);
+  l.encoder = service::makeConfiguredEncoder(s.config);
+  l.set = std::make_unique<LearnerSet>(s.config, s.seed, l.encoder->dim(), state / "store");
+  if (checkpoint) service::loadCheckpoint(*checkpoint, *l.set);
+  l.learned = checkpoint ? checkpoint->tasks_done : 0;
+  l.last_learned = checkpoint ? checkpoint->last_seq : -1;
+  l.pending = pendingWindows(state / "windows", l.last_learned);
+  l.resume = resumePoint(state, l.last_learned, l.pending);
+  return l;
+}
+
+/// The simulation: the injected one, else SUMO as the options ask (launch mode
+/// fast-forwards a restarted stream to where it stopped: `warmup_s`).
+std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const LiveOptions& o, double warmup_s) {
+  if (o.traffic) return o.traffic(warmup_s);
+  return std::make_unique<traffic::SumoTraffic>(liveTraffic(s, o, warmup_s));
+}
+
+/// The loop over windows once the simulation runs: fly a window, log it, hand it to the
+/// learner, until an ending.
+class LiveLoop {
+ public:
+  LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l, traffic::LiveTraffic& source,
+           const traffic::LiveFacts& facts);
+  LiveResult run();
+
+ private:
+  std::optional<Ending> beforeWindow();
+  Flight fly(int w);
+  void step(env::EpisodeStepper& stepper, CutState& state, WindowStats& stats);
+  void readAfterStep(CutState& state, const env::EpisodeStepper& stepper);
+  WindowTask windowTask(int w, const env::TaskParams& p, const env::EpisodeSeeds& seeds, double sim_begin) const;
+  void commit(Flight& f);
+  LiveResult end(const Ending& ending);
+
+  const LiveOptions& o_;
+  const LiveSettings& s_;
+  const service::LiveConfig& live_;
+  RunFiles& files_;
+  Learners& l_;
+  traffic::LiveTraffic& source_;
+  const traffic::LiveFacts facts_;
+  const Area area_;
+  env::TaskParams params_;
+  std::unique_ptr<env::Actor> actor_;
+  int version_;
+  std::atomic<bool> never_{false};
+  std::unique_ptr<LiveLearner> learner_;
+  traffic::WindowRecorder recorder_;
+  std::unique_ptr<service::StepLog> steps_;
+  service::LiveViewObserver view_;
+  Vec2 position_;
+  double elapsed_;
+  const std::optional<double> end_time_;
+  Clock::time_point run_start_;
+  std::optional<service::Pacer> pacer_;
+  long long paced_steps_ = 0;
+  WindowStats run_stats_;  ///< every step of this run: latency over the whole run
+  int reloads_seen_;
+  LiveResult result_;
+};
+
+Area operatingArea(const traffic::LiveTraffic& source, const service::LiveConfig& live) {
+  return centredArea(source.area(), live.area_size);
+}
+
+Vec2 startPosition(const ResumePoint& resume, const Area& area) {
+  if (resume.position && area.contains(*resume.position)) return *resume.position;
+  return Vec2(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
+}
+
+LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
+                   traffic::LiveTraffic& source, const traffic::LiveFacts& facts)
+    : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
+      area_(operatingArea(source, s.config.live)), params_(s.config.task), version_(l.learned),
+      recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
+      end_time_(source.endTime()), reloads_seen_(source.reloads()) {
+  params_.area = area_;
+  params_.horizon_steps = live_.window_steps;
+  const int episodes = live_.episodes > 0 ? live_.episodes : s.config.experiment.episodes;
+  // The deployed policy at the start, then the learner thread.
+  actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
+  LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, episodes,
+                    l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
+  learner_ = std::make_unique<LiveLearner>(lc);
+  for (auto& w : l.pending) learner_->push(std::move(w));
+  l.pending.clear();
+  if (o.log_steps)
+    steps_ = std::make_unique<service::StepLog>(files.logs / "steps.jsonl", service::LineContext{live_.deployed, s.seed, ""});
+  run_start_ = Clock::now();
+  if (o.realtime > 0 && !o.gui) {
+    pacer_.emplace(o.realtime, params_.step_s);
+    pacer_->start(run_start_);
+  }
+}
+
+LiveResult LiveLoop::run() {
+  for (int flown = 0, w = l_.resume.next_window;; ++flown, ++w) {
+    if (live_.windows > 0 && flown >= live_.windows)
+      return end({"windows", "flew live.windows = " + std::to_string(live_.windows) + " windows", true});
+    if (auto ending = beforeWindow()) return end(*ending);
+    Flight f = fly(w);
+    commit(f);
+    if (f.cut.ending) return end(*f.cut.ending);
+  }
+}
+
+/// A failed learner ends the run; else the policy handed over since the last window flies.
+std::optional<Ending> LiveLoop::beforeWindow() {
+  if (const auto f = learner_->failure()) return Ending{"learner_failed", *f, false};
+  if (auto a = learner_->handover(version_)) actor_ = std::move(a);
+  return std::nullopt;
+}
+
+/// One window's flight: the deployed policy steps the recorder until the window's cut.
+Flight LiveLoop::fly(int w) {
+  env::TaskParams p = params_;
+  p.uabs.start = {position_.x(), position_.y()};
+  env::UabsEnv env(p, recorder_);
+  const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
+  service::ObserverList observers;
+  if (steps_) {
+    tasks::TaskInstance window;  // what a step line names: the window
+    window.index = w;
+    window.id = "window-" + std::to_string(w);
+    window.kind = "live";
+    steps_->beginTask(window);
+    observers.add(steps_.get());
+  }
+  if (o_.gui) observers.add(&view_);
+  Flight f;
+  f.task = windowTask(w, p, seeds, source_.simulationTime());
+  const auto window_start = Clock::now();
+  env::EpisodeStepper stepper(env, *l_.encoder, *actor_, seeds, observers.empty() ? nullptr : &observers);
+  const CutRules rules{live_.min_window_steps, live_.abrupt_factor, live_.abrupt_min_users};
+  CutState state;
+  state.connect = s_.connect;
+  state.step_s = params_.step_s;
+  state.end_s = end_time_;
+  for (;;) {
+    state.done = stepper.done();
+    state.stop = o_.stop != nullptr && o_.stop->load();
+    if (auto cut = windowCut(state, rules, f.stats)) {
+      f.cut = std::move(*cut);
+      break;
+    }
+    step(stepper, state, f.stats);
+  }
+  run_stats_.add(f.stats);
+  const env::Experience e = stepper.finish();
+  position_ = env.uabsPosition();
+  f.task.cut = f.cut.name;
+  f.task.live_packets = e.packets();
+  f.task.sim_end_s = source_.simulationTime();
+  f.task.elapsed_end_s = elapsed_;
+  f.steps = e.steps();
+  f.packets = e.packets();
+  f.coverage = e.coverageRatio();
+  f.end_position = position_;
+  f.learnable = e.steps() >= live_.min_window_steps;
+  f.wall_s = since(window_start);
+  return f;
+}
+
+/// One live step: its latency and ground users, its pacing, then what the cut reads.
+void LiveLoop::step(env::EpisodeStepper& stepper, CutState& state, WindowStats& stats) {
+  state.stepped = true;
+  const auto t0 = Clock::now();
+  try {
+    stepper.step();
+  } catch (const SimulationError& e) {
+    state.failure = e.what();
+    return;
+  }
+  stats.step(since(t0), static_cast<int>(recorder_.vehicles().size()));
+  elapsed_ += params_.step_s;
+  if (pacer_)
+    if (const auto late = pacer_->wait(++paced_steps_)) stats.late(*late);
+  readAfterStep(state, stepper);
+}
+
+void LiveLoop::readAfterStep(CutState& state, const env::EpisodeStepper& stepper) {
+  state.reloaded = source_.reloads() != reloads_seen_;
+  reloads_seen_ = source_.reloads();
+  state.steps = stepper.steps();
+  state.sim_time_s = source_.simulationTime();
+  state.expected_vehicles = source_.expectedVehicles();
+}
+
+/// A window's facts known when it begins.
+WindowTask LiveLoop::windowTask(int w, const env::TaskParams& p, const env::EpisodeSeeds& seeds, double sim_begin) const {
+  WindowTask task;
+  task.window = w;
+  task.start = Vec2(p.uabs.start[0], p.uabs.start[1]);
+  task.seeds = seeds;
+  task.policy_version = version_;
+  task.sim_begin_s = sim_begin;
+  task.sumo_seed = facts_.seed;
+  return task;
+}
+
+/// The window's line; a learnable window's trace saved and queued; progress.
+void LiveLoop::commit(Flight& f) {
+  Json line = windowLine(f, live_, facts_.warmup_s);
+  if (f.learnable) {
+    f.task.trace = std::make_shared<const traffic::Trace>(recorder_.takeTrace(facts_.trace_key, f.task.sumo_seed));
+    saveWindow(o_.state / "windows", f.task);
+  }
+  line["lag"] = lagJson(*learner_, f);
+  files_.windows.write(line);
+  if (f.learnable) result_.windows_skipped += learner_->push(std::move(f.task));
+  if (live_.synchronous && f.cut.name != "stopped") learner_->waitIdle();
+  ++result_.windows_flown;
+  if (o_.progress != nullptr) progressLine(*o_.progress, f, live_.deployed, *learner_);
+}
+
+/// The run's end: the simulation closed, the learner finished (drained or abandoned).
+LiveResult LiveLoop::end(const Ending& ending) {
+  RunTotals totals;
+  totals.loop_s = since(run_start_);
+  source_.close();  // connect mode: the other clients go on without us
+  learner_->finish(ending.drain);
+  result_.windows_learned = learner_->learnedThisRun();
+  result_.windows_skipped = learner_->skipped();
+  result_.learned_total = learner_->learned();
+  result_.end = ending.cause;
+  totals.simulated_s = elapsed_ - l_.resume.elapsed_s;
+  totals.wall_s = since(run_start_);
+  totals.steps = &run_stats_;
+  totals.learner_failure = learner_->failure();
+  files_.run.write(endLine(ending, result_, totals));
+  return result_;
+}
 
 }  // namespace
 
 LiveResult runLive(const LiveOptions& o) {
   const LiveSettings s = resolveLiveSettings(o);
   const service::StateLock lock(o.state);
-  const auto& cfg = s.config;
-  const auto& live = cfg.live;
-  const fs::path logs = o.state / "live";
-  makeDirectories(logs);
-  JsonlWriter run_log(logs / "run.jsonl");
-  JsonlWriter windows_log(logs / "windows.jsonl");
-  service::writeMethodsFile(logs / "methods.json", liveMethods(live));
-
-  // The learners, as the last committed window left them.
-  const auto checkpoint = service::currentCheckpoint(o.state);
-  service::restoreStore(o.state, checkpoint);
-  const auto encoder = service::makeConfiguredEncoder(cfg);
-  LearnerSet set(cfg, s.seed, encoder->dim(), o.state / "store");
-  if (checkpoint) service::loadCheckpoint(*checkpoint, set);
-  const int learned = checkpoint ? checkpoint->tasks_done : 0;
-  const int last_learned = checkpoint ? checkpoint->last_seq : -1;
-  auto pending = pendingWindows(o.state / "windows", last_learned);
-  const ResumePoint resume = resumePoint(o.state, last_learned, pending);
-
-  // The simulation: launch mode fast-forwards a restarted stream to where it stopped.
-  const double warmup = live.warmup_s + resume.elapsed_s;
-  const traffic::SumoTrafficConfig tc = liveTraffic(s, o, warmup);
-  LiveResult result;
-  Json start{{"event", "start"},
-             {"time", nowIso8601()},
-             {"mode", s.connect ? "connect" : "launch"},
-             {"sumocfg", s.sumocfg},
-             {"connect", s.connect ? Json(s.host + ":" + std::to_string(s.port)) : Json(nullptr)},
-             {"seed", s.seed},
-             {"resumed", {{"learned", learned}, {"last_learned_window", last_learned}, {"next_window", resume.next_window},
-                          {"elapsed_s", resume.elapsed_s}, {"pending_windows", pending.size()}}}};
-  traffic::SumoTraffic source(tc);
+  RunFiles files = openRunFiles(o.state, s.config.live);
+  Learners l = restoreLearners(s, o.state);
+  const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);
+  Json start = startLine(s, l.learned, l.last_learned, l.resume, l.pending.size());
   try {
-    source.reset(0);
+    source->reset(0);
   } catch (const SimulationError& e) {
     start["error"] = e.what();
-    run_log.write(start);
-    run_log.write(Json{{"event", "end"}, {"time", nowIso8601()}, {"cause", "sumo_failed"}, {"message", e.what()}});
-    result.end = "sumo_failed";
-    result.learned_total = learned;
+    files.run.write(start);
+    files.run.write(startFailedLine(e.what()));
     spdlog::error("live: {}", e.what());
+    LiveResult result;
+    result.end = "sumo_failed";
+    result.learned_total = l.learned;
     return result;
   }
-  const Area area = centredArea(source.area(), live.area_size);
-  start["sumo"] = Json{{"seed", source.sumoSeed()}, {"warmup_s", tc.sumo.warmup_s}, {"arguments", source.arguments()},
-                       {"describe", source.describe()}, {"begin_s", source.simulationTime()},
-                       {"port", source.port() > 0 ? Json(source.port()) : Json(nullptr)},
-                       {"server_pid", source.serverPid() > 0 ? Json(source.serverPid()) : Json(nullptr)}};
-  start["area"] = Json{{"x_min", area.x_min}, {"y_min", area.y_min}, {"x_max", area.x_max}, {"y_max", area.y_max}};
-  run_log.write(start);
-
-  env::TaskParams params = cfg.task;
-  params.area = area;
-  params.horizon_steps = live.window_steps;
-  const int episodes = live.episodes > 0 ? live.episodes : cfg.experiment.episodes;
-
-  // The deployed policy at the start, then the learner thread.
-  auto actor = set.actor(0, set.loaded(), live.argmax);
-  int version = learned;
-  std::atomic<bool> never{false};
-  LearnerContext lc{&cfg, &set, encoder.get(), params, o.state, logs, s.seed, episodes, learned, last_learned,
-                    o.stop != nullptr ? o.stop : &never};
-  LiveLearner learner(lc);
-  for (auto& w : pending) learner.push(std::move(w));
-  pending.clear();
-
-  traffic::WindowRecorder recorder(source, area);
-  std::unique_ptr<service::StepLog> steps;
-  if (o.log_steps) steps = std::make_unique<service::StepLog>(logs / "steps.jsonl", service::LineContext{live.deployed, s.seed, ""});
-  service::LiveViewObserver view;
-  Vec2 position = resume.position && area.contains(*resume.position) ? *resume.position
-                                                                      : Vec2(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
-  double elapsed = resume.elapsed_s;
-  const double end_time = source.endTime();
-  const double step_s = params.step_s;
-  const auto run_start = Clock::now();
-  long long paced_steps = 0;
-  Ending ending;
-  WindowStats run_stats;  // every step of this run: latency over the whole run
-  int w = resume.next_window;
-  int reloads_seen = source.reloads();
-  for (int flown = 0;; ++flown, ++w) {
-    if (live.windows > 0 && flown >= live.windows) {
-      ending = {"windows", "flew live.windows = " + std::to_string(live.windows) + " windows", true};
-      break;
-    }
-    if (const auto f = learner.failure()) {
-      ending = {"learner_failed", *f, false};
-      break;
-    }
-    if (auto a = learner.handover(version)) actor = std::move(a);
-    env::TaskParams p = params;
-    p.uabs.start = {position.x(), position.y()};
-    env::UabsEnv env(p, recorder);
-    const auto seeds = liveSeeds(s.seed, w, source.sumoSeed());
-    service::ObserverList observers;
-    if (steps) {
-      tasks::TaskInstance window;  // what a step line names: the window
-      window.index = w;
-      window.id = "window-" + std::to_string(w);
-      window.kind = "live";
-      steps->beginTask(window);
-      observers.add(steps.get());
-    }
-    if (o.gui) observers.add(&view);
-    const double sim_begin = source.simulationTime();
-    WindowStats stats;
-    const auto window_start = Clock::now();
-    env::EpisodeStepper stepper(env, *encoder, *actor, seeds, observers.empty() ? nullptr : &observers);
-    std::string cut = "length";
-    while (!stepper.done()) {
-      if (o.stop != nullptr && o.stop->load()) {
-        cut = "stopped";
-        break;
-      }
-      const auto t0 = Clock::now();
-      try {
-        stepper.step();
-      } catch (const SimulationError& e) {
-        cut = s.connect ? "server_closed" : "sumo_failed";
-        ending = {cut, e.what(), true};
-        break;
-      }
-      const double latency = std::chrono::duration<double>(Clock::now() - t0).count();
-      stats.step(latency, static_cast<int>(recorder.vehicles().size()));
-      elapsed += step_s;
-      if (o.realtime > 0 && !o.gui) {
-        ++paced_steps;
-        const auto due = run_start + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>(static_cast<double>(paced_steps) * step_s / o.realtime));
-        const auto now = Clock::now();
-        if (now < due)
-          std::this_thread::sleep_until(due);
-        else
-          stats.late(std::chrono::duration<double>(now - due).count());
-      }
-      if (source.reloads() != reloads_seen) {
-        reloads_seen = source.reloads();
-        cut = "reloaded";
-        break;
-      }
-      if (source.expectedVehicles() == 0 || (end_time >= 0 && source.simulationTime() + 0.5 * step_s >= end_time)) {
-        cut = "end";
-        ending = {"simulation_end", source.expectedVehicles() == 0 ? "no vehicle is left or expected" : "SUMO's end time", true};
-        break;
-      }
-      if (stepper.steps() >= live.min_window_steps && stats.abrupt(live.abrupt_factor, live.abrupt_min_users)) {
-        cut = "abrupt";
-        break;
-      }
-    }
-    run_stats.add(stats);
-    const env::Experience e = stepper.finish();
-    position = env.uabsPosition();
-    WindowTask task;
-    task.window = w;
-    task.start = Vec2(p.uabs.start[0], p.uabs.start[1]);
-    task.seeds = seeds;
-    task.policy_version = version;
-    task.live_packets = e.packets();
-    task.sim_begin_s = sim_begin;
-    task.sim_end_s = source.simulationTime();
-    task.elapsed_end_s = elapsed;
-    task.cut = cut;
-    task.sumo_seed = source.sumoSeed();
-    const bool learnable = e.steps() >= live.min_window_steps;
-    Json line{{"window", w},
-              {"steps", e.steps()},
-              {"cut", cut},
-              {"sim_begin_s", sim_begin},
-              {"sim_end_s", task.sim_end_s},
-              {"elapsed_end_s", elapsed},
-              {"method", live.deployed},
-              {"policy", {{"version", version}, {"handover", config::enumName(live.handover)}, {"argmax", live.argmax}}},
-              {"packets", e.packets()},
-              {"coverage", service::round3(e.coverageRatio())},
-              {"ground_users", stats.usersJson()},
-              {"start", service::pointJson(task.start)},
-              {"end_position", service::pointJson(position)},
-              {"sumo", {{"seed", task.sumo_seed}, {"warmup_s", tc.sumo.warmup_s}}},
-              {"seeds", {{"env", seeds.env}, {"actor", seeds.actor}}},
-              {"step_latency_ms", stats.latencyJson()},
-              {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - window_start).count())},
-              {"task", learnable ? Json("queued") : Json("too_short")}};
-    if (learnable) {
-      task.trace = std::make_shared<const traffic::Trace>(recorder.takeTrace(tc.name, task.sumo_seed));
-      saveWindow(o.state / "windows", task);
-    }
-    line["lag"] = Json{{"learned", learner.learned()},
-                       {"learning_window", learner.busyWith()},
-                       {"queued", learner.queued() + (learnable ? 1 : 0)},
-                       {"last_learned_window", learner.lastWindow()},
-                       {"windows_behind", w - learner.lastWindow()},
-                       {"skipped_total", learner.skipped()},
-                       {"late_steps", stats.lateSteps()},
-                       {"max_late_s", service::round3(stats.maxLate())}};
-    windows_log.write(line);
-    if (learnable) result.windows_skipped += learner.push(std::move(task));
-    if (live.synchronous && cut != "stopped") learner.waitIdle();
-    ++result.windows_flown;
-    if (o.progress != nullptr)
-      *o.progress << "live: window " << w << " (" << e.steps() << " steps, " << cut << ", sim " << task.sim_end_s
-                  << " s): " << live.deployed << " " << e.packets() << " packets, G " << stats.usersJson()["mean"]
-                  << "; learner: " << learner.learned() << " learned, " << learner.queued() << " queued, "
-                  << learner.skipped() << " skipped" << std::endl;
-    if (cut == "stopped") {
-      ending = {"stopped", "stopped by a signal", false};
-      break;
-    }
-    if (cut == "end" || cut == "sumo_failed" || cut == "server_closed") break;
-  }
-  const double loop_s = std::chrono::duration<double>(Clock::now() - run_start).count();
-  source.close();  // connect mode: the other clients go on without us
-  learner.finish(ending.drain);
-  result.windows_learned = learner.learnedThisRun();
-  result.windows_skipped = learner.skipped();
-  result.learned_total = learner.learned();
-  result.end = ending.cause;
-  run_log.write(Json{{"event", "end"},
-                     {"time", nowIso8601()},
-                     {"cause", ending.cause},
-                     {"message", ending.message},
-                     {"windows_flown", result.windows_flown},
-                     {"windows_learned", result.windows_learned},
-                     {"windows_skipped", result.windows_skipped},
-                     {"learned_total", result.learned_total},
-                     {"simulated_s", elapsed - resume.elapsed_s},
-                     {"loop_s", service::round3(loop_s)},
-                     {"wall_s", service::round3(std::chrono::duration<double>(Clock::now() - run_start).count())},
-                     {"step_latency_ms", run_stats.latencyJson()},
-                     {"ground_users", run_stats.usersJson()},
-                     {"learner_failure", learner.failure() ? Json(*learner.failure()) : Json(nullptr)}});
-  return result;
+  const traffic::LiveFacts facts = source->facts();
+  start["sumo"] = simulationJson(facts, source->describe(), source->simulationTime());
+  start["area"] = areaJson(centredArea(source->area(), s.config.live.area_size));
+  files.run.write(start);
+  LiveLoop loop(o, s, files, l, *source, facts);
+  return loop.run();
 }
 
 }  // namespace uabs::live

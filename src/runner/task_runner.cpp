@@ -3,31 +3,9 @@
 
 #include "uabs/runner/task_runner.hpp"
 
-#include <chrono>
-#include <thread>
+#include "uabs/runner/pacer.hpp"
 
 namespace uabs::service {
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-/// Paces steps at `factor` times wall clock (--realtime; sumo-gui paces itself).
-class Pacer final : public env::StepObserver {
- public:
-  Pacer(double factor, double step_s) : period_(step_s / factor) {}
-  void onReset(const env::UabsEnv&) override { start_ = Clock::now(); }
-  void onStep(const env::UabsEnv&, int t, int, int) override {
-    std::this_thread::sleep_until(start_ + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(period_ * (t + 1))));
-  }
-
- private:
-  double period_;
-  Clock::time_point start_ = Clock::now();
-};
-
-}  // namespace
 
 TaskRunner::TaskRunner(TaskRunnerOptions options)
     : o_(std::move(options)),

@@ -2,6 +2,7 @@
 # synthetic demand, penetration selection, SUMO configuration structs).
 add_library(uabs_traffic STATIC
   scripted_traffic.cpp
+  scripted_live_traffic.cpp
   trace.cpp
   window_recorder.cpp
   penetration.cpp

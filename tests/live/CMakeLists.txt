@@ -23,3 +23,7 @@ set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_
 # Unit tests of the live loop's internals.
 uabs_add_test(test_window_stats SOURCES test_window_stats.cpp LIBS uabs_core)
 target_include_directories(test_window_stats PRIVATE ${PROJECT_SOURCE_DIR}/src/live)
+
+# The live loop on scripted traffic (no SUMO): window cuts, resume, lag.
+uabs_add_test(test_live_loop SOURCES test_window_cut.cpp test_live_loop.cpp test_live_resume.cpp LIBS uabs_live)
+target_include_directories(test_live_loop PRIVATE ${PROJECT_SOURCE_DIR}/src/live)

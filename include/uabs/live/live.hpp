@@ -24,10 +24,14 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "uabs/traffic/live_traffic.hpp"
 
 namespace uabs::live {
 
@@ -48,6 +52,10 @@ struct LiveOptions {
   int windows = -1;                     ///< overrides live.windows when >= 0
   std::ostream* progress = nullptr;
   const std::atomic<bool>* stop = nullptr;
+  /// The simulation to fly over instead of SUMO (tests: scripted traffic), made with the
+  /// seconds a launched simulation would warm up (live.warmup_s + the resumed stream's).
+  /// Empty: SUMO as the options above ask.
+  std::function<std::unique_ptr<traffic::LiveTraffic>(double warmup_s)> traffic;
 };
 
 struct LiveResult {

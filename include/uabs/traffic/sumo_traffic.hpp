@@ -31,9 +31,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "uabs/traffic/live_traffic.hpp"
 #include "uabs/traffic/live_view.hpp"
 #include "uabs/traffic/sumo_config.hpp"
 #include "uabs/traffic/sumo_task_stream.hpp"
@@ -52,7 +54,7 @@ inline constexpr int kEmbeddedHangExitStatus = 4;
 /// penetration rate plus the demand's vehicles; every other vehicle is background
 /// traffic. Time t = 0 is `warmup_s` after the scenario's begin; each step() advances
 /// SUMO by `step_length_s`.
-class SumoTraffic final : public TrafficSource {
+class SumoTraffic final : public LiveTraffic {
  public:
   /// Checks the configuration and the scenario files (a missing or malformed file is a
   /// ConfigError / SimulationError naming it); SUMO starts at the first reset().
@@ -73,7 +75,7 @@ class SumoTraffic final : public TrafficSource {
 
   /// Ends the simulation (and a launched server); frees the embedded slot. A later
   /// reset() starts SUMO again.
-  void close();
+  void close() override;
   bool running() const;
 
   /// The SUMO --seed of the current episode, and the one episode seed `seed` maps to.
@@ -81,14 +83,14 @@ class SumoTraffic final : public TrafficSource {
   std::uint32_t sumoSeedFor(std::uint64_t seed) const;
 
   /// SUMO's clock at the current step [s] (t = 0 is warmup_s after the scenario's begin).
-  double simulationTime() const;
+  double simulationTime() const override;
   /// Vehicles SUMO still expects (running or waiting to depart); 0: the demand is exhausted.
-  int expectedVehicles() const;
+  int expectedVehicles() const override;
   /// Times SUMO's clock went back during this source's life: another TraCI client reloaded
   /// the simulation (every watched vehicle is then dropped and the stream goes on).
-  int reloads() const;
-  /// SUMO's --end [s], or a negative value when the simulation has no end time.
-  double endTime();
+  int reloads() const override;
+  /// SUMO's --end [s], or none when the simulation has no end time.
+  std::optional<double> endTime() override;
 
   /// TraCI: the server's port (to connect further clients to a launched server); 0 for embedded.
   int port() const;
@@ -97,7 +99,10 @@ class SumoTraffic final : public TrafficSource {
 
   /// The operating area: the configured one, else the net boundary (needs a started
   /// simulation for the latter: call after reset()).
-  Area area() const;
+  Area area() const override;
+  /// The live loop's facts: the trace key (config().name), SUMO seed, warm-up, arguments,
+  /// port and server pid.
+  LiveFacts facts() const override;
   /// The net as the synthetic generator sees it (needs a started simulation).
   NetInfo netInfo();
   /// Routes between two edges as SUMO would (needs a started simulation); empty if none.

@@ -386,12 +386,13 @@ std::uint32_t SumoTraffic::sumoSeedFor(std::uint64_t seed) const {
 double SumoTraffic::simulationTime() const { return impl_->sim_time; }
 int SumoTraffic::expectedVehicles() const { return impl_->expected; }
 int SumoTraffic::reloads() const { return impl_->reloads; }
-double SumoTraffic::endTime() {
-  if (!running()) return -1.0;
+std::optional<double> SumoTraffic::endTime() {
+  if (!running()) return std::nullopt;
   const std::string e = impl_->api->option("end");
   char* end = nullptr;
   const double v = std::strtod(e.c_str(), &end);
-  return end != e.c_str() ? v : -1.0;
+  if (end == e.c_str() || v < 0.0) return std::nullopt;  // no --end (SUMO reports -1)
+  return v;
 }
 int SumoTraffic::port() const { return impl_->api ? impl_->api->port() : 0; }
 int SumoTraffic::serverPid() const { return impl_->api ? impl_->api->pid() : 0; }
@@ -401,6 +402,17 @@ std::size_t SumoTraffic::scenarioGroundUsersDeparted() const { return impl_->sce
 const std::vector<std::string>& SumoTraffic::warnings() const { return impl_->warnings; }
 const std::vector<std::string>& SumoTraffic::arguments() const { return impl_->args; }
 const SumoTrafficConfig& SumoTraffic::config() const { return impl_->cfg; }
+
+LiveFacts SumoTraffic::facts() const {
+  LiveFacts f;
+  f.trace_key = impl_->cfg.name;
+  f.seed = sumoSeed();
+  f.warmup_s = impl_->cfg.sumo.warmup_s;
+  f.arguments = impl_->args;
+  f.port = port();
+  f.server_pid = serverPid();
+  return f;
+}
 
 Area SumoTraffic::area() const {
   if (impl_->area_) return *impl_->area_;
