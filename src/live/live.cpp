@@ -281,7 +281,7 @@ void LiveLoop::commit(Flight& f) {
   }
   line["lag"] = lagJson(*learner_, f);
   files_.windows.write(line);
-  if (f.learnable) result_.windows_skipped += learner_->push(std::move(f.task));
+  if (f.learnable) result_.windows_skipped += learner_->push(f.task);  // a copy: the progress line reads it
   if (live_.synchronous && f.cut.name != "stopped") learner_->waitIdle();
   ++result_.windows_flown;
   if (o_.progress != nullptr) progressLine(*o_.progress, f, live_.deployed, *learner_);

@@ -4,9 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <fstream>
-#include <set>
+#include <sstream>
 
 #include "service/test_util.hpp"
 #include "uabs/live/live.hpp"
@@ -66,7 +65,10 @@ TEST(LiveLoop, WindowsOfTStepsFollowEachOtherAndReplayExactly) {
   const auto state = test::freshDir("live_length");
   LiveOptions o = options(state, crowd(8));
   o.windows = 3;
+  std::ostringstream progress;
+  o.progress = &progress;
   const LiveResult r = runLive(o);
+  EXPECT_NE(progress.str().find("live: window 2 (60 steps, length, sim 180 s)"), std::string::npos) << progress.str();
   EXPECT_EQ(r.end, "windows");
   EXPECT_EQ(r.windows_flown, 3);
   EXPECT_EQ(r.learned_total, 3);
