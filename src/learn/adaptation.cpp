@@ -1,4 +1,5 @@
-// Few-shot adaptation from a given theta: REINFORCE with a policy and optimiser of its own.
+// Few-shot adaptation from a given theta: the task-phase learner (REINFORCE or PPO) with a
+// policy and optimiser of its own.
 
 #include "uabs/learn/adaptation.hpp"
 
@@ -21,8 +22,8 @@ Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64
 std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::VectorXd& theta0, const TaskRun& run,
                                      const std::vector<int>& checkpoints) {
   const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
-  Reinforce reinforce(policy, setup.reinforce);
-  reinforce.beginTask();
+  const auto phase = makeTaskPhase(policy, setup.reinforce);  // the learners' own within-task learner
+  phase->beginTask();
   Eigen::VectorXd theta = theta0;
   PolicyActor actor(policy, theta);
   std::vector<double> packets;
@@ -32,7 +33,7 @@ std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::Vect
     for (; done < n; ++done) {
       const auto seeds = episodeSeeds(run.seed, run.index, done, run.traffic_seed(done));
       const env::Experience e = env::runEpisode(*run.env, *run.encoder, actor, seeds);
-      reinforce.update(theta, e);  // eqs. (8)-(9)
+      phase->update(theta, e);  // eqs. (8)-(9), or PPO
     }
     const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
     packets.push_back(env::runEpisode(*run.env, *run.encoder, actor, seeds).packets());

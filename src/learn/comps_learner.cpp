@@ -20,7 +20,8 @@ class CompsLearner final : public PolicyLearner {
   explicit CompsLearner(const MethodSetup& setup)
       : PolicyLearner(setup),
         store_(setup.store_folder),
-        meta_optimizer_(setup.comps.meta_optimizer, setup.comps.meta_learning_rate) {}
+        meta_optimizer_(setup.comps.meta_optimizer, setup.comps.meta_learning_rate),
+        skilled_(setup.comps.skilled, setup.comps.skilled_k) {}
 
   std::optional<Eigen::VectorXd> nextInitialisation() const override {
     if (theta0_.size() == 0) return std::nullopt;
@@ -58,14 +59,16 @@ class CompsLearner final : public PolicyLearner {
     Rng rng(deriveSeed(deriveSeed(setup_.seed, kMetaStream), static_cast<std::uint64_t>(task)));
     const double eta = c.inner_learning_rate.value_or(setup_.reinforce.learning_rate);
     meta_optimizer_.reset();
+    const InnerRule rule{c.inner_step, setup_.reinforce.optimizer};
     outcome.meta = metaUpdate(policy_, theta0_, store_, c, setup_.reinforce.discount, eta, meta_optimizer_, rng,
-                              setup_.reinforce.returns);
+                              setup_.reinforce.returns, rule, &skilled_);
   }
 
  private:
   Eigen::VectorXd theta0_;
   ExperienceStore store_;
   Optimizer meta_optimizer_;
+  SkilledChooser skilled_;  ///< eq. (14)'s episodes (comps.skilled); keeps its top-k rankings
 };
 
 }  // namespace

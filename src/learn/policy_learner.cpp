@@ -10,7 +10,7 @@ namespace uabs::learn {
 PolicyLearner::PolicyLearner(const MethodSetup& setup)
     : Method(setup),
       policy_(setup.input_dim, env::kNumActions, setup.policy),
-      reinforce_(policy_, setup.reinforce),
+      phase_(makeTaskPhase(policy_, setup.reinforce)),
       actor_(policy_, theta_) {}
 
 Eigen::VectorXd PolicyLearner::freshInitialisation(int task) const {
@@ -28,11 +28,11 @@ void PolicyLearner::beginTask(const TaskRun& run, TaskOutcome& out) {
   }
   kept_.clear();
   if (keepsExperience()) kept_.reserve(static_cast<std::size_t>(run.episodes));
-  reinforce_.beginTask();
+  phase_->beginTask();
 }
 
 void PolicyLearner::afterEpisode(env::Experience&& e) {
-  reinforce_.update(theta_, e);  // eqs. (8)-(9)
+  phase_->update(theta_, e);  // eqs. (8)-(9), or PPO
   if (keepsExperience()) kept_.push_back(std::move(e));
 }
 

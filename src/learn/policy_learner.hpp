@@ -29,7 +29,7 @@ class PolicyLearner : public Method {
   Eigen::VectorXd freshInitialisation(int task) const;
 
   policy::MlpPolicy policy_;
-  Reinforce reinforce_;
+  std::unique_ptr<TaskPhase> phase_;  ///< the within-task learner (reinforce.task_phase)
 
  private:
   void beginTask(const TaskRun& run, TaskOutcome& out) final;

@@ -18,7 +18,9 @@
 /// The first-order variant drops the second term: the meta-gradient is g.
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
+#include <vector>
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/env/experience.hpp"
@@ -30,6 +32,21 @@ namespace uabs::learn {
 
 class ExperienceStore;
 
+/// Which stored episodes of a task the behaviour-cloning loss (eq. (14)) imitates.
+enum class SkilledSet {
+  Best,    ///< n* = argmax_n packets, the paper's E*_i (stored with the task)
+  Latest,  ///< n = N: the episode of the most adapted policy
+  TopK,    ///< the k best episodes; each meta-step imitates one of them, drawn uniformly
+};
+
+/// The step rule of eq. (13)'s inner step.
+enum class InnerStepRule {
+  Sgd,        ///< theta0 + eta u (the paper)
+  Optimizer,  ///< reinforce.optimizer's first step along u: Adam theta0 + eta u / (|u| + eps)
+              ///< elementwise, SGD with a gradient cap theta0 + eta s u; the preconditioner D
+              ///< (1 / (|u| + eps), or s) is held constant in the meta-gradient: g + eta H (D g)
+};
+
 struct CompsConfig {
   double meta_learning_rate = 1e-4;          ///< kappa (Table I)
   int meta_iterations = 400;                 ///< I_meta: meta-gradient steps after each task
@@ -39,6 +56,9 @@ struct CompsConfig {
   bool second_order = true;                  ///< differentiate through the inner step
   OptimizerConfig meta_optimizer;            ///< update rule of eq. (15)
   int max_stored_tasks = 0;                  ///< 0 = keep every task; else a uniform reservoir of this size
+  SkilledSet skilled = SkilledSet::Best;     ///< the skilled episodes of eq. (14)
+  int skilled_k = 5;                         ///< k of SkilledSet::TopK
+  InnerStepRule inner_step = InnerStepRule::Sgd;
 
   template <class V>
   void fields(V& v) {
@@ -52,7 +72,18 @@ struct CompsConfig {
     v("meta_optimizer", meta_optimizer, any(), "update rule of eq. (15)");
     v("max_stored_tasks", max_stored_tasks, between(0, 100000000),
       "tasks kept in the experience store (0 = all; else a uniform reservoir)");
+    v("skilled", skilled, any(),
+      "episodes eq. (14) imitates: best (argmax packets, the paper), latest (episode N), topk (one of the k best)");
+    v("skilled_k", skilled_k, between(1, 100000), "k of skilled = topk");
+    v("inner_step", inner_step, any(),
+      "eq. (13)'s step: sgd (the paper) or optimizer (reinforce.optimizer's first step: Adam's or a capped one)");
   }
+};
+
+/// The inner step's preconditioner (InnerStepRule): none for the paper's SGD.
+struct InnerRule {
+  InnerStepRule rule = InnerStepRule::Sgd;
+  OptimizerConfig optimizer;  ///< reinforce.optimizer, for InnerStepRule::Optimizer
 };
 
 /// The inner step of eq. (13) and what its derivative needs.
@@ -61,12 +92,14 @@ struct InnerStep {
   Eigen::VectorXd rho;     ///< untruncated importance ratios rho_t
   Eigen::VectorXd weight;  ///< G_t w_t (alpha of the HVP)
   Eigen::VectorXd curvature;  ///< G_t rho_t [rho_t < c] (beta of the HVP)
+  Eigen::VectorXd scale;      ///< the preconditioner D (empty: the identity, the paper's step)
 };
 
 /// eq. (13) on one episode of the full set (states, actions, rewards, behaviour probs);
 /// G_t weighted as REINFORCE weights it (`returns`).
 InnerStep innerStep(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
-                    double gamma, double eta, double clip, ReturnWeights returns = ReturnWeights::Raw);
+                    double gamma, double eta, double clip, ReturnWeights returns = ReturnWeights::Raw,
+                    const InnerRule& rule = {});
 
 /// eq. (14): - sum_t log pi_theta(a*_t | s*_t) on the skilled episode.
 double behaviourCloningLoss(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta, const env::Experience& skilled);
@@ -78,7 +111,23 @@ struct MetaGradient {
 };
 MetaGradient metaGradient(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta0, const env::Experience& episode,
                           const env::Experience& skilled, double gamma, double eta, double clip, bool second_order,
-                          ReturnWeights returns = ReturnWeights::Raw);
+                          ReturnWeights returns = ReturnWeights::Raw, const InnerRule& rule = {});
+
+/// Chooses the skilled episode of a stored task for one meta-step (CompsConfig::skilled).
+/// TopK ranks a task's episodes by packets once (loading each episode once) and keeps the
+/// ranking; Best and Latest draw nothing from the rng.
+class SkilledChooser {
+ public:
+  SkilledChooser(SkilledSet set, int k) : set_(set), k_(k) {}
+  env::Experience choose(const ExperienceStore& store, std::int64_t key, Rng& rng);
+  /// The candidate episode indices of a task (best first for TopK).
+  std::vector<int> candidates(const ExperienceStore& store, std::int64_t key);
+
+ private:
+  SkilledSet set_;
+  int k_;
+  std::map<std::int64_t, std::vector<int>> ranked_;
+};
 
 /// Statistics of one meta-update (after one task).
 struct MetaUpdateStats {
@@ -93,6 +142,24 @@ struct MetaUpdateStats {
 /// and descends the mean meta-gradient. Uses only stored experience.
 MetaUpdateStats metaUpdate(const policy::MlpPolicy& policy, Eigen::VectorXd& theta0, const ExperienceStore& store,
                            const CompsConfig& config, double gamma, double eta, Optimizer& meta_optimizer, Rng& rng,
-                           ReturnWeights returns = ReturnWeights::Raw);
+                           ReturnWeights returns = ReturnWeights::Raw, const InnerRule& rule = {},
+                           SkilledChooser* skilled = nullptr);
 
 }  // namespace uabs::learn
+
+template <>
+struct uabs::config::EnumNames<uabs::learn::SkilledSet> {
+  static constexpr std::array<std::pair<uabs::learn::SkilledSet, const char*>, 3> values{{
+      {uabs::learn::SkilledSet::Best, "best"},
+      {uabs::learn::SkilledSet::Latest, "latest"},
+      {uabs::learn::SkilledSet::TopK, "topk"},
+  }};
+};
+
+template <>
+struct uabs::config::EnumNames<uabs::learn::InnerStepRule> {
+  static constexpr std::array<std::pair<uabs::learn::InnerStepRule, const char*>, 2> values{{
+      {uabs::learn::InnerStepRule::Sgd, "sgd"},
+      {uabs::learn::InnerStepRule::Optimizer, "optimizer"},
+  }};
+};
