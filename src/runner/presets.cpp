@@ -59,7 +59,7 @@ constexpr const char* kUrban = R"json({
 
 }  // namespace
 
-std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna", "urban-conflicting"}; }
+std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna", "urban-conflicting", "urban-paper"}; }
 
 bool isPreset(const std::string& name) {
   for (const auto& n : presetNames())
@@ -87,6 +87,18 @@ config::Json presetJson(const std::string& name) {
     j["name"] = "urban-conflicting";
     j["scenario"]["sumo"]["demand"]["corridors"] = 1;
     j["scenario"]["sumo"]["demand"]["corridor_min_length_m"] = 1000;
+    return j;
+  }
+  if (name == "urban-paper") {
+    // The paper's own choices and nothing else, for the comparison of docs/results.md:
+    // Table I's eta = 1e-3 and kappa = 1e-4, eq. (8)'s raw returns and Section II-A's state
+    // (the UABS and GUE positions). Everything else (scenario, radio, network, I_meta, B)
+    // is `urban`, where the paper gives no value.
+    config::Json j = config::Json::parse(kUrban);
+    j["name"] = "urban-paper";
+    j["reinforce"] = {{"learning_rate", 0.001}, {"discount", 0.8}, {"returns", "raw"}};
+    j["comps"] = {{"meta_learning_rate", 0.0001}};
+    j["encoder"] = {{"kind", "positions"}};
     return j;
   }
   throw ConfigError("", "preset", "unknown preset \"" + name + "\"");
