@@ -255,8 +255,12 @@ def status(trials):
             remaining += sum(per[name]) / len(per[name])
         else:
             unknown += 1
-    eta = f"ETA {remaining / max(1, running):.0f} s at {max(1, running)} at once" + (
-        f" (+ {unknown} trials of learners with none finished yet: a lower bound)" if unknown else "")
+    at_once = max(1, running)
+    if unknown and not per:
+        eta = "ETA unknown until a first trial has finished"
+    else:
+        eta = f"ETA {remaining / at_once / 60:.0f} min at {at_once} at once" + (
+            f", more: {unknown} trials of learners with none finished yet (a lower bound)" if unknown else "")
     return f"tune: {done} finished, {running} running, {len(trials) - done - running} waiting; {eta}"
 
 
