@@ -1,2 +1,3 @@
-add_library(uabs_env STATIC action.cpp state_encoder.cpp uabs_env.cpp experience.cpp toy.cpp)
+add_library(uabs_env STATIC action.cpp state_encoder.cpp world.cpp fleet_env.cpp uabs_env.cpp experience.cpp
+                            fleet_episode.cpp toy.cpp)
 target_link_libraries(uabs_env PUBLIC uabs_traffic uabs_radio PRIVATE uabs_warnings)

@@ -1,6 +1,8 @@
 #include "uabs/radio/channel.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "uabs/core/error.hpp"
 
@@ -62,7 +64,7 @@ double snrDb(double tx_power_dbm, double tx_gain_db, double rx_gain_db, double p
   return (tx_power_dbm + tx_gain_db + rx_gain_db - path_loss_db) - noise_dbm;
 }
 
-Channel::Channel(const ChannelConfig& config)
+AlHouraniChannel::AlHouraniChannel(const ChannelConfig& config)
     : config_(config),
       prop_(config.propagation()),
       carrier_mhz_(config.carrier_ghz * 1000.0),
@@ -70,7 +72,8 @@ Channel::Channel(const ChannelConfig& config)
   config_.resolve();
 }
 
-LinkSample Channel::link(const Vec2& uabs, double altitude_m, const Vec2& gue, Rng& rng) const {
+// eq. (5)-(7), then eq. (1)
+LinkSample AlHouraniChannel::link(const Vec2& uabs, double altitude_m, const Vec2& gue, Rng& rng) const {
   LinkSample s;
   s.horizontal_m = (uabs - gue).norm();
   s.distance_m = std::hypot(s.horizontal_m, altitude_m);
@@ -90,7 +93,7 @@ LinkSample Channel::link(const Vec2& uabs, double altitude_m, const Vec2& gue, R
   return s;
 }
 
-double Channel::coverageProbability(double horizontal_m, double altitude_m) const {
+double AlHouraniChannel::coverageProbability(double horizontal_m, double altitude_m) const {
   const double d = std::hypot(horizontal_m, altitude_m);
   const double fspl = freeSpaceLossDb(carrier_mhz_, d);
   const double p = losProbability(prop_, elevationDeg(horizontal_m, altitude_m));
@@ -103,10 +106,20 @@ double Channel::coverageProbability(double horizontal_m, double altitude_m) cons
   return p * los + (1.0 - p) * nlos;
 }
 
-double Channel::maxCoveredDistance(double excess_db) const {
+double AlHouraniChannel::maxCoveredDistance(double excess_db) const {
   // 20 log10(d) <= budget - 20 log10(f_c) + 27.55 - eta
   const double exponent = (budget_db_ - 20.0 * std::log10(carrier_mhz_) + 27.55 - excess_db) / 20.0;
   return std::pow(10.0, exponent);
+}
+
+double AlHouraniChannel::maxRangeM() const {
+  return maxCoveredDistance(std::min(prop_.eta_los_db, prop_.eta_nlos_db));
+}
+
+// The registration of channel_models.def.
+ChannelModelInfo alHouraniModel() {
+  return {"al_hourani", "Al-Hourani's LoS probability and LoS/NLoS excess loss (Section II-B, eq. (5)-(7))",
+          [](const ChannelConfig& c) -> std::unique_ptr<ChannelModel> { return std::make_unique<AlHouraniChannel>(c); }};
 }
 
 }  // namespace uabs::radio

@@ -12,17 +12,24 @@ PacketScheduler::PacketScheduler(double p_msg, int c_max) : p_msg_(p_msg), c_max
 }
 
 void PacketScheduler::collect(const std::vector<std::uint8_t>& covered, Rng& rng, PacketStep& out) {
-  const std::size_t n = covered.size();
-  out.made.assign(n, 0);
+  draw(covered.size(), rng, out.made);
+  receive(covered, rng, out);
+}
+
+void PacketScheduler::draw(std::size_t n, Rng& rng, std::vector<std::uint8_t>& made) const {
+  made.assign(n, 0);
+  // A packet is drawn for every active GUE, covered or not, so that the packet stream
+  // does not depend on where the UABS is.
+  for (std::size_t g = 0; g < n; ++g) made[g] = (p_msg_ >= 1.0 || rng.bernoulli(p_msg_)) ? 1 : 0;
+}
+
+void PacketScheduler::receive(const std::vector<std::uint8_t>& eligible, Rng& rng, PacketStep& out) {
+  const std::size_t n = eligible.size();
+  if (out.made.size() != n) throw Error("packet scheduler: packets and eligibility flags differ in size");
   out.received.assign(n, 0);
   candidates_.clear();
-  for (std::size_t g = 0; g < n; ++g) {
-    // A packet is drawn for every active GUE, covered or not, so that the packet stream
-    // does not depend on where the UABS is.
-    const bool made = p_msg_ >= 1.0 || rng.bernoulli(p_msg_);
-    out.made[g] = made ? 1 : 0;
-    if (made && covered[g]) candidates_.push_back(static_cast<int>(g));  // r_g = 1
-  }
+  for (std::size_t g = 0; g < n; ++g)
+    if (out.made[g] && eligible[g]) candidates_.push_back(static_cast<int>(g));  // r_g = 1
   out.deliverable = static_cast<int>(candidates_.size());
   const int k = std::min(c_max_, out.deliverable);  // eq. (3)
   // A uniformly random subset of size k: partial Fisher-Yates over the candidates.

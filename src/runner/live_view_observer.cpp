@@ -4,9 +4,9 @@
 
 namespace uabs::service {
 
-double coverageRadius(const radio::Channel& channel, double altitude_m) {
+double coverageRadius(const radio::ChannelModel& channel, double altitude_m) {
   double lo = 0.0;
-  double hi = channel.maxCoveredDistance(std::min(channel.propagation().eta_los_db, channel.propagation().eta_nlos_db));
+  double hi = channel.maxRangeM();
   if (channel.coverageProbability(lo, altitude_m) < 0.5) return 0.0;
   for (int k = 0; k < 60; ++k) {  // coverage probability falls with distance: bisect
     const double mid = 0.5 * (lo + hi);

@@ -1,1 +1,2 @@
-uabs_add_test(test_env SOURCES test_action.cpp test_encoder.cpp test_uabs_env.cpp LIBS uabs_env)
+uabs_add_test(test_env SOURCES test_action.cpp test_encoder.cpp test_uabs_env.cpp test_fleet_env.cpp test_world_reference.cpp
+              LIBS uabs_env)

@@ -9,12 +9,17 @@
 ///   eq. (5) LoS probability   losProbability()
 ///   eq. (6) path loss         pathLossDb()
 ///   eq. (7) SNR               snrDb()
+/// AlHouraniChannel puts them together for one link; it is the channel model registered
+/// as "al_hourani" (channel_model.hpp), the default and today the only `radio.model`.
 
 #include <array>
+#include <optional>
+#include <string>
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/geometry.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/radio/channel_model.hpp"
 
 namespace uabs::radio {
 
@@ -44,6 +49,7 @@ enum class LosMode {
 /// Link budget and environment (Table I). Frequencies in GHz as in Table I; eq. (6)
 /// takes MHz, the conversion is done in one place (pathLossDb's caller).
 struct ChannelConfig {
+  std::string model = "al_hourani";  ///< the registered channel model (channel_model.hpp)
   Environment environment = Environment::Urban;
   std::optional<double> los_a;        ///< overrides the preset's a
   std::optional<double> los_b;        ///< overrides the preset's b
@@ -62,8 +68,10 @@ struct ChannelConfig {
   /// Fills the four optional constants from the preset (for the resolved config).
   void resolve();
 
-  /// environment "custom" needs all four constants.
+  /// The model must be registered; environment "custom" needs all four constants.
   void validate(const config::Reader& r) const {
+    if (findChannelModel(model) == nullptr)
+      r.failField("model", "unknown channel model \"" + model + "\" (registered: " + channelModelNames() + ")");
     if (environment != Environment::Custom) return;
     if (!los_a) r.failField("los_a", "required when environment is \"custom\"");
     if (!los_b) r.failField("los_b", "required when environment is \"custom\"");
@@ -74,6 +82,7 @@ struct ChannelConfig {
   template <class V>
   void fields(V& v) {
     using namespace uabs::config;
+    v("model", model, any(), "channel model by name (src/radio/channel_models.def; al_hourani: Section II-B)");
     v("environment", environment, any(), "Al-Hourani environment preset for a, b, eta_LoS, eta_NLoS");
     v("los_a", los_a, positive(), "a (alpha) of eq. (5); null = the preset's");
     v("los_b", los_b, positive(), "b (beta) of eq. (5) [1/degree]; null = the preset's");
@@ -108,36 +117,30 @@ double snrDb(double tx_power_dbm, double tx_gain_db, double rx_gain_db, double p
 /// eq. (1): the GUE is covered when SNR >= SNR_th.
 constexpr bool covered(double snr_db, double threshold_db) noexcept { return snr_db >= threshold_db; }
 
-/// Everything about one UABS-GUE link at one step (what --log-steps writes).
-struct LinkSample {
-  double horizontal_m = 0.0;
-  double distance_m = 0.0;
-  double elevation_deg = 0.0;
-  double p_los = 0.0;
-  bool los = false;  ///< the LoS draw (in Mean mode: p_los >= 0.5, for information only)
-  double path_loss_db = 0.0;
-  double snr_db = 0.0;
-  bool covered = false;
-};
-
-/// The channel of one task: a ChannelConfig with its constants resolved.
-class Channel {
+/// Al-Hourani's channel for one task (the registered model "al_hourani"): a ChannelConfig
+/// with its constants resolved. Final, so direct calls need no virtual dispatch.
+class AlHouraniChannel final : public ChannelModel {
  public:
-  explicit Channel(const ChannelConfig& config);
+  explicit AlHouraniChannel(const ChannelConfig& config);
 
-  /// Evaluates the link between a UABS at `uabs` (altitude `altitude_m`) and a GUE at
-  /// `gue`; in Draw mode draws the LoS state from `rng`.
-  LinkSample link(const Vec2& uabs, double altitude_m, const Vec2& gue, Rng& rng) const;
+  std::string_view name() const noexcept override { return "al_hourani"; }
+
+  /// eq. (5)-(7) and (1) for one link; in Draw mode draws the LoS state from `rng` (one
+  /// Bernoulli draw), in Mean mode draws nothing.
+  LinkSample link(const Vec2& uabs, double altitude_m, const Vec2& gue, Rng& rng) const override;
 
   /// P(covered) at a horizontal distance, averaged over the LoS draw (exact in both
   /// modes). Used by the greedy reference policy and by the docs' coverage arithmetic.
-  double coverageProbability(double horizontal_m, double altitude_m) const;
+  double coverageProbability(double horizontal_m, double altitude_m) const override;
+
+  /// maxCoveredDistance() of the smaller excess loss: no link is covered farther away.
+  double maxRangeM() const override;
 
   /// Largest 3-D distance at which a link with excess loss `excess_db` is covered
   /// (solves eq. (1) with eq. (6)-(7) for d).
   double maxCoveredDistance(double excess_db) const;
 
-  const ChannelConfig& config() const noexcept { return config_; }
+  const ChannelConfig& config() const noexcept override { return config_; }
   const Propagation& propagation() const noexcept { return prop_; }
 
  private:
@@ -146,6 +149,9 @@ class Channel {
   double carrier_mhz_;
   double budget_db_;  ///< P_tx + G_tx + G_rx - P_noise - SNR_th: the largest path loss covered
 };
+
+/// The name the code used before the seam.
+using Channel = AlHouraniChannel;
 
 }  // namespace uabs::radio
 

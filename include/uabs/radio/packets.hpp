@@ -26,8 +26,17 @@ class PacketScheduler {
   PacketScheduler(double p_msg, int c_max);
 
   /// Draws packets for the GUEs whose coverage flags are given (1 = covered) and picks
-  /// which the UABS receives. Reuses `out`'s storage.
+  /// which the UABS receives: draw() then receive(). Reuses `out`'s storage.
   void collect(const std::vector<std::uint8_t>& covered, Rng& rng, PacketStep& out);
+
+  /// The packet of each of n active GUEs, made[g] = 1 with probability p_msg: one
+  /// Bernoulli draw per GUE in order (none when p_msg = 1). Reuses `made`'s storage.
+  void draw(std::size_t n, Rng& rng, std::vector<std::uint8_t>& made) const;
+
+  /// Given out.made, picks which packets of the GUEs with eligible[g] = 1 the UABS
+  /// receives (eq. (3)): at most C_max, a uniformly random subset (uniformInt draws only
+  /// when more are deliverable). Fills received, deliverable and received_count.
+  void receive(const std::vector<std::uint8_t>& eligible, Rng& rng, PacketStep& out);
 
   double pMsg() const noexcept { return p_msg_; }
   int cMax() const noexcept { return c_max_; }

@@ -11,7 +11,7 @@ namespace uabs::service {
 
 /// The horizontal distance at which a GUE is covered with probability 1/2 (the disc the
 /// live view draws): 5.1 m for the toy preset, about 230 m for the urban one.
-double coverageRadius(const radio::Channel& channel, double altitude_m);
+double coverageRadius(const radio::ChannelModel& channel, double altitude_m);
 
 class LiveViewObserver final : public env::StepObserver {
  public:

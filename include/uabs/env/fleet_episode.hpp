@@ -1,0 +1,34 @@
+#pragma once
+/// \file fleet_episode.hpp
+/// Episodes of a fleet: every UABS chooses a_u[t] from its own observation s_u[t], then
+/// one world step applies them all. Each UABS gets its own Experience (eq. (11)-(12)):
+/// its states, actions, behaviour probabilities, rewards r_u[t] and trajectory.
+///
+/// Per-UABS counts: packets_made counts every GUE's packets (the same for every UABS),
+/// packets_deliverable those of the GUEs the UABS serves, covered_steps the GUEs its links
+/// cover (eq. (1)), served or not. For U = 1 the experience is runEpisode's (tested).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "uabs/core/rng.hpp"
+#include "uabs/env/experience.hpp"
+#include "uabs/env/fleet_env.hpp"
+#include "uabs/env/state_encoder.hpp"
+
+namespace uabs::env {
+
+/// Chooses the action of one UABS of a fleet.
+class FleetActor {
+ public:
+  virtual ~FleetActor() = default;
+  /// a_u[t] of UABS `agent`, given its encoded state; `rng` is the episode's actor stream,
+  /// which the UABS draw from in index order at each step.
+  virtual ActionChoice act(const Eigen::VectorXd& features, const FleetEnv& env, int agent, Rng& rng) = 0;
+};
+
+/// Runs one episode of T world steps; returns one Experience per UABS, in index order.
+std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
+                                        const EpisodeSeeds& seeds);
+
+}  // namespace uabs::env

@@ -1,0 +1,87 @@
+#pragma once
+/// \file world.hpp
+/// One world step for a fleet of U >= 1 UABS over one traffic source, as small functions
+/// over plain state. U = 1 is the paper's MDP (Section II-A) and UabsEnv's step exactly.
+///
+/// stepWorld(a_0[t], ..., a_{U-1}[t]):
+///   1. every UABS moves by eq. (2)                       moveAgent()
+///   2. the traffic advances once, to t + 1               TrafficSource::step()
+///   3. every UABS's link to every active GUE,            linkAgent()
+///      eq. (5)-(7) and (1) in the channel model
+///   4. which UABS serves which GUE                       associateBestSnr()
+///   5. every active GUE makes its packet (p_msg)         radio::PacketScheduler::draw()
+///   6. every UABS receives at most C_max packets         rewardAgent()
+///      of the GUEs it serves: r_u[t], eq. (3)
+///
+/// Random draws. The LoS draws come from `channel_rng` in agent-major order (UABS 0's
+/// links in frame order, then UABS 1's, ...), the packets from `packet_rng`: one draw per
+/// GUE in frame order (a GUE makes one packet whatever the number of UABS), then the C_max
+/// picks of UABS 0, 1, ... in turn. For U = 1 these are today's draws in today's order; for
+/// U > 1 UABS 0 does not see the draws it would see alone (docs/model.md, "Several UABS").
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "uabs/core/geometry.hpp"
+#include "uabs/core/rng.hpp"
+#include "uabs/env/task.hpp"
+#include "uabs/radio/channel_model.hpp"
+#include "uabs/radio/packets.hpp"
+#include "uabs/traffic/traffic_source.hpp"
+
+namespace uabs::env {
+
+/// One UABS at step t. The vectors are indexed like the active GUEs (the traffic's frame).
+struct AgentState {
+  Vec2 position = Vec2::Zero();          ///< p_u[t]
+  std::vector<radio::LinkSample> links;  ///< its link to each GUE (eq. (1) in links[g].covered)
+  std::vector<std::uint8_t> served;      ///< 1: this UABS serves GUE g (association)
+  radio::PacketStep packets;             ///< made: every GUE's; received: from this UABS's; r = received_count
+};
+
+/// The world at step t: the fleet, the association and the random streams.
+struct WorldState {
+  int t = 0;
+  std::vector<AgentState> agents;   ///< U entries, in index order
+  std::vector<int> server;          ///< per GUE: the UABS serving it, -1 for none
+  std::vector<std::uint8_t> made;   ///< per GUE: made a packet at t
+  Rng channel_rng;                  ///< LoS draws
+  Rng packet_rng;                   ///< packet draws and the C_max picks
+};
+
+/// What a world step reads but does not change (the scheduler only reuses its scratch).
+struct WorldModel {
+  const TaskParams& params;
+  const radio::ChannelModel& channel;
+  radio::PacketScheduler& scheduler;
+};
+
+/// t = 0: UABS u at starts[u], no links or packets; channel_rng = deriveSeed(env_seed, 1),
+/// packet_rng = deriveSeed(env_seed, 2).
+void resetWorld(WorldState& w, const std::vector<Vec2>& starts, std::uint64_t env_seed);
+
+/// eq. (2), the UABS part: p_u[t+1] = f(p_u[t], a[t]), kept inside the area.
+void moveAgent(AgentState& a, int action, const TaskParams& params);
+
+/// The links of one UABS to every GUE of `frame`, in frame order: one model call each.
+void linkAgent(AgentState& a, const traffic::VehicleFrame& frame, double altitude_m,
+               const radio::ChannelModel& channel, Rng& rng);
+
+/// The association rule best_snr: GUE g is served by the UABS with the highest SNR among
+/// those that cover it (eq. (1)), ties to the lower index, and by none when none covers
+/// it. Fills `server` and every agent's `served`. For U = 1 every covered GUE is served by
+/// the one UABS: the paper.
+void associateBestSnr(std::vector<AgentState>& agents, std::vector<int>& server);
+
+/// eq. (3) for one UABS: of the packets `made`, those of the GUEs it serves can be
+/// delivered; it receives at most C_max of them (random picks from `rng` when more are).
+void rewardAgent(AgentState& a, const std::vector<std::uint8_t>& made, radio::PacketScheduler& scheduler, Rng& rng);
+
+/// One world step (the list above); actions[u] is a_u[t], one per UABS.
+void stepWorld(WorldState& w, std::span<const int> actions, const WorldModel& model, traffic::TrafficSource& traffic);
+
+/// sum_u r_u[t]: the packets the fleet received at the last step.
+int fleetPackets(const WorldState& w) noexcept;
+
+}  // namespace uabs::env
