@@ -71,6 +71,36 @@ TEST(FleetEnv, TwoUabsShareOneTrafficStepAndNeverServeAUserTwice) {
   EXPECT_GT(fleet, 0);
 }
 
+// The draws of a fleet come from the env seed alone (docs/model.md, "Several UABS"): the
+// same seeds give the same world step for step, another env seed other LoS and packets.
+TEST(FleetEnv, SameSeedsSameFleetEpisode) {
+  const int T = 300;
+  const TaskParams p = twoUabs(T);
+  const auto gues = fleet_test::randomGues(21, 30, p.area, T / 2);
+  traffic::ScriptedTraffic ta(gues), tb(gues), tc(gues);
+  FleetEnv a(p, ta), b(p, tb), c(p, tc);
+  a.reset(6, 0);
+  b.reset(6, 0);
+  c.reset(7, 0);
+  Rng rng(2);
+  int differing = 0;
+  for (int t = 0; t < T; ++t) {
+    const std::array<int, 2> act{static_cast<int>(rng.uniformInt(9)), static_cast<int>(rng.uniformInt(9))};
+    a.step(act);
+    b.step(act);
+    c.step(act);
+    for (int u = 0; u < 2; ++u) {
+      ASSERT_EQ(a.agent(u).links.size(), b.agent(u).links.size());
+      for (std::size_t g = 0; g < a.agent(u).links.size(); ++g)
+        ASSERT_EQ(a.agent(u).links[g].snr_db, b.agent(u).links[g].snr_db);
+      ASSERT_EQ(a.agent(u).packets.received, b.agent(u).packets.received);
+      differing += a.agent(u).packets.received != c.agent(u).packets.received ? 1 : 0;
+    }
+    ASSERT_EQ(a.state().server, b.state().server);
+  }
+  EXPECT_GT(differing, 0);
+}
+
 // The association rule on links set by hand: user 0 is covered by both (SNR 12 vs 15 dB),
 // user 1 by both with equal SNR, user 2 by neither.
 TEST(Association, BestSnrByHandOnTwoUabsAndThreeUsers) {

@@ -16,8 +16,9 @@
 /// Random draws. The LoS draws come from `channel_rng` in agent-major order (UABS 0's
 /// links in frame order, then UABS 1's, ...), the packets from `packet_rng`: one draw per
 /// GUE in frame order (a GUE makes one packet whatever the number of UABS), then the C_max
-/// picks of UABS 0, 1, ... in turn. For U = 1 these are today's draws in today's order; for
-/// U > 1 UABS 0 does not see the draws it would see alone (docs/model.md, "Several UABS").
+/// picks of UABS 0, 1, ... in turn. For U = 1 these are the single-UABS draws in their
+/// order; for U > 1 the other UABS's draws interleave with UABS 0's, so UABS 0 does not see
+/// the draws it would see alone (docs/model.md, "Several UABS").
 
 #include <cstdint>
 #include <span>
