@@ -282,96 +282,112 @@ void MlpPolicy::logProbHvp(const VectorXd& theta, const MatrixXd& X, const std::
     invalid("v has " + std::to_string(v.size()) + " entries, expected " + std::to_string(num_parameters_));
   if (&hv == &theta || &hv == &v || alpha_grad_out == &hv || alpha_grad_out == &theta || alpha_grad_out == &v)
     invalid("hv and alpha_grad_out must be distinct from each other and from theta and v");
-  const int L = numLayers();
   hv.setZero(num_parameters_);
   if (alpha_grad_out != nullptr) alpha_grad_out->setZero(num_parameters_);
   reserve(std::min(X.rows(), chunkCapacity()), true);
 
   forChunks(X.rows(), chunkCapacity(), [&](Index t0, Index n) {
     forward(theta, X, actions, t0, n);
-    const auto hidden = [&](int k) { return ws_.h[static_cast<std::size_t>(k - 1)].leftCols(n); };
-    const auto Rhidden = [&](int k) { return ws_.rh[static_cast<std::size_t>(k - 1)].leftCols(n); };
-
-    // R-forward pass, R{.} = d/dr (.)(theta + r v) at r = 0, with (V_k, c_k) the blocks of v:
-    //   R{a_k} = W_k R{h_{k-1}} + V_k h_{k-1} + c_k,   R{h_0} = 0
-    //   R{h_k} = (1 - h_k^2) .* R{a_k},                R{z} = R{a_L}
-    for (int k = 1; k <= L; ++k) {
-      const ConstMatMap W(theta.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-      const ConstMatMap V(v.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-      const ConstVecMap c(v.data() + biasOffset(k), widths_[k]);
-      auto out = k < L ? Rhidden(k) : ws_.rz.leftCols(n);
-      if (k == 1) {
-        out.noalias() = V * X.middleRows(t0, n).transpose();
-      } else {
-        out.noalias() = V * hidden(k - 1);
-        out.noalias() += W * Rhidden(k - 1);
-      }
-      out.colwise() += c;
-      if (k < L) out.array() *= 1.0 - hidden(k).array().square();
-    }
-
-    // Softmax layer, s_t = p_t . R{z_t}:
-    //   R{l_t} = R{z}_{a_t,t} - s_t = grad l_t . v,   R{p_t} = p_t .* (R{z_t} - s_t).
-    // Seeds at z, for G = sum_t alpha_t l_t and gamma_t = beta_t R{l_t}:
-    //   D = dG/dz = (E - P) diag(alpha)            (E: one-hot columns of the actions)
-    //   Q = R{D} + (E - P) diag(gamma) = -P .* [gamma + alpha (R{z} - s)] + E diag(gamma)
-    // The gamma term is the ordinary backprop of sum_t beta_t R{l_t} l_t (weights frozen),
-    // i.e. the beta_t grad l_t (grad l_t . v) part of H v; backprop is linear in its seed,
-    // so it rides along in Q through the R-backward recursion.
-    auto D = ws_.d.back().leftCols(n);
-    auto Q = ws_.q.back().leftCols(n);
-    for (Index j = 0; j < n; ++j) {
-      const Index t = t0 + j;
-      const Index a = actions[static_cast<std::size_t>(t)];
-      const auto p = ws_.p.col(j);
-      const auto rz = ws_.rz.col(j);
-      const double s = p.dot(rz);
-      const double gamma = beta[t] * (rz(a) - s);
-      D.col(j) = -alpha[t] * p;
-      D(a, j) += alpha[t];
-      Q.col(j) = -p.array() * (gamma + alpha[t] * (rz.array() - s));
-      Q(a, j) += gamma;
-    }
-
-    // R-backward pass. dG/dW_k = D_k h_{k-1}^T, dG/db_k = D_k 1, D_{k-1} = B .* (1 - h^2)
-    // with B = W_k^T D_k; applying R{.}:
-    //   R{dG/dW_k} = Q_k h_{k-1}^T + D_k R{h_{k-1}}^T,   R{dG/db_k} = Q_k 1
-    //   Q_{k-1} = (W_k^T Q_k + V_k^T D_k) .* (1 - h^2) - 2 B .* h .* R{h}
-    for (int k = L; k >= 1; --k) {
-      const auto Dk = ws_.d[static_cast<std::size_t>(k - 1)].leftCols(n);
-      const auto Qk = ws_.q[static_cast<std::size_t>(k - 1)].leftCols(n);
-      MatMap hW(hv.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-      VecMap hb(hv.data() + biasOffset(k), widths_[k]);
-      if (k == 1) {
-        hW.noalias() += Qk * X.middleRows(t0, n);
-      } else {
-        hW.noalias() += Qk * hidden(k - 1).transpose();
-        hW.noalias() += Dk * Rhidden(k - 1).transpose();
-      }
-      hb += Qk.rowwise().sum();
-      if (alpha_grad_out != nullptr) {
-        MatMap gW(alpha_grad_out->data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-        VecMap gb(alpha_grad_out->data() + biasOffset(k), widths_[k]);
-        if (k == 1)
-          gW.noalias() += Dk * X.middleRows(t0, n);
-        else
-          gW.noalias() += Dk * hidden(k - 1).transpose();
-        gb += Dk.rowwise().sum();
-      }
-      if (k == 1) break;
-      const ConstMatMap W(theta.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-      const ConstMatMap V(v.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
-      const auto h = hidden(k - 1);
-      const auto rh = Rhidden(k - 1);
-      auto Dp = ws_.d[static_cast<std::size_t>(k - 2)].leftCols(n);
-      auto Qp = ws_.q[static_cast<std::size_t>(k - 2)].leftCols(n);
-      Dp.noalias() = W.transpose() * Dk;  // B, scaled below
-      Qp.noalias() = W.transpose() * Qk;
-      Qp.noalias() += V.transpose() * Dk;
-      Qp.array() = Qp.array() * (1.0 - h.array().square()) - 2.0 * Dp.array() * h.array() * rh.array();
-      Dp.array() *= 1.0 - h.array().square();
-    }
+    rForward(theta, X, v, t0, n);
+    hvpSeeds(actions, alpha, beta, t0, n);
+    rBackward(theta, X, v, t0, n, hv, alpha_grad_out);
   });
+}
+
+void MlpPolicy::rForward(const VectorXd& theta, const MatrixXd& X, const VectorXd& v, Index t0, Index n) const {
+  const int L = numLayers();
+  const auto hidden = [&](int k) { return ws_.h[static_cast<std::size_t>(k - 1)].leftCols(n); };
+  const auto Rhidden = [&](int k) { return ws_.rh[static_cast<std::size_t>(k - 1)].leftCols(n); };
+
+  // R-forward pass, R{.} = d/dr (.)(theta + r v) at r = 0, with (V_k, c_k) the blocks of v:
+  //   R{a_k} = W_k R{h_{k-1}} + V_k h_{k-1} + c_k,   R{h_0} = 0
+  //   R{h_k} = (1 - h_k^2) .* R{a_k},                R{z} = R{a_L}
+  for (int k = 1; k <= L; ++k) {
+    const ConstMatMap W(theta.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+    const ConstMatMap V(v.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+    const ConstVecMap c(v.data() + biasOffset(k), widths_[k]);
+    auto out = k < L ? Rhidden(k) : ws_.rz.leftCols(n);
+    if (k == 1) {
+      out.noalias() = V * X.middleRows(t0, n).transpose();
+    } else {
+      out.noalias() = V * hidden(k - 1);
+      out.noalias() += W * Rhidden(k - 1);
+    }
+    out.colwise() += c;
+    if (k < L) out.array() *= 1.0 - hidden(k).array().square();
+  }
+}
+
+void MlpPolicy::hvpSeeds(const std::vector<int>& actions, const VectorXd& alpha, const VectorXd& beta, Index t0,
+                         Index n) const {
+  // Softmax layer, s_t = p_t . R{z_t}:
+  //   R{l_t} = R{z}_{a_t,t} - s_t = grad l_t . v,   R{p_t} = p_t .* (R{z_t} - s_t).
+  // Seeds at z, for G = sum_t alpha_t l_t and gamma_t = beta_t R{l_t}:
+  //   D = dG/dz = (E - P) diag(alpha)            (E: one-hot columns of the actions)
+  //   Q = R{D} + (E - P) diag(gamma) = -P .* [gamma + alpha (R{z} - s)] + E diag(gamma)
+  // The gamma term is the ordinary backprop of sum_t beta_t R{l_t} l_t (weights frozen),
+  // i.e. the beta_t grad l_t (grad l_t . v) part of H v; backprop is linear in its seed,
+  // so it rides along in Q through the R-backward recursion.
+  auto D = ws_.d.back().leftCols(n);
+  auto Q = ws_.q.back().leftCols(n);
+  for (Index j = 0; j < n; ++j) {
+    const Index t = t0 + j;
+    const Index a = actions[static_cast<std::size_t>(t)];
+    const auto p = ws_.p.col(j);
+    const auto rz = ws_.rz.col(j);
+    const double s = p.dot(rz);
+    const double gamma = beta[t] * (rz(a) - s);
+    D.col(j) = -alpha[t] * p;
+    D(a, j) += alpha[t];
+    Q.col(j) = -p.array() * (gamma + alpha[t] * (rz.array() - s));
+    Q(a, j) += gamma;
+  }
+}
+
+void MlpPolicy::rBackward(const VectorXd& theta, const MatrixXd& X, const VectorXd& v, Index t0, Index n,
+                          VectorXd& hv, VectorXd* alpha_grad_out) const {
+  const int L = numLayers();
+  const auto hidden = [&](int k) { return ws_.h[static_cast<std::size_t>(k - 1)].leftCols(n); };
+  const auto Rhidden = [&](int k) { return ws_.rh[static_cast<std::size_t>(k - 1)].leftCols(n); };
+
+  // R-backward pass. dG/dW_k = D_k h_{k-1}^T, dG/db_k = D_k 1, D_{k-1} = B .* (1 - h^2)
+  // with B = W_k^T D_k; applying R{.}:
+  //   R{dG/dW_k} = Q_k h_{k-1}^T + D_k R{h_{k-1}}^T,   R{dG/db_k} = Q_k 1
+  //   Q_{k-1} = (W_k^T Q_k + V_k^T D_k) .* (1 - h^2) - 2 B .* h .* R{h}
+  for (int k = L; k >= 1; --k) {
+    const auto Dk = ws_.d[static_cast<std::size_t>(k - 1)].leftCols(n);
+    const auto Qk = ws_.q[static_cast<std::size_t>(k - 1)].leftCols(n);
+    MatMap hW(hv.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+    VecMap hb(hv.data() + biasOffset(k), widths_[k]);
+    if (k == 1) {
+      hW.noalias() += Qk * X.middleRows(t0, n);
+    } else {
+      hW.noalias() += Qk * hidden(k - 1).transpose();
+      hW.noalias() += Dk * Rhidden(k - 1).transpose();
+    }
+    hb += Qk.rowwise().sum();
+    if (alpha_grad_out != nullptr) {
+      MatMap gW(alpha_grad_out->data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+      VecMap gb(alpha_grad_out->data() + biasOffset(k), widths_[k]);
+      if (k == 1)
+        gW.noalias() += Dk * X.middleRows(t0, n);
+      else
+        gW.noalias() += Dk * hidden(k - 1).transpose();
+      gb += Dk.rowwise().sum();
+    }
+    if (k == 1) break;
+    const ConstMatMap W(theta.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+    const ConstMatMap V(v.data() + offsets_[k - 1], widths_[k], widths_[k - 1]);
+    const auto h = hidden(k - 1);
+    const auto rh = Rhidden(k - 1);
+    auto Dp = ws_.d[static_cast<std::size_t>(k - 2)].leftCols(n);
+    auto Qp = ws_.q[static_cast<std::size_t>(k - 2)].leftCols(n);
+    Dp.noalias() = W.transpose() * Dk;  // B, scaled below
+    Qp.noalias() = W.transpose() * Qk;
+    Qp.noalias() += V.transpose() * Dk;
+    Qp.array() = Qp.array() * (1.0 - h.array().square()) - 2.0 * Dp.array() * h.array() * rh.array();
+    Dp.array() *= 1.0 - h.array().square();
+  }
 }
 
 namespace detail {

@@ -150,6 +150,15 @@ class MlpPolicy {
   /// Adds the backprop of the seed in ws_.d[L-1] (first n columns) to grad.
   void backward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, Eigen::Index t0, Eigen::Index n,
                 Eigen::VectorXd& grad) const;
+  /// H v over rows [t0, t0 + n), after forward(): the R-forward pass (ws_.rh, ws_.rz), the
+  /// seeds at z (ws_.d[L-1], ws_.q[L-1]), then the R-backward pass adding to hv and, when
+  /// given, to *alpha_grad_out.
+  void rForward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, const Eigen::VectorXd& v, Eigen::Index t0,
+                Eigen::Index n) const;
+  void hvpSeeds(const std::vector<int>& actions, const Eigen::VectorXd& alpha, const Eigen::VectorXd& beta,
+                Eigen::Index t0, Eigen::Index n) const;
+  void rBackward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& X, const Eigen::VectorXd& v, Eigen::Index t0,
+                 Eigen::Index n, Eigen::VectorXd& hv, Eigen::VectorXd* alpha_grad_out) const;
 
   MlpConfig config_;
   std::vector<int> widths_;                 ///< n_0 .. n_L

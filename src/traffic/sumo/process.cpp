@@ -146,30 +146,69 @@ void ignoreSigpipe() {
 
 // --- ServerProcess --------------------------------------------------------------------
 
+namespace {
+
+/// Strings and the null-terminated pointer array execve() takes (seal() once the strings are final).
+struct CStrings {
+  std::vector<std::string> strings;
+  std::vector<char*> pointers;
+
+  void seal() {
+    for (auto& s : strings) pointers.push_back(s.data());
+    pointers.push_back(nullptr);
+  }
+};
+
+/// This process's environment, with SUMO_HOME added when it is missing.
+std::vector<std::string> childEnvironment() {
+  std::vector<std::string> env;
+  bool has_home = false;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    env.emplace_back(*e);
+    if (env.back().rfind("SUMO_HOME=", 0) == 0) has_home = true;
+  }
+  if (!has_home) {
+    const std::string home = sumoHome();
+    if (!home.empty()) env.push_back("SUMO_HOME=" + home);
+  }
+  return env;
+}
+
+/// The child after fork(): only async-signal-safe calls. Writes errno to `err_fd` if exec fails.
+[[noreturn]] void execChild(pid_t parent, int null_fd, int log_fd, int err_fd, const char* cwd, char* const* argv,
+                            char* const* envp) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(127);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  ::dup2(null_fd, 0);
+  ::dup2(log_fd, 1);
+  ::dup2(log_fd, 2);
+  int err = 0;
+  if (*cwd != '\0' && ::chdir(cwd) != 0) {
+    err = errno;
+  } else {
+    ::execve(argv[0], argv, envp);
+    err = errno;
+  }
+  [[maybe_unused]] const ssize_t n = ::write(err_fd, &err, sizeof err);
+  ::_exit(127);
+}
+
+}  // namespace
+
 ServerProcess::ServerProcess(const std::string& binary, const std::vector<std::string>& args, const std::string& cwd,
                              const std::string& log)
     : log_(log) {
   // Everything the child needs is prepared before fork(): after it, only async-signal-safe calls.
-  std::vector<std::string> argv_s;
-  argv_s.push_back(binary);
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  std::vector<std::string> env_s;
-  bool has_home = false;
-  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
-    env_s.emplace_back(*e);
-    if (env_s.back().rfind("SUMO_HOME=", 0) == 0) has_home = true;
-  }
-  if (!has_home) {
-    const std::string home = sumoHome();
-    if (!home.empty()) env_s.push_back("SUMO_HOME=" + home);
-  }
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
+  CStrings argv;
+  argv.strings.push_back(binary);
+  argv.strings.insert(argv.strings.end(), args.begin(), args.end());
+  argv.seal();
+  CStrings envp;
+  envp.strings = childEnvironment();
+  envp.seal();
 
   const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) throw SimulationError(log + ": cannot create the SUMO server log: " + std::strerror(errno));
@@ -191,25 +230,7 @@ ServerProcess::ServerProcess(const std::string& binary, const std::vector<std::s
     ::close(pipe_fd[1]);
     throw SimulationError("cannot start " + binary + ": fork failed: " + why);
   }
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::dup2(null_fd, 0);
-    ::dup2(log_fd, 1);
-    ::dup2(log_fd, 2);
-    int err = 0;
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) {
-      err = errno;
-    } else {
-      ::execve(argv[0], argv.data(), envp.data());
-      err = errno;
-    }
-    [[maybe_unused]] const ssize_t n = ::write(pipe_fd[1], &err, sizeof err);
-    ::_exit(127);
-  }
+  if (pid == 0) execChild(parent, null_fd, log_fd, pipe_fd[1], cwd.c_str(), argv.pointers.data(), envp.pointers.data());
   ::close(log_fd);
   ::close(null_fd);
   ::close(pipe_fd[1]);

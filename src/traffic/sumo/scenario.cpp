@@ -150,32 +150,38 @@ std::string additionalOutput(const std::string& file, bool& inspected) {
   return {};
 }
 
-Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, const std::string& error_log, bool gui) {
-  Scenario s;
-  std::vector<std::string>& a = s.base_args;
-  std::set<std::string> names;
-  auto set = [&](const std::string& name, const std::string& value) {
-    if (!names.insert(name).second) throw Error("internal: SUMO option --" + name + " set twice");
-    a.push_back("--" + name);
-    a.push_back(value);
-  };
+namespace {
 
+/// The SUMO arguments being built; each option is set once.
+struct ArgList {
+  std::vector<std::string>& args;
+  std::set<std::string> names;
+
+  void set(const std::string& name, const std::string& value) {
+    if (!names.insert(name).second) throw Error("internal: SUMO option --" + name + " set twice");
+    args.push_back("--" + name);
+    args.push_back(value);
+  }
+};
+
+std::optional<SumoCfg> loadSumoCfg(const SumoConfig& config, Scenario& s, ArgList& a) {
   std::optional<SumoCfg> cfg;
   if (!config.sumocfg.empty()) {
     cfg = readSumoCfg(config.sumocfg);
     s.sumocfg = cfg->file;
     s.label = cfg->file;
-    a.push_back("-c");
-    a.push_back(cfg->file);
-    names.insert("configuration-file");
+    a.args.push_back("-c");
+    a.args.push_back(cfg->file);
+    a.names.insert("configuration-file");
   }
-  const std::string origin = cfg ? cfg->file : std::string();
+  return cfg;
+}
 
-  // The net.
+void netArgs(const SumoConfig& config, const std::optional<SumoCfg>& cfg, Scenario& s, ArgList& a) {
   if (!config.net_file.empty()) {
     s.net_file = fs::absolute(config.net_file).lexically_normal().string();
     requireFile(s.net_file, "", "sumo.net_file", "net file");
-    set("net-file", s.net_file);
+    a.set("net-file", s.net_file);
     if (s.label.empty()) s.label = s.net_file;
   } else if (cfg) {
     const auto nets = cfg->files("net-file");
@@ -186,8 +192,10 @@ Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, c
   } else if (!(config.backend == SumoBackend::Traci && config.server == SumoServer::Connect)) {
     throw ConfigError("", "sumo.sumocfg", "give a .sumocfg or a net_file");
   }
+}
 
-  // Routes.
+void routeArgs(const SumoConfig& config, const std::optional<SumoCfg>& cfg, const std::string& origin, Scenario& s,
+               ArgList& a) {
   std::vector<std::string> routes = cfg ? cfg->files("route-files") : std::vector<std::string>();
   for (const auto& r : routes)
     requireFile(r, origin, "route-files (line " + std::to_string(cfg->find("route-files")->line) + ")", "route file");
@@ -201,10 +209,13 @@ Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, c
   s.route_files.insert(s.route_files.end(), extra_routes.begin(), extra_routes.end());
   if (!extra_routes.empty()) {
     routes.insert(routes.end(), extra_routes.begin(), extra_routes.end());
-    set("route-files", joinFiles(routes));
+    a.set("route-files", joinFiles(routes));
   }
+}
 
-  // Additional files: the configuration's without those that write outputs, plus ours.
+/// Additional files: the configuration's without those that write outputs, plus ours.
+void additionalArgs(const SumoConfig& config, const std::optional<SumoCfg>& cfg, const std::string& origin,
+                    const std::string& run_dir, Scenario& s, ArgList& a) {
   const std::vector<std::string> cfg_adds = cfg ? cfg->files("additional-files") : std::vector<std::string>();
   std::vector<std::string> adds;
   for (const auto& f : cfg_adds) {
@@ -236,39 +247,44 @@ Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, c
       // SUMO rejects an empty file list; an additional file with nothing in it clears the list.
       const std::string empty = run_dir + "/empty.add.xml";
       std::ofstream(empty) << "<additional/>\n";
-      set("additional-files", empty);
+      a.set("additional-files", empty);
     } else {
-      set("additional-files", joinFiles(adds));
+      a.set("additional-files", joinFiles(adds));
     }
   }
+}
 
-  // Outputs the configuration names go nowhere near the scenario folder.
+/// Outputs the configuration names go nowhere near the scenario folder; then uabs's own options.
+void outputArgs(const SumoConfig& config, const std::optional<SumoCfg>& cfg, const std::string& run_dir,
+                const std::string& error_log, bool gui, ArgList& a) {
   if (cfg) {
     for (const auto& [name, opt] : cfg->options) {
       if (name == "error-log") continue;  // replaced below
-      if (isFileOutput(name) && !opt.value.empty()) set(name, "/dev/null");
-      if (name == "save-state.prefix") set(name, run_dir + "/state");
+      if (isFileOutput(name) && !opt.value.empty()) a.set(name, "/dev/null");
+      if (name == "save-state.prefix") a.set(name, run_dir + "/state");
       if (name == "output-prefix" && !opt.value.empty())
         throw ConfigError(cfg->file, "output-prefix (line " + std::to_string(opt.line) + ")",
                           "output-prefix is not supported (outputs are redirected by uabs); remove it");
     }
   }
-  set("error-log", error_log);
-  set("step-length", number(config.step_length_s));
-  set("no-step-log", "true");
-  if (config.quiet) set("no-warnings", "true");
+  a.set("error-log", error_log);
+  a.set("step-length", number(config.step_length_s));
+  a.set("no-step-log", "true");
+  if (config.quiet) a.set("no-warnings", "true");
   if (gui) {
-    set("start", "true");
-    set("quit-on-end", config.gui.keep_open ? "false" : "true");
-    set("window-size", std::to_string(config.gui.window_size[0]) + "," + std::to_string(config.gui.window_size[1]));
+    a.set("start", "true");
+    a.set("quit-on-end", config.gui.keep_open ? "false" : "true");
+    a.set("window-size", std::to_string(config.gui.window_size[0]) + "," + std::to_string(config.gui.window_size[1]));
     if (!config.gui.settings_file.empty()) {
       const auto f = fs::absolute(config.gui.settings_file).lexically_normal().string();
       requireFile(f, "", "sumo.gui.settings_file", "gui settings file");
-      set("gui-settings-file", f);
+      a.set("gui-settings-file", f);
     }
   }
+}
 
-  // The user's own options: verbatim, but never one uabs sets itself.
+/// The user's own options: verbatim, but never one uabs sets itself.
+void userArgs(const SumoConfig& config, ArgList& a) {
   static const std::set<std::string> reserved{"seed", "random", "remote-port", "num-clients", "configuration-file"};
   for (std::size_t k = 0; k < config.extra_args.size(); ++k) {
     const std::string& arg = config.extra_args[k];
@@ -276,13 +292,27 @@ Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, c
     std::string name = arg.substr(arg[1] == '-' ? 2 : 1);
     if (const auto eq = name.find('='); eq != std::string::npos) name.resize(eq);
     name = longName(name);
-    if (reserved.count(name) != 0 || names.count(name) != 0)
+    if (reserved.count(name) != 0 || a.names.count(name) != 0)
       throw ConfigError("", "sumo.extra_args[" + std::to_string(k) + "]",
                         "option --" + name + " is set by uabs (an option may not be given twice; use the matching sumo.* setting)");
-    names.insert(name);
+    a.names.insert(name);
   }
-  a.insert(a.end(), config.extra_args.begin(), config.extra_args.end());
-  s.option_names.assign(names.begin(), names.end());
+  a.args.insert(a.args.end(), config.extra_args.begin(), config.extra_args.end());
+}
+
+}  // namespace
+
+Scenario prepareScenario(const SumoConfig& config, const std::string& run_dir, const std::string& error_log, bool gui) {
+  Scenario s;
+  ArgList a{s.base_args, {}};
+  const std::optional<SumoCfg> cfg = loadSumoCfg(config, s, a);
+  const std::string origin = cfg ? cfg->file : std::string();
+  netArgs(config, cfg, s, a);
+  routeArgs(config, cfg, origin, s, a);
+  additionalArgs(config, cfg, origin, run_dir, s, a);
+  outputArgs(config, cfg, run_dir, error_log, gui, a);
+  userArgs(config, a);
+  s.option_names.assign(a.names.begin(), a.names.end());
   return s;
 }
 
