@@ -1,7 +1,5 @@
-uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp test_spool_tasks.cpp test_inspect.cpp test_docker.cpp
-  test_time_conventions.cpp test_task_runner_progress.cpp
+uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp test_spool.cpp test_inspect.cpp test_docker.cpp
   LIBS uabs_service uabs_experiment LABELS unit)
-uabs_add_test(test_heldout SOURCES test_heldout.cpp LIBS uabs_experiment LABELS unit)
 uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service uabs_experiment LABELS service)
 add_dependencies(test_serve uabs)
 uabs_add_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS uabs_service uabs_experiment LABELS service)

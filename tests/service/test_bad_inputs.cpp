@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "service/process_util.hpp"
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"

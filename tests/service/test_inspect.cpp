@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/inspect.hpp"
 #include "uabs/service/serve.hpp"

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/journal.hpp"
 #include "uabs/service/state_lock.hpp"

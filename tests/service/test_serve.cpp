@@ -8,7 +8,7 @@
 #include <set>
 
 #include "service/process_util.hpp"
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/service/inspect.hpp"
 #include "uabs/service/journal.hpp"

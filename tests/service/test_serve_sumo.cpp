@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "service/process_util.hpp"
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/service/inspect.hpp"

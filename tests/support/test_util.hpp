@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the service tests: scratch folders, JSON Lines checks, task files.
+// Helpers of the service, tasks and runner tests: scratch folders, JSON Lines checks, task files.
 
 #include <unistd.h>
 

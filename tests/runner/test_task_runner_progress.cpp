@@ -7,7 +7,7 @@
 
 #include <sstream>
 
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/progress.hpp"
 #include "uabs/runner/experiment_config.hpp"
 #include "uabs/runner/setup.hpp"

@@ -1,0 +1,1 @@
+uabs_add_test(test_runner SOURCES test_task_runner_progress.cpp test_time_conventions.cpp LIBS uabs_runner LABELS unit)
