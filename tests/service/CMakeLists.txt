@@ -11,5 +11,5 @@ endif()
 # A real single-node Slurm cluster runs an experiment as a job array (skipped unless root
 # with slurm-wlm and munge installed: exit 77).
 add_test(NAME slurm_job_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:uabs>)
-set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77
+set_tests_properties(slurm_job_array PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK local_slurm
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
