@@ -1,11 +1,11 @@
 uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp test_spool.cpp test_inspect.cpp test_docker.cpp
-  LIBS uabs_service uabs_experiment LABELS unit)
-uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service uabs_experiment LABELS service)
+  LIBS uabs_service LABELS unit)
+uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service LABELS service)
 add_dependencies(test_serve uabs)
-uabs_add_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS uabs_service uabs_experiment LABELS service)
+uabs_add_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS uabs_service LABELS service)
 add_dependencies(test_bad_inputs uabs)
 if(TARGET uabs_sumo)
-  uabs_add_test(test_serve_sumo SOURCES test_serve_sumo.cpp LIBS uabs_service uabs_experiment LABELS sumo)
+  uabs_add_test(test_serve_sumo SOURCES test_serve_sumo.cpp LIBS uabs_service LABELS sumo)
   add_dependencies(test_serve_sumo uabs)
 endif()
 # A real single-node Slurm cluster runs an experiment as a job array (skipped unless root

@@ -9,9 +9,8 @@
 #include "support/test_util.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/learn/experience_store.hpp"
-#include "uabs/service/checkpoint.hpp"
-#include "uabs/experiment/experiment.hpp"
 #include "uabs/runner/setup.hpp"
+#include "uabs/service/checkpoint.hpp"
 
 namespace fs = std::filesystem;
 using namespace uabs;
