@@ -95,7 +95,7 @@ LiveResult runLive(const LiveOptions& o) {
     spdlog::error("live: {}", e.what());
     return result;
   }
-  const Area area = centredArea(source.area(), live.area_size);
+  const Area area = traffic::centredArea(source.area(), live.area_size);
   start["sumo"] = Json{{"seed", source.sumoSeed()}, {"warmup_s", tc.sumo.warmup_s}, {"arguments", source.arguments()},
                        {"describe", source.describe()}, {"begin_s", source.simulationTime()},
                        {"port", source.port() > 0 ? Json(source.port()) : Json(nullptr)},

@@ -127,15 +127,6 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
   return t;
 }
 
-Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size) {
-  if (!size) return net;
-  const double w = std::min((*size)[0], net.width());
-  const double h = std::min((*size)[1], net.height());
-  const double cx = 0.5 * (net.x_min + net.x_max);
-  const double cy = 0.5 * (net.y_min + net.y_max);
-  return Area{cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h};
-}
-
 ResumePoint resumePoint(const fs::path& state, int last_learned_window, const std::vector<WindowTask>& pending) {
   ResumePoint r;
   r.next_window = last_learned_window + 1;

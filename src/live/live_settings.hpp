@@ -31,9 +31,6 @@ LiveSettings resolveLiveSettings(const LiveOptions& o);
 /// never reloaded; launch mode warms up `warmup_s`.
 traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions& o, double warmup_s);
 
-/// The operating area: live.area_size centred in `net` (clipped to it), or the net.
-Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size);
-
 /// Where a stream resumes: the window after the last one flown (from live/windows.jsonl
 /// and the `pending` windows, flown but not learned), the simulated seconds it had run,
 /// the UABS position.

@@ -2,11 +2,12 @@
 /// \file sumo_task_stream.hpp
 /// The paper's urban task streams on a SUMO scenario (library uabs_sumo): the K tasks of
 /// a stream (synthetic ground users routed by SUMO, or the scenario's own vehicles at a
-/// penetration rate), the net as the generator sees it, and what the logs record about a
-/// task. Needs only the configuration types; the simulation behind it is SumoTraffic
+/// penetration rate), the net as the generator sees it, and the operating area. Needs only the configuration types; the simulation behind it is SumoTraffic
 /// (sumo_traffic.hpp, which includes this header).
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "uabs/core/config_fields.hpp"
@@ -37,12 +38,11 @@ struct SumoTask {
 /// The area: traffic.area, else area_size centred in the net, else the net boundary.
 std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config);
 
-/// What a run's logs record about a task: index, seed, G, area, p_u[0], p_msg, scenario,
-/// penetration rate, seed policy and SUMO seed, mode, backend.
-config::Json taskDescription(const SumoTask& task);
-
-/// An area of size w x h centred in `net` (clipped to it).
-Area centredArea(const Area& net, double w, double h);
+/// The operating area of a scenario: an area of size [w, h] centred in `net` and clipped
+/// to it (so a side longer than the net's is the net's side, exactly), or the whole net
+/// when `size` is null. The one home of this rule: the task streams (area_size) and
+/// `uabs live` (live.area_size) both call it.
+Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size);
 
 /// The SumoTrafficConfig of one synthetic task over a scenario: demand, area, name; the
 /// rest from `base` (its penetration rate is left as is, so background stays background).

@@ -1,4 +1,4 @@
-// The urban task streams on a SUMO scenario: the K tasks of a stream, the net, task descriptions.
+// The urban task streams on a SUMO scenario: the K tasks of a stream, the net, the operating area.
 #include <algorithm>
 #include <filesystem>
 #include <optional>
@@ -27,25 +27,6 @@ SumoTrafficConfig netOnlyConfig(const SumoConfig& sumo) {
 
 }  // namespace
 
-config::Json taskDescription(const SumoTask& t) {
-  config::Json j;
-  j["index"] = t.task.index;
-  j["seed"] = t.task.seed;
-  const auto& c = t.traffic;
-  j["scenario"] = !c.sumo.sumocfg.empty() ? c.sumo.sumocfg : (!c.sumo.net_file.empty() ? c.sumo.net_file : c.sumo.osm_file);
-  j["ground_users"] = c.demand.vehicles.empty() ? "scenario" : "synthetic";
-  j["G"] = t.task.demand.vehicles.size();
-  j["penetration_rate"] = c.penetration();
-  j["area"] = config::toJson(t.task.area);
-  j["uabs_start"] = t.task.uabs_start;
-  j["p_msg"] = t.task.p_msg;
-  j["seed_policy"] = config::enumName(c.seed_policy);
-  j["sumo_seed"] = c.sumo_seed;
-  j["mode"] = config::enumName(c.mode);
-  j["backend"] = config::enumName(effectiveConfig(c).sumo.backend);
-  return j;
-}
-
 NetInfo readNetInfo(const SumoConfig& sumo) {
   SumoTraffic src(netOnlyConfig(sumo));
   src.reset(0);
@@ -65,7 +46,10 @@ std::vector<SyntheticTask> generateSyntheticTasks(const SumoConfig& sumo, const 
   return tasks;
 }
 
-Area centredArea(const Area& net, double w, double h) {
+Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size) {
+  if (!size) return net;
+  const double w = (*size)[0];
+  const double h = (*size)[1];
   const Vec2 c = net.center();
   Area a{c.x() - 0.5 * w, c.y() - 0.5 * h, c.x() + 0.5 * w, c.y() + 0.5 * h};
   a.x_min = std::max(a.x_min, net.x_min);
@@ -85,10 +69,7 @@ std::vector<SumoTask> makeSumoTaskStream(const SumoTaskStreamConfig& config) {
     const bool need_net = !(config.ground_users == GroundUsers::Synthetic && !config.tasks_file.empty() && fs::exists(config.tasks_file));
     if (need_net || !area) net = readNetInfo(base.sumo);
   }
-  if (!area) {
-    area = net->boundary;
-    if (config.area_size) area = centredArea(net->boundary, (*config.area_size)[0], (*config.area_size)[1]);
-  }
+  if (!area) area = centredArea(net->boundary, config.area_size);
   if (!area->valid()) throw ConfigError("", "area", where + ": the operating area is empty");
 
   std::vector<SumoTask> out;
