@@ -73,8 +73,7 @@ TaskInstance loadSumoJson(const TaskFileContext& c, const Json* body) {
   traffic::resolvePaths(sumo, c.folder);
   noteNetVersion(c.name, sumo, c.work);  // a net from a newer SUMO: warn, and say so if it fails
   f.stream.seed = f.seed.value_or(sumoFileTaskSeed(c));
-  const std::string label = !sumo.sumocfg.empty() ? sumo.sumocfg : sumo.net_file;
-  return sumoFileTask(c, f.stream, f.task, f.id, label);
+  return sumoFileTask(c, f.stream, f.task, f.id, traffic::scenarioFile(sumo));
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ TaskInstance sumoTaskInstance(const traffic::SumoTask& st, env::TaskParams param
   const auto& s = tc.sumo;
   t.details = {{"index", st.task.index},
                {"seed", st.task.seed},
-               {"scenario", !s.sumocfg.empty() ? s.sumocfg : (!s.net_file.empty() ? s.net_file : s.osm_file)},
+               {"scenario", traffic::scenarioFile(s)},
                {"ground_users", st.task.demand.vehicles.empty() ? "scenario" : "synthetic"},
                {"area", config::toJson(st.task.area)},
                {"seed_policy", config::enumName(configured)},

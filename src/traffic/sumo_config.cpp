@@ -25,6 +25,10 @@ void resolvePaths(SumoConfig& config, const std::filesystem::path& base) {
   if (config.binary.find('/') != std::string::npos) absolute(config.binary, base);
 }
 
+const std::string& scenarioFile(const SumoConfig& c) noexcept {
+  return !c.sumocfg.empty() ? c.sumocfg : (!c.net_file.empty() ? c.net_file : c.osm_file);
+}
+
 std::uint32_t sumoSeedFor(SumoSeedPolicy policy, std::uint32_t sumo_seed, std::uint64_t episode_seed) noexcept {
   constexpr std::uint64_t kRange = 2147483647ULL;  // SUMO's --seed is an int; keep it in [0, 2^31 - 2]
   if (policy == SumoSeedPolicy::Fixed) return static_cast<std::uint32_t>(sumo_seed % kRange);

@@ -182,5 +182,34 @@ TEST(SumoCfg, ResolvePathsMakesNamesAbsolute) {
   EXPECT_EQ(c.net_file, "");
 }
 
+// The operating area of the task streams and of `uabs live` (one rule, centredArea):
+// centred in the net, a side longer than the net's is the net's side exactly.
+TEST(OperatingArea, CentredInTheNetAndClippedToIt) {
+  const Area net{0.0, 0.0, 1513.24, 916.5};  // sumo_scenarios/default's convBoundary
+  const Area a = centredArea(net, std::array<double, 2>{1500.0, 900.0});
+  EXPECT_DOUBLE_EQ(a.x_min, 6.62);  // 756.62 - 750
+  EXPECT_DOUBLE_EQ(a.x_max, 1506.62);
+  EXPECT_DOUBLE_EQ(a.y_min, 8.25);  // 458.25 - 450
+  EXPECT_DOUBLE_EQ(a.y_max, 908.25);
+  const Area wide = centredArea(Area{-3.83, -6.18, 1509.41, 910.32}, std::array<double, 2>{3000.0, 100.0});
+  EXPECT_EQ(wide.x_min, -3.83);  // clipped: the net's own bounds, bit for bit
+  EXPECT_EQ(wide.x_max, 1509.41);
+  EXPECT_DOUBLE_EQ(wide.y_min, 402.07);
+  EXPECT_DOUBLE_EQ(wide.y_max, 502.07);
+  const Area whole = centredArea(net, std::nullopt);
+  EXPECT_EQ(whole.x_min, net.x_min);
+  EXPECT_EQ(whole.y_max, net.y_max);
+}
+
+TEST(OperatingArea, ScenarioFileIsTheSumocfgElseTheNetElseTheOsmExtract) {
+  SumoConfig c;
+  c.osm_file = "city.osm.xml";
+  EXPECT_EQ(scenarioFile(c), "city.osm.xml");
+  c.net_file = "city.net.xml";
+  EXPECT_EQ(scenarioFile(c), "city.net.xml");
+  c.sumocfg = "city.sumocfg";
+  EXPECT_EQ(scenarioFile(c), "city.sumocfg");
+}
+
 }  // namespace
 }  // namespace uabs::traffic::sumo_detail

@@ -248,6 +248,10 @@ struct SumoTaskStreamConfig {
 /// folder of the JSON file it came from). Empty names stay empty.
 void resolvePaths(SumoConfig& config, const std::filesystem::path& base);
 
+/// The file that names a scenario in logs and messages: the sumocfg, else the net file,
+/// else the OpenStreetMap extract ("" for a connect-only configuration).
+const std::string& scenarioFile(const SumoConfig& config) noexcept;
+
 /// The SUMO seed of an episode under `policy` (in [0, 2^31 - 2], SUMO's --seed range).
 std::uint32_t sumoSeedFor(SumoSeedPolicy policy, std::uint32_t sumo_seed, std::uint64_t episode_seed) noexcept;
 

@@ -60,8 +60,7 @@ class SumoLiveFactory final : public LiveFactory {
   bool fixedSeed() const override { return c_.seed_policy == SumoSeedPolicy::Fixed; }
   std::string describe() const override {
     std::string s = c_.sumo.backend == SumoBackend::Embedded ? "libsumo" : "traci";
-    const std::string& f = !c_.sumo.sumocfg.empty() ? c_.sumo.sumocfg : c_.sumo.net_file;
-    s += ": " + fs::path(f).filename().string();
+    s += ": " + fs::path(scenarioFile(c_.sumo)).filename().string();
     if (!c_.demand.vehicles.empty()) s += ", " + std::to_string(c_.demand.vehicles.size()) + " synthetic ground users";
     return s;
   }
