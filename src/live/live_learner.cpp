@@ -208,13 +208,8 @@ void LiveLearner::learn(WindowTask& w) {
   }
   Flying next = c_.set->flying(i + 1, c_.config->live.handover);
   c_.set->setFlying(next);
-  service::CheckpointInfo info;
-  info.version = i + 1;
-  info.tasks_done = i + 1;
-  info.last_seq = w.window;
-  info.last_attempt = "window-" + std::to_string(w.window);
-  service::writeCheckpoint(c_.state, *c_.set, info);  // the commit point
-  service::pruneCheckpoints(c_.state, info.version);
+  const service::CheckpointInfo info =
+      service::commitCheckpoint(c_.state, *c_.set, i + 1, i + 1, w.window, "window-" + std::to_string(w.window));
   learned_ = i + 1;
   last_window_ = w.window;
   if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);

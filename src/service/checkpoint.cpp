@@ -121,6 +121,18 @@ void writeCheckpoint(const fs::path& state, const learn::Method& method, Checkpo
     if (isStoreFile(f.get<std::string>())) ++info.store_files;
 }
 
+CheckpointInfo commitCheckpoint(const fs::path& state, const learn::Method& method, int version, int tasks_done,
+                                int last_seq, const std::string& last_attempt) {
+  CheckpointInfo info;
+  info.version = version;
+  info.tasks_done = tasks_done;
+  info.last_seq = last_seq;
+  info.last_attempt = last_attempt;
+  writeCheckpoint(state, method, info);  // the commit point
+  pruneCheckpoints(state, info.version);
+  return info;
+}
+
 void restoreStore(const fs::path& state, const std::optional<CheckpointInfo>& info) {
   const fs::path store = state / "store";
   makeDirectories(store);

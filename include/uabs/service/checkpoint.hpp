@@ -48,6 +48,12 @@ std::optional<CheckpointInfo> currentCheckpoint(const std::filesystem::path& sta
 /// current. `info.folder` is filled in.
 void writeCheckpoint(const std::filesystem::path& state, const learn::Method& method, CheckpointInfo& info);
 
+/// The commit point of a learned task (`uabs serve`: a spool or generator task; `uabs
+/// live`: a window): writes version `version` with `tasks_done`, the task's journal seq
+/// (live: the window) and attempt id, makes it current and removes the older versions.
+CheckpointInfo commitCheckpoint(const std::filesystem::path& state, const learn::Method& method, int version,
+                                int tasks_done, int last_seq, const std::string& last_attempt);
+
 /// Makes `<state>/store/` hold exactly the files of `info`'s store (no checkpoint: empty).
 void restoreStore(const std::filesystem::path& state, const std::optional<CheckpointInfo>& info);
 
