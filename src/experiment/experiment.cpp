@@ -1,13 +1,11 @@
 #include "uabs/experiment/experiment.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 #include <ostream>
 #include <sstream>
 #include <thread>
 
-#include "uabs/core/binary_io.hpp"
 #include "uabs/core/build_info.hpp"
 #include "uabs/core/cpu_time.hpp"
 #include "uabs/core/error.hpp"
@@ -46,7 +44,6 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
   makeDirectories(folder);
   const auto encoder = makeConfiguredEncoder(config);
   auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
-  const bool learns = learn::isLearner(pair.method);
 
   TaskRunnerOptions o;
   o.episodes_file = folder / "episodes.jsonl";
@@ -62,7 +59,6 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
   JsonlWriter tasks(folder / "tasks.jsonl");
   JsonlWriter heldout_log;
   if (heldout != nullptr) heldout_log = JsonlWriter(folder / "heldout.jsonl");
-  if (config.log.save_initialisations && learns) makeDirectories(folder / "init");
   const std::string label = method->name() + " s" + std::to_string(pair.seed);
 
   for (int i = 0; i < stream.size(); ++i) {
@@ -70,11 +66,7 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
     const std::string task_label = label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size());
     const learn::TaskOutcome outcome = runner.run(*method, task, *encoder, pair.seed, task_label);
     if (outcome.aborted) return false;
-    if (config.log.save_initialisations && outcome.theta0) {
-      char name[32];
-      std::snprintf(name, sizeof name, "task_%04d.vec", i);
-      writeVectorFile(folder / "init" / name, *outcome.theta0);
-    }
+    saveInitialisation(config.log, folder, i, outcome);
     tasks.write(taskLine(o.context, task, outcome));
     if (heldout != nullptr) {
       const double before = threadCpuSeconds();

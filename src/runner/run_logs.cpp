@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/env/action.hpp"
 #include "uabs/learn/method_registry.hpp"
 
@@ -144,6 +145,15 @@ config::Json taskLine(const LineContext& context, const tasks::TaskInstance& tas
   j["seconds"] = round3(o.seconds);
   j["description"] = task.description();
   return j;
+}
+
+void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
+                        const learn::TaskOutcome& outcome) {
+  if (!log.save_initialisations || !outcome.theta0) return;
+  makeDirectories(folder / "init");
+  char name[32];
+  std::snprintf(name, sizeof name, "task_%06d.vec", task);
+  writeVectorFile(folder / "init" / name, *outcome.theta0);
 }
 
 void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods) {

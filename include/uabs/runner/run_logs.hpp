@@ -109,6 +109,11 @@ class ObserverList final : public env::StepObserver {
 /// colour, whether it learns), from the method registry.
 void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods);
 
+/// theta_i^0 of task i as <folder>/init/task_<i>.vec (i in 6 digits, as the experience
+/// store's task files), when log.save_initialisations and the method had one (learners).
+void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
+                        const learn::TaskOutcome& outcome);
+
 /// The tasks.jsonl line of a finished task.
 config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& outcome);
 
