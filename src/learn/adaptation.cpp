@@ -5,6 +5,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/learn/actors.hpp"
+#include "uabs/learn/reinforce.hpp"
 
 namespace uabs::learn {
 
@@ -21,7 +22,7 @@ Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64
 std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::VectorXd& theta0, const TaskRun& run,
                                      const std::vector<int>& checkpoints) {
   const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
-  Reinforce reinforce(policy, setup.reinforce);
+  Reinforce reinforce(policy, setup.section<ReinforceConfig>("reinforce"));
   reinforce.beginTask();
   Eigen::VectorXd theta = theta0;
   PolicyActor actor(policy, theta);

@@ -2,10 +2,8 @@
 // task's full and skilled experience sets, then meta-update theta^0 (eq. (15)) from the
 // store alone - no old task is ever simulated again.
 
-#include <filesystem>
-
 #include "policy_learner.hpp"
-#include "uabs/core/binary_io.hpp"
+#include "uabs/learn/comps.hpp"
 #include "uabs/learn/experience_store.hpp"
 
 namespace uabs::learn {
@@ -18,32 +16,24 @@ constexpr std::uint64_t kReservoirStream = 0x5E5E;
 class CompsLearner final : public PolicyLearner {
  public:
   explicit CompsLearner(const MethodSetup& setup)
-      : PolicyLearner(setup),
+      : PolicyLearner(setup, "theta0.vec"),  // carried_: the meta-learned theta^0
+        comps_(setup.section<CompsConfig>("comps")),
         store_(setup.store_folder),
-        meta_optimizer_(setup.comps.meta_optimizer, setup.comps.meta_learning_rate) {}
+        meta_optimizer_(comps_.meta_optimizer, comps_.meta_learning_rate) {}
 
-  std::optional<Eigen::VectorXd> nextInitialisation() const override {
-    if (theta0_.size() == 0) return std::nullopt;
-    return theta0_;
-  }
-  void saveState(const std::filesystem::path& folder) const override {
-    if (theta0_.size() > 0) writeVectorFile(folder / "theta0.vec", theta0_);
-  }
-  void loadState(const std::filesystem::path& folder) override {
-    if (std::filesystem::exists(folder / "theta0.vec")) theta0_ = readVectorFile(folder / "theta0.vec");
-  }
   const ExperienceStore& store() const noexcept { return store_; }
 
  protected:
   Eigen::VectorXd initialisation(int task) override {
-    if (theta0_.size() == 0) theta0_ = freshInitialisation(task);
-    return theta0_;
+    if (carried_.size() == 0) carried_ = freshInitialisation(task);
+    return carried_;
   }
   bool keepsExperience() const override { return true; }
 
   void finishTask(int task, const Eigen::VectorXd&, const Eigen::VectorXd&, std::vector<env::Experience>&& experiences,
                   int best, TaskOutcome& outcome) override {
-    const auto& c = setup_.comps;
+    const CompsConfig& c = comps_;
+    const ReinforceConfig& r = reinforce_.config();
     // E_i and E*_i (eq. (11)-(12)); with a bounded store, keep a uniform reservoir.
     bool keep = true;
     if (c.max_stored_tasks > 0 && static_cast<int>(store_.size()) >= c.max_stored_tasks) {
@@ -56,14 +46,15 @@ class CompsLearner final : public PolicyLearner {
     experiences.clear();
     // eq. (15), I_meta times.
     Rng rng(deriveSeed(deriveSeed(setup_.seed, kMetaStream), static_cast<std::uint64_t>(task)));
-    const double eta = c.inner_learning_rate.value_or(setup_.reinforce.learning_rate);
+    const double eta = c.inner_learning_rate.value_or(r.learning_rate);
     meta_optimizer_.reset();
-    outcome.meta = metaUpdate(policy_, theta0_, store_, c, setup_.reinforce.discount, eta, meta_optimizer_, rng,
-                              setup_.reinforce.returns);
+    const MetaUpdateStats m = metaUpdate(policy_, carried_, store_, c, r.discount, eta, meta_optimizer_, rng, r.returns);
+    outcome.extras["meta_update"] = config::Json{
+        {"iterations", m.iterations}, {"first_loss", m.first_loss}, {"last_loss", m.last_loss}, {"seconds", m.seconds}};
   }
 
  private:
-  Eigen::VectorXd theta0_;
+  CompsConfig comps_;
   ExperienceStore store_;
   Optimizer meta_optimizer_;
 };
@@ -71,7 +62,7 @@ class CompsLearner final : public PolicyLearner {
 }  // namespace
 
 MethodInfo compsMethod() {
-  return {"comps", "CoMPS (meta-RL)", "tab:red", true, "reinforce, comps",
+  return {"comps", "CoMPS (meta-RL)", "tab:red", true, {"reinforce", "comps"},
           [](const MethodSetup& s) { return std::make_unique<CompsLearner>(s); }};
 }
 

@@ -19,7 +19,7 @@ class ConventionalLearner final : public PolicyLearner {
 }  // namespace
 
 MethodInfo conventionalMethod() {
-  return {"conventional", "conventional RL", "tab:green", true, "reinforce",
+  return {"conventional", "conventional RL", "tab:green", true, {"reinforce"},
           [](const MethodSetup& s) { return std::make_unique<ConventionalLearner>(s); }};
 }
 

@@ -32,7 +32,7 @@ TaskOutcome Method::runTask(const TaskRun& run) {
   for (int n = 0; n < run.episodes; ++n) {
     const auto seeds = episodeSeeds(run.seed, run.index, n, run.traffic_seed(n));
     env::Experience e = env::runEpisode(*run.env, *run.encoder, actor(), seeds, run.observer);
-    const double ret = env::discountedReturn(e.rewards, setup_.reinforce.discount);
+    const double ret = env::discountedReturn(e.rewards, setup_.discount);
     out.packets.push_back(e.packets());
     out.returns.push_back(ret);
     out.coverage.push_back(e.coverageRatio());

@@ -3,15 +3,31 @@
 
 #include "policy_learner.hpp"
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/learn/adaptation.hpp"
 
 namespace uabs::learn {
 
-PolicyLearner::PolicyLearner(const MethodSetup& setup)
+PolicyLearner::PolicyLearner(const MethodSetup& setup, std::string carried_file)
     : Method(setup),
       policy_(setup.input_dim, env::kNumActions, setup.policy),
-      reinforce_(policy_, setup.reinforce),
+      reinforce_(policy_, setup.section<ReinforceConfig>("reinforce")),
+      carried_file_(std::move(carried_file)),
       actor_(policy_, theta_) {}
+
+std::optional<Eigen::VectorXd> PolicyLearner::nextInitialisation() const {
+  if (carried_.size() == 0) return std::nullopt;
+  return carried_;
+}
+
+void PolicyLearner::saveState(const std::filesystem::path& folder) const {
+  if (!carried_file_.empty() && carried_.size() > 0) writeVectorFile(folder / carried_file_, carried_);
+}
+
+void PolicyLearner::loadState(const std::filesystem::path& folder) {
+  if (!carried_file_.empty() && std::filesystem::exists(folder / carried_file_))
+    carried_ = readVectorFile(folder / carried_file_);
+}
 
 Eigen::VectorXd PolicyLearner::freshInitialisation(int task) const {
   return learn::freshInitialisation(policy_, setup_.seed, task);

@@ -3,16 +3,26 @@
 // theta_i^0 through the episode loop's hooks - with the choice of theta_i^0 and what is
 // kept afterwards left to each.
 
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "uabs/learn/actors.hpp"
 #include "uabs/learn/method_registry.hpp"
+#include "uabs/learn/reinforce.hpp"
 
 namespace uabs::learn {
 
 class PolicyLearner : public Method {
  public:
-  explicit PolicyLearner(const MethodSetup& setup);
+  /// `carried_file`: the learner carries one vector from task to task (carried_: transfer
+  /// theta*_{i-1}, CoMPS theta^0), the next task's initialisation once set, saved in a
+  /// checkpoint as <folder>/<carried_file>; empty for a learner that carries none
+  /// (conventional RL).
+  explicit PolicyLearner(const MethodSetup& setup, std::string carried_file = {});
+  std::optional<Eigen::VectorXd> nextInitialisation() const override;
+  void saveState(const std::filesystem::path& folder) const override;
+  void loadState(const std::filesystem::path& folder) override;
   std::optional<Eigen::VectorXd> deployable(bool adapted) const override;
   std::unique_ptr<env::Actor> makeActor(const Eigen::VectorXd* theta, bool argmax) const override;
 
@@ -30,6 +40,7 @@ class PolicyLearner : public Method {
 
   policy::MlpPolicy policy_;
   Reinforce reinforce_;
+  Eigen::VectorXd carried_;  ///< the vector carried to the next task; empty until a task sets it
 
  private:
   void beginTask(const TaskRun& run, TaskOutcome& out) final;
@@ -37,6 +48,7 @@ class PolicyLearner : public Method {
   void afterEpisode(env::Experience&& episode) final;
   void endTask(const TaskRun& run, TaskOutcome& out) final;
 
+  std::string carried_file_;
   Eigen::VectorXd theta0_;
   Eigen::VectorXd theta_;  ///< theta_{i,n}: the policy of the current episode
   PolicyActor actor_;      ///< acts with theta_

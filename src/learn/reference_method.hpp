@@ -22,7 +22,7 @@ class ReferenceMethod final : public Method {
 /// The registry entry of a reference policy acted by A.
 template <class A>
 MethodInfo referenceMethod(std::string name, std::string label, std::string colour) {
-  return {std::move(name), std::move(label), std::move(colour), false, "",
+  return {std::move(name), std::move(label), std::move(colour), false, {},
           [](const MethodSetup& s) { return std::make_unique<ReferenceMethod<A>>(s); }};
 }
 

@@ -25,7 +25,7 @@ std::vector<std::string> liveMethods(const service::LiveConfig& live) {
 
 LearnerSet::LearnerSet(const service::ExperimentConfig& config, std::uint64_t seed, int input_dim,
                        const fs::path& store_folder)
-    : Method(learn::MethodSetup{"live", input_dim, config.policy, config.reinforce, config.comps, seed, store_folder}) {
+    : Method(service::methodSetup(config, "live", seed, input_dim, store_folder)) {
   for (const auto& name : liveMethods(config.live))
     methods_.push_back(learn::makeMethod(service::methodSetup(config, name, seed, input_dim, store_folder)));
   loaded_ = flying(0, service::Handover::Initialisation);  // the fresh start, explicit

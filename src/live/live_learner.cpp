@@ -198,7 +198,7 @@ void LiveLearner::learn(WindowTask& w) {
     line["learned"] = Json{{"mean_packets", service::round3(out.meanPackets())},
                            {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
                            {"seconds", service::round3(out.seconds)}};
-    if (out.meta) line["meta_update"] = service::metaUpdateJson(*out.meta);
+    for (const auto& [key, value] : out.extras.items()) line[key] = service::roundedJson(value);
   }
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(

@@ -11,11 +11,12 @@ namespace uabs::service {
 
 double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
 
-config::Json metaUpdateJson(const learn::MetaUpdateStats& m) {
-  return {{"iterations", m.iterations},
-          {"first_loss", round3(m.first_loss)},
-          {"last_loss", round3(m.last_loss)},
-          {"seconds", round3(m.seconds)}};
+config::Json roundedJson(const config::Json& j) {
+  if (j.is_number_float()) return round3(j.get<double>());
+  if (!j.is_structured()) return j;
+  config::Json out = j;
+  for (auto it = out.begin(); it != out.end(); ++it) *it = roundedJson(*it);
+  return out;
 }
 
 config::Json pointJson(const Vec2& p) { return config::Json::array({round3(p.x()), round3(p.y())}); }
@@ -141,7 +142,7 @@ config::Json taskLine(const LineContext& context, const tasks::TaskInstance& tas
   j["best_episode"] = o.best_episode;
   j["aborted"] = o.aborted;
   if (!o.initial_trajectory.empty()) j["initial_trajectory"] = trajectoryJson(o.initial_trajectory);
-  if (o.meta) j["meta_update"] = metaUpdateJson(*o.meta);
+  for (const auto& [key, value] : o.extras.items()) j[key] = roundedJson(value);
   j["seconds"] = round3(o.seconds);
   j["description"] = task.description();
   return j;

@@ -2,6 +2,7 @@
 
 #include "uabs/runner/setup.hpp"
 
+#include "uabs/core/error.hpp"
 #include "uabs/tasks/task_kinds.hpp"
 
 namespace uabs::service {
@@ -12,8 +13,15 @@ learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string
   setup.method = method;
   setup.input_dim = input_dim;
   setup.policy = config.policy;
-  setup.reinforce = config.reinforce;
-  setup.comps = config.comps;
+  setup.discount = config.reinforce.discount;
+  if (const learn::MethodInfo* info = learn::findMethod(method); info != nullptr && !info->settings.empty()) {
+    const config::Json all = config::toJson(config);
+    for (const auto& name : info->settings) {
+      if (!all.contains(name))
+        throw Error("method " + method + " reads the configuration section \"" + name + "\", which it has not");
+      setup.settings[name] = all[name];
+    }
+  }
   setup.seed = seed;
   setup.store_folder = store_folder;
   return setup;

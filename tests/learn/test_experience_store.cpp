@@ -91,8 +91,7 @@ TEST(ExperienceStore, MemoryStaysFlatOver200Tasks) {
   setup.method = std::string("comps");
   setup.input_dim = encoder->dim();
   setup.policy.hidden = {16};
-  setup.comps.meta_iterations = 2;
-  setup.comps.meta_batch_tasks = 4;
+  setup.settings["comps"] = {{"meta_iterations", 2}, {"meta_batch_tasks", 4}};
   setup.store_folder = folder;
   auto comps = learn::makeMethod(setup);
   long rss_after_warmup = 0;

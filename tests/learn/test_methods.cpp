@@ -51,8 +51,7 @@ struct Stream {
     s.input_dim = encoder->dim();
     s.seed = 5;
     s.store_folder = store;
-    s.comps.meta_iterations = 3;
-    s.comps.meta_batch_tasks = 2;
+    s.settings["comps"] = {{"meta_iterations", 3}, {"meta_batch_tasks", 2}};
     return s;
   }
   learn::TaskRun run(int i, env::UabsEnv& e, int episodes) const {
@@ -79,8 +78,8 @@ TEST(Comps, NeverSimulatesAnOldTask) {
     sources.push_back(std::make_unique<CountingTraffic>(env::toyVehicles(env::ToyConfig{}, s.params.area, i % 2 == 0), calls[i]));
     env::UabsEnv e(s.params, *sources.back());
     const auto out = comps->runTask(s.run(i, e, 4));
-    ASSERT_TRUE(out.meta.has_value());
-    EXPECT_EQ(out.meta->iterations, 3);
+    ASSERT_TRUE(out.extras.contains("meta_update"));
+    EXPECT_EQ(out.extras["meta_update"]["iterations"], 3);
     calls_when_done[i] = calls[i];
     EXPECT_GT(calls[i], 0);
     for (int old = 0; old < i; ++old)
@@ -142,7 +141,7 @@ TEST(Methods, StopFlagAbortsAfterTheCurrentEpisode) {
     const auto out = m->runTask(run);
     EXPECT_TRUE(out.aborted);
     EXPECT_EQ(out.packets.size(), 1u);
-    EXPECT_FALSE(out.meta.has_value());
+    EXPECT_FALSE(out.extras.contains("meta_update"));
   }
 }
 

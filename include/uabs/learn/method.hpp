@@ -23,8 +23,6 @@
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/env/experience.hpp"
-#include "uabs/learn/comps.hpp"
-#include "uabs/learn/reinforce.hpp"
 #include "uabs/policy/mlp.hpp"
 
 namespace uabs::learn {
@@ -68,7 +66,9 @@ struct TaskOutcome {
   std::vector<Vec2> initial_trajectory;  ///< argmax rollout of theta_i^0 (learners, if asked)
   std::optional<Eigen::VectorXd> theta0;      ///< theta_i^0 (learners)
   std::optional<Eigen::VectorXd> theta_star;  ///< theta*_i after the N episodes (learners)
-  std::optional<MetaUpdateStats> meta;   ///< CoMPS only
+  /// Method-specific statistics of the task, a JSON object whose keys go into the task's
+  /// log lines as they are (numbers rounded as the logs round them): CoMPS's "meta_update".
+  config::Json extras = config::Json::object();
   double seconds = 0.0;
   double meanPackets() const;
 };
@@ -76,15 +76,26 @@ struct TaskOutcome {
 /// The seeds of episode n of task i: the same for every method.
 env::EpisodeSeeds episodeSeeds(std::uint64_t seed, int task, int episode, std::uint64_t traffic_seed);
 
-/// What a method is built from.
+/// What a method is built from. Its own settings come as JSON: the configuration sections
+/// its registry entry names (MethodInfo::settings), read with section<T>(name).
 struct MethodSetup {
   std::string method = "conventional";  ///< registered name (method_registry.hpp)
   int input_dim = 0;
-  policy::MlpConfig policy;
-  ReinforceConfig reinforce;
-  CompsConfig comps;
+  policy::MlpConfig policy;             ///< the network theta parametrises (learners)
+  double discount = 0.8;                ///< gamma of the returns every method logs (eq. (8))
+  config::Json settings = config::Json::object();  ///< {"reinforce": {...}, "comps": {...}}: the method's sections
   std::uint64_t seed = 0;
   std::filesystem::path store_folder;  ///< CoMPS's experience store
+
+  /// Section `name` of `settings` read into a T (its defaults where a key is absent;
+  /// ConfigError naming "<name>.<key>" on a bad value).
+  template <class T>
+  T section(const std::string& name) const {
+    T out;
+    const auto it = settings.find(name);
+    if (it != settings.end()) config::readConfig(*it, out, "method " + method, name);
+    return out;
+  }
 };
 
 class Method {

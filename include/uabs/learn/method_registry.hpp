@@ -4,7 +4,8 @@
 /// function `MethodInfo <name>Method()`) plus one registration line in
 /// src/learn/methods.def. Everything that lists, builds, sorts or plots methods asks
 /// this registry: configuration checks, `uabs experiment`, `uabs serve`, the plot script
-/// (through the run folder's methods.json).
+/// (through the run folder's methods.json). A method's own settings reach it through its
+/// entry: the configuration sections it names in `settings`.
 
 #include <functional>
 #include <memory>
@@ -20,7 +21,9 @@ struct MethodInfo {
   std::string label;   ///< for figures ("CoMPS (meta-RL)")
   std::string colour;  ///< a matplotlib colour for figures ("tab:red")
   bool learns = false;  ///< a learner (theta_i^0, checkpoints, `uabs serve`), or a reference policy
-  std::string config;  ///< the configuration sub-objects it reads ("reinforce, comps"; "" for none)
+  /// The configuration sections it reads, handed to it as MethodSetup::settings
+  /// ({"reinforce", "comps"}; none for a reference policy).
+  std::vector<std::string> settings;
   std::function<std::unique_ptr<Method>(const MethodSetup&)> make;
 };
 

@@ -23,8 +23,9 @@ namespace uabs::service {
 /// Rounds for logs (positions to mm, dB to 1/1000 dB): shorter lines, nothing lost that matters.
 double round3(double x);
 config::Json pointJson(const Vec2& p);
-/// A meta-update's statistics as the logs write them (iterations, losses, seconds).
-config::Json metaUpdateJson(const learn::MetaUpdateStats& meta);
+/// A method's extras (TaskOutcome::extras) as the logs write them: every floating-point
+/// number rounded by round3, the rest as is.
+config::Json roundedJson(const config::Json& j);
 config::Json trajectoryJson(const std::vector<Vec2>& trajectory);
 
 /// Fields that identify a line: method, seed, task index and id, plus `extra`.

@@ -14,6 +14,9 @@
 
 namespace uabs::service {
 
+/// What method `method` is built from: the network, gamma (reinforce.discount) and the
+/// configuration sections its registry entry names (MethodInfo::settings); an unregistered
+/// name (the live learner set) gets none.
 learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string& method, std::uint64_t seed,
                                int input_dim, const std::filesystem::path& store_folder);
 
