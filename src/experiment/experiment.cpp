@@ -45,13 +45,7 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
   const auto encoder = makeConfiguredEncoder(config);
   auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
 
-  TaskRunnerOptions o;
-  o.episodes_file = folder / "episodes.jsonl";
-  if (config.log.steps) o.steps_file = folder / "steps.jsonl";
-  o.context = LineContext{method->name(), pair.seed, {}};
-  o.trajectories = config.log.trajectories;
-  o.episodes = config.experiment.episodes;
-  o.initial_rollout = config.log.initial_rollout;
+  TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{method->name(), pair.seed, {}});
   o.live_view = config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled;
   o.progress = progress;
   o.stop = stop;

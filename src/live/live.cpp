@@ -103,16 +103,14 @@ LiveResult runLive(const LiveOptions& o) {
   start["area"] = Json{{"x_min", area.x_min}, {"y_min", area.y_min}, {"x_max", area.x_max}, {"y_max", area.y_max}};
   run_log.write(start);
 
-  env::TaskParams params = cfg.task;
+  env::TaskParams params = service::taskParams(cfg, service::Command::Live);
   params.area = area;
-  params.horizon_steps = live.window_steps;
-  const int episodes = live.episodes > 0 ? live.episodes : cfg.experiment.episodes;
 
   // The deployed policy at the start, then the learner thread.
   auto actor = set.actor(0, set.loaded(), live.argmax);
   int version = learned;
   std::atomic<bool> never{false};
-  LearnerContext lc{&cfg, &set, encoder.get(), params, o.state, logs, s.seed, episodes, learned, last_learned,
+  LearnerContext lc{&cfg, &set, encoder.get(), params, o.state, logs, s.seed, learned, last_learned,
                     o.stop != nullptr ? o.stop : &never};
   LiveLearner learner(lc);
   for (auto& w : pending) learner.push(std::move(w));

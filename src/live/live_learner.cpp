@@ -6,6 +6,7 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/runner/run_logs.hpp"
+#include "uabs/runner/setup.hpp"
 #include "uabs/service/checkpoint.hpp"
 
 namespace uabs::live {
@@ -42,11 +43,8 @@ LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks
       runners_.push_back(nullptr);
       continue;
     }
-    service::TaskRunnerOptions o;
-    o.episodes_file = c_.logs / "episodes.jsonl";
-    o.context = {c_.set->at(k).name(), c_.seed, ""};
-    o.trajectories = c_.config->log.trajectories;
-    o.episodes = c_.episodes;
+    service::TaskRunnerOptions o =
+        service::taskRunnerOptions(*c_.config, service::Command::Live, c_.logs, {c_.set->at(k).name(), c_.seed, ""});
     o.stop = &abandon_;
     runners_.push_back(std::make_unique<service::TaskRunner>(o));
   }

@@ -32,7 +32,6 @@ struct LearnerContext {
   std::filesystem::path state;
   std::filesystem::path logs;            ///< <state>/live
   std::uint64_t seed = 0;
-  int episodes = 50;                     ///< N
   int learned = 0;                       ///< windows in the checkpoint
   int last_window = -1;                  ///< the checkpoint's last window
   const std::atomic<bool>* stop = nullptr;

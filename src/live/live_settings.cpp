@@ -72,6 +72,7 @@ LiveSettings resolveLiveSettings(const LiveOptions& o) {
   Json now{{"format", kFormat}, {"config", service::resolvedJson(s.config)}, {"seed", s.seed}};
   if (stored) {
     Json before = *stored;
+    if (before.contains("config")) before["config"] = service::storedConfigJson(before["config"], file.string(), "config");
     for (Json* j : {&now, &before})
       if ((*j).contains("config") && (*j)["config"].contains("live")) (*j)["config"]["live"].erase("windows");
     before.erase("run");
@@ -95,7 +96,7 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
   t.seed_policy = traffic::SumoSeedPolicy::Fixed;
   t.sumo_seed = live.sumo_seed ? *live.sumo_seed
                                : static_cast<std::uint32_t>(deriveSeed(s.seed, kSumoSeedStream) % 2147483647u);
-  t.penetration_rate = live.penetration_rate;
+  t.penetration_rate = service::penetrationRate(s.config, service::Command::Live);
   t.selection_seed = deriveSeed(s.seed, 0x6E0E);
   t.sumo.step_length_s = s.config.task.step_s;
   t.sumo.warmup_s = s.connect ? 0.0 : warmup_s;

@@ -102,6 +102,29 @@ ExperimentConfig withRunFolder(ExperimentConfig c, const std::string& out) {
   return c;
 }
 
+config::Json storedConfigJson(const config::Json& stored, const std::string& file, const std::string& path) {
+  ExperimentConfig c;
+  config::readConfig(stored, c, file, path);
+  return resolvedJson(c);
+}
+
+int episodesPerTask(const ExperimentConfig& c, Command command) {
+  if (command == Command::Live && c.live.episodes > 0) return c.live.episodes;
+  return c.experiment.episodes;
+}
+
+env::TaskParams taskParams(const ExperimentConfig& c, Command command) {
+  env::TaskParams p = c.task;
+  if (command == Command::Live) p.horizon_steps = c.live.window_steps;
+  return p;
+}
+
+std::optional<double> penetrationRate(const ExperimentConfig& c, Command command) {
+  if (command == Command::Live) return c.live.penetration_rate;
+  if (c.scenario.sumo) return c.scenario.sumo->traffic.penetration_rate;
+  return std::nullopt;
+}
+
 config::Json resolvedJson(const ExperimentConfig& config) {
   ExperimentConfig c = config;
   c.task.radio.resolve();

@@ -27,15 +27,29 @@ learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string
   return setup;
 }
 
+TaskRunnerOptions taskRunnerOptions(const ExperimentConfig& config, Command command, const std::filesystem::path& folder,
+                                    LineContext context) {
+  const bool live = command == Command::Live;
+  TaskRunnerOptions o;
+  o.episodes_file = folder / "episodes.jsonl";
+  if (config.log.steps && !live) o.steps_file = folder / "steps.jsonl";
+  o.context = std::move(context);
+  o.trajectories = config.log.trajectories;
+  o.episodes = episodesPerTask(config, command);
+  o.initial_rollout = config.log.initial_rollout && !live;
+  return o;
+}
+
 std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config) {
   return env::makeEncoder(config.encoder);
 }
 
 std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config, const std::filesystem::path& work) {
   const ExperimentConfig c = withRunFolder(config, work.string());
+  const env::TaskParams task = taskParams(c, Command::Experiment);
   tasks::StreamContext context;
   context.scenario = &c.scenario;
-  context.task = &c.task;
+  context.task = &task;
   context.tasks = c.experiment.tasks;
   return tasks::TaskKinds::standard().stream(context);
 }

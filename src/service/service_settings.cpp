@@ -37,6 +37,7 @@ Settings resolveSettings(const ServeOptions& o) {
   if (stored) {
     Json now = s.json();
     Json before = *stored;
+    if (before.contains("config")) before["config"] = storedConfigJson(before["config"], settings_file.string(), "config");
     for (Json* j : {&now, &before})  // the live section is uabs live's, added later
       if ((*j).contains("config") && (*j)["config"].is_object()) (*j)["config"].erase("live");
     const std::string diff = config::firstDifference(before, now);

@@ -6,6 +6,7 @@
 /// folder's config.json, from which the run can be repeated exactly.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,26 @@ struct ExperimentConfig {
   }
 };
 
+/// The command that runs a configuration: the few settings every command reads but whose
+/// key differs by command have one reader each below (docs/architecture.md, "Where each
+/// setting lives").
+enum class Command { Experiment, Serve, Live };
+
+/// N, the episodes per task: experiment.episodes (`uabs serve -N` and `uabs experiment -N`
+/// set it); `uabs live`: live.episodes when > 0, else experiment.episodes.
+int episodesPerTask(const ExperimentConfig& config, Command command);
+
+/// The task parameters every task of a command starts from (a task kind may override
+/// some: a task file's "task" object, a stream's area and p_u[0]): task.*, with T, the
+/// steps per episode, task.horizon_steps; `uabs live`: live.window_steps, the longest
+/// window (a window cut early is a task of its trace's steps).
+env::TaskParams taskParams(const ExperimentConfig& config, Command command);
+
+/// The penetration rate of the scenario's own vehicles (the fraction that are ground users):
+/// `uabs live`: live.penetration_rate; otherwise scenario.sumo.traffic.penetration_rate
+/// (null: SUMO's rule, 1 without added demand, 0 with it; a SUMO task file may set its own).
+std::optional<double> penetrationRate(const ExperimentConfig& config, Command command);
+
 /// Reads a configuration: `source` is a preset name (toy, urban, ...) or a JSON file.
 /// A file may start from a preset with "preset": "<name>" and override any key.
 /// `overrides` are "dotted.key=value" settings applied last (value parsed as JSON, else
@@ -145,6 +166,11 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
 
 /// The fully resolved configuration as JSON (radio constants filled in).
 config::Json resolvedJson(const ExperimentConfig& config);
+
+/// A configuration stored by a state folder (service.json, live.json) as this build
+/// writes it: read back and resolved, so keys added since then appear at their defaults.
+/// For comparing a restart's settings with the stored ones.
+config::Json storedConfigJson(const config::Json& stored, const std::string& file, const std::string& path);
 
 /// Fills what a run folder decides: the SUMO task file and trace folder inside `out`
 /// (unless set), k = experiment.tasks.

@@ -1,7 +1,8 @@
 #pragma once
 /// \file setup.hpp
-/// Building a run's pieces from its configuration (used by experiments and the service):
-/// a method (by its registered name), the state encoder, the task stream.
+/// Building a run's pieces from its configuration (used by experiments, the service and
+/// the live mode): a method (by its registered name), the task runner's options, the
+/// state encoder, the task stream.
 
 #include <filesystem>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "uabs/env/state_encoder.hpp"
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/runner/experiment_config.hpp"
+#include "uabs/runner/task_runner.hpp"
 #include "uabs/tasks/task.hpp"
 
 namespace uabs::service {
@@ -19,6 +21,14 @@ namespace uabs::service {
 /// name (the live learner set) gets none.
 learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string& method, std::uint64_t seed,
                                int input_dim, const std::filesystem::path& store_folder);
+
+/// What every task runner of a command starts from: N (episodesPerTask), the logs in
+/// `folder` (episodes.jsonl; steps.jsonl when log.steps), log.trajectories and
+/// log.initial_rollout, and `context`. The live learner writes no step log (the live
+/// flight's is live/steps.jsonl) and no initial rollout. The caller adds what is its own:
+/// the live view, pacing, progress, the stop flag.
+TaskRunnerOptions taskRunnerOptions(const ExperimentConfig& config, Command command,
+                                    const std::filesystem::path& folder, LineContext context);
 
 /// The encoder of a configuration.
 std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config);
