@@ -17,16 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-/// A window's traffic: its recorded trace, replayed (every make() a new replay).
-class WindowTraffic final : public tasks::TrafficFactory {
- public:
-  explicit WindowTraffic(std::shared_ptr<const traffic::Trace> trace) : trace_(std::move(trace)) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override { return std::make_unique<traffic::TraceReplay>(trace_); }
-
- private:
-  std::shared_ptr<const traffic::Trace> trace_;
-};
-
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 }  // namespace
@@ -174,18 +164,8 @@ void LiveLearner::learn(WindowTask& w) {
   const auto begin = Clock::now();
   const int i = learned_.load();
   const int flew_version = flyingFor(w.policy_version).version;
-  tasks::TaskInstance task;
-  task.index = i;
-  task.id = "window-" + std::to_string(w.window);
-  task.kind = "live";
-  task.penetration_rate = c_.config->live.penetration_rate;
-  task.params = c_.params;
-  task.params.horizon_steps = w.trace->steps();
-  task.params.uabs.start = {w.start.x(), w.start.y()};
-  task.traffic = std::make_shared<WindowTraffic>(w.trace);
-  task.fixed_traffic = true;
-  task.traffic_seed = w.sumo_seed;
-  task.details = Json{{"window", w.window}, {"sim_begin_s", w.sim_begin_s}, {"sim_end_s", w.sim_end_s}, {"cut", w.cut}};
+  const tasks::TaskInstance task =
+      w.taskInstance(i, c_.params, service::penetrationRate(*c_.config, service::Command::Live));
   Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!runners_[k]) continue;

@@ -55,6 +55,23 @@ WindowTask WindowTask::fromFacts(const Json& j, const std::string& file) {
   }
 }
 
+tasks::TaskInstance WindowTask::taskInstance(int i, const env::TaskParams& params,
+                                             std::optional<double> penetration_rate) const {
+  tasks::TaskInstance task;
+  task.index = i;
+  task.id = "window-" + std::to_string(window);
+  task.kind = "live";
+  task.penetration_rate = penetration_rate;
+  task.params = params;
+  task.params.horizon_steps = trace->steps();
+  task.params.uabs.start = {start.x(), start.y()};
+  task.traffic = std::make_shared<traffic::TraceReplayFactory>(trace);
+  task.fixed_traffic = true;
+  task.traffic_seed = sumo_seed;
+  task.details = Json{{"window", window}, {"sim_begin_s", sim_begin_s}, {"sim_end_s", sim_end_s}, {"cut", cut}};
+  return task;
+}
+
 void saveWindow(const fs::path& folder, const WindowTask& w) {
   makeDirectories(folder);
   traffic::writeTrace(folder / (stem(w.window) + ".uabstrace"), *w.trace);

@@ -1,16 +1,19 @@
 #pragma once
-// Internal to `uabs live`: a flown window, as the live loop hands it to the learner, and
-// its file pair in <state>/windows/ (kept until the window is learned).
+// Internal to `uabs live`: a flown window, as the live loop hands it to the learner (the
+// record of what flew; its TaskInstance is made from it by taskInstance()), and its file
+// pair in <state>/windows/ (kept until the window is learned).
 
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/geometry.hpp"
 #include "uabs/env/uabs_env.hpp"
+#include "uabs/tasks/task.hpp"
 #include "uabs/traffic/trace.hpp"
 
 namespace uabs::live {
@@ -31,6 +34,12 @@ struct WindowTask {
 
   config::Json facts() const;      ///< everything but the trace (the .json of the file pair)
   static WindowTask fromFacts(const config::Json& j, const std::string& file);
+
+  /// The window as the learners' task i: "window-<w>" of kind live over `params` (the
+  /// live area and task parameters) with p_u[0] where it began and T its trace's steps,
+  /// its trace replayed with the SUMO seed it ran with, the scenario's own vehicles at
+  /// `penetration_rate` as ground users. The one place a window becomes a TaskInstance.
+  tasks::TaskInstance taskInstance(int i, const env::TaskParams& params, std::optional<double> penetration_rate) const;
 };
 
 /// <state>/windows/window-<w>.uabstrace and .json: the trace first, then the facts (the

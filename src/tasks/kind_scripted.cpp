@@ -78,7 +78,7 @@ TaskInstance loadScripted(const TaskFileContext& c, const Json* body) {
     vehicles.push_back(std::move(v));
   }
   t.id = f.id.empty() ? c.name : f.id;
-  t.traffic = std::make_shared<ScriptedTrafficFactory>(vehicles, t.params.step_s);
+  t.traffic = std::make_shared<traffic::ScriptedTrafficFactory>(vehicles, t.params.step_s);
   t.fixed_traffic = true;
   t.ground_users = static_cast<int>(vehicles.size());
   return t;

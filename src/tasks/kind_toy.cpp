@@ -4,6 +4,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/env/toy.hpp"
 #include "uabs/tasks/task_kinds.hpp"
+#include "uabs/traffic/scripted_traffic.hpp"
 
 namespace uabs::tasks {
 
@@ -35,7 +36,7 @@ struct ToyTaskFile {
 
 /// A toy task over `params` with its traffic factory.
 TaskInstance toyTask(const env::ToyConfig& toy, const env::TaskParams& params, bool clockwise,
-                     std::shared_ptr<const TrafficFactory> traffic) {
+                     std::shared_ptr<const traffic::TrafficFactory> traffic) {
   TaskInstance t;
   t.kind = "toy";
   t.id = clockwise ? "toy-clockwise" : "toy-counterclockwise";
@@ -48,8 +49,8 @@ TaskInstance toyTask(const env::ToyConfig& toy, const env::TaskParams& params, b
   return t;
 }
 
-std::shared_ptr<const TrafficFactory> toyTraffic(const env::ToyConfig& toy, const env::TaskParams& params, bool clockwise) {
-  return std::make_shared<ScriptedTrafficFactory>(env::toyVehicles(toy, params.area, clockwise), params.step_s);
+std::shared_ptr<const traffic::TrafficFactory> toyTraffic(const env::ToyConfig& toy, const env::TaskParams& params, bool clockwise) {
+  return std::make_shared<traffic::ScriptedTrafficFactory>(env::toyVehicles(toy, params.area, clockwise), params.step_s);
 }
 
 /// The toy stream: task i is clockwise for even i, counter-clockwise for odd i.
@@ -73,8 +74,8 @@ class ToyTaskStream final : public TaskStream {
   env::ToyConfig toy_;
   env::TaskParams params_;
   int tasks_;
-  std::shared_ptr<const TrafficFactory> clockwise_;
-  std::shared_ptr<const TrafficFactory> counter_clockwise_;
+  std::shared_ptr<const traffic::TrafficFactory> clockwise_;
+  std::shared_ptr<const traffic::TrafficFactory> counter_clockwise_;
 };
 
 TaskInstance loadToy(const TaskFileContext& c, const Json* body) {

@@ -28,7 +28,7 @@ TaskInstance sumoTaskInstance(const traffic::SumoTask& st, env::TaskParams param
   t.fixed_traffic = configured == traffic::SumoSeedPolicy::Fixed;
   t.traffic_seed = tc.sumo_seed;
   tc.seed_policy = traffic::SumoSeedPolicy::Given;
-  t.traffic = std::make_shared<SumoTaskTraffic>(tc, t.params.horizon_steps);
+  t.traffic = std::make_shared<traffic::SumoTrafficFactory>(tc, t.params.horizon_steps);
   if (st.task.demand.vehicles.empty())
     t.penetration_rate = tc.penetration();
   else

@@ -14,16 +14,6 @@ namespace uabs::tasks {
 /// The paper's operating area: 1500 m x 900 m of the city (Section IV-B).
 inline constexpr std::array<double, 2> kPaperArea{1500.0, 900.0};
 
-/// A task's SUMO traffic (traffic::SumoTrafficFactory: live, or recorded once and replayed).
-class SumoTaskTraffic final : public TrafficFactory {
- public:
-  SumoTaskTraffic(const traffic::SumoTrafficConfig& config, int horizon_steps) : inner_(config, horizon_steps) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override { return inner_.make(); }
-
- private:
-  traffic::SumoTrafficFactory inner_;
-};
-
 struct SumoTaskOptions {
   bool keep_start = false;  ///< p_u[0] of `params` wins over the generated one (a task file set it)
   bool keep_p_msg = false;  ///< p_msg of `params` wins

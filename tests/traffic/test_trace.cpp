@@ -49,7 +49,7 @@ class SeededScripted final : public TrafficSource {
 
 class Factory final : public LiveFactory {
  public:
-  std::unique_ptr<TrafficSource> make() override {
+  std::unique_ptr<TrafficSource> make() const override {
     ++made;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // recording takes a while
     return std::make_unique<SeededScripted>();
@@ -57,7 +57,7 @@ class Factory final : public LiveFactory {
   std::uint64_t sumoSeed(std::uint64_t seed) const override { return fixed ? 5 : seed; }
   bool fixedSeed() const override { return fixed; }
   std::string describe() const override { return "factory"; }
-  std::atomic<int> made{0};
+  mutable std::atomic<int> made{0};
   bool fixed = false;
 };
 

@@ -6,8 +6,9 @@
 /// (the experiment's streams, a spool file of `uabs serve`, the `--scenario` generator)
 /// ends in a TaskInstance; task kinds (task_kinds.hpp) are the ways.
 ///
-/// The factory lets every (seed, method) pair running in parallel get its own traffic
-/// source over the same traffic (the same scripted pattern, or the same SUMO trace).
+/// Its traffic is a traffic::TrafficFactory (traffic_factory.hpp): every (seed, method)
+/// pair running in parallel gets its own source over the same traffic (the same scripted
+/// pattern, or the same SUMO trace).
 
 #include <cstdint>
 #include <memory>
@@ -17,32 +18,9 @@
 #include <vector>
 
 #include "uabs/env/task.hpp"
-#include "uabs/traffic/scripted_traffic.hpp"
-#include "uabs/traffic/traffic_source.hpp"
+#include "uabs/traffic/traffic_factory.hpp"
 
 namespace uabs::tasks {
-
-/// Makes traffic sources for one task (thread-safe: make() may be called concurrently).
-class TrafficFactory {
- public:
-  virtual ~TrafficFactory() = default;
-  virtual std::unique_ptr<traffic::TrafficSource> make() const = 0;
-};
-
-/// Scripted traffic (the toy, a scripted task file): every make() is a new ScriptedTraffic
-/// over the same pattern.
-class ScriptedTrafficFactory final : public TrafficFactory {
- public:
-  explicit ScriptedTrafficFactory(std::vector<traffic::ScriptedVehicle> vehicles, double step_s = 1.0)
-      : vehicles_(std::move(vehicles)), step_s_(step_s) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override {
-    return std::make_unique<traffic::ScriptedTraffic>(vehicles_, step_s_);
-  }
-
- private:
-  std::vector<traffic::ScriptedVehicle> vehicles_;
-  double step_s_;
-};
 
 /// Task i of a stream, or one task of the service.
 struct TaskInstance {
@@ -52,7 +30,7 @@ struct TaskInstance {
   std::optional<int> ground_users;         ///< G, when the task fixes its ground users
   std::optional<double> penetration_rate;  ///< the scenario's own vehicles at this rate (G varies)
   env::TaskParams params;                  ///< area, horizon T, p_u[0], p_msg, C_max, radio, UABS
-  std::shared_ptr<const TrafficFactory> traffic;
+  std::shared_ptr<const traffic::TrafficFactory> traffic;  ///< a new source for each runner of the task
   bool fixed_traffic = true;               ///< the same traffic in every episode (one SUMO seed)
   std::uint64_t traffic_seed = 0;          ///< SUMO --seed of episode 0 (of every episode when fixed)
   nlohmann::ordered_json details = nlohmann::ordered_json::object();  ///< kind-specific facts for the logs

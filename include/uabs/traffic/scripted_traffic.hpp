@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "uabs/traffic/traffic_factory.hpp"
 #include "uabs/traffic/traffic_source.hpp"
 
 namespace uabs::traffic {
@@ -48,6 +49,21 @@ class ScriptedTraffic final : public TrafficSource {
   double step_length_s_;
   int t_ = 0;
   VehicleFrame frame_;
+};
+
+/// Scripted traffic as a factory (the toy, a scripted task file): every make() is a new
+/// ScriptedTraffic over the same pattern.
+class ScriptedTrafficFactory final : public TrafficFactory {
+ public:
+  explicit ScriptedTrafficFactory(std::vector<ScriptedVehicle> vehicles, double step_length_s = 1.0)
+      : vehicles_(std::move(vehicles)), step_length_s_(step_length_s) {}
+  std::unique_ptr<TrafficSource> make() const override {
+    return std::make_unique<ScriptedTraffic>(vehicles_, step_length_s_);
+  }
+
+ private:
+  std::vector<ScriptedVehicle> vehicles_;
+  double step_length_s_;
 };
 
 }  // namespace uabs::traffic

@@ -39,6 +39,7 @@
 #include "uabs/traffic/sumo_task_stream.hpp"
 #include "uabs/traffic/synthetic_demand.hpp"
 #include "uabs/traffic/trace.hpp"
+#include "uabs/traffic/traffic_factory.hpp"
 #include "uabs/traffic/traffic_source.hpp"
 
 namespace uabs::traffic {
@@ -130,10 +131,10 @@ std::unique_ptr<TrafficSource> makeSumoTraffic(const SumoTrafficConfig& config, 
 /// the process that share a trace_dir share one TraceStore, so a (task, SUMO seed) is
 /// recorded once whatever the number of sources and threads; the trace key is computed
 /// once, here. In live mode each make() is a new SumoTraffic (embedded: one live at a time).
-class SumoTrafficFactory {
+class SumoTrafficFactory final : public TrafficFactory {
  public:
   SumoTrafficFactory(SumoTrafficConfig config, int horizon_steps);
-  std::unique_ptr<TrafficSource> make() const;
+  std::unique_ptr<TrafficSource> make() const override;
   const SumoTrafficConfig& config() const noexcept { return config_; }
   /// The SUMO seed a source from this factory uses for episode seed `seed`.
   std::uint32_t sumoSeedFor(std::uint64_t seed) const;

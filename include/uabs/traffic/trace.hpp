@@ -37,6 +37,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "uabs/traffic/traffic_factory.hpp"
 #include "uabs/traffic/traffic_source.hpp"
 
 namespace uabs::traffic {
@@ -152,12 +153,19 @@ class TraceStore {
   std::size_t recorded_ = 0;
 };
 
-/// Makes the live sources a replay source records from.
-class LiveFactory {
+/// Replays one recorded trace (a live window): every make() is a new TraceReplay of it.
+class TraceReplayFactory final : public TrafficFactory {
  public:
-  virtual ~LiveFactory() = default;
-  /// A new live source.
-  virtual std::unique_ptr<TrafficSource> make() = 0;
+  explicit TraceReplayFactory(std::shared_ptr<const Trace> trace) : trace_(std::move(trace)) {}
+  std::unique_ptr<TrafficSource> make() const override { return std::make_unique<TraceReplay>(trace_); }
+
+ private:
+  std::shared_ptr<const Trace> trace_;
+};
+
+/// Makes the live sources a replay source records from (make(): a new live source).
+class LiveFactory : public TrafficFactory {
+ public:
   /// The SUMO seed a live source uses for episode seed `seed` (so a cached trace can be
   /// found before anything runs).
   virtual std::uint64_t sumoSeed(std::uint64_t seed) const = 0;

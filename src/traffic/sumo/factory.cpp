@@ -55,7 +55,7 @@ namespace {
 class SumoLiveFactory final : public LiveFactory {
  public:
   explicit SumoLiveFactory(SumoTrafficConfig c) : c_(std::move(c)) { c_.mode = TrafficMode::Live; }
-  std::unique_ptr<TrafficSource> make() override { return std::make_unique<SumoTraffic>(c_); }
+  std::unique_ptr<TrafficSource> make() const override { return std::make_unique<SumoTraffic>(c_); }
   std::uint64_t sumoSeed(std::uint64_t seed) const override { return sumoSeedFor(c_.seed_policy, c_.sumo_seed, seed); }
   bool fixedSeed() const override { return c_.seed_policy == SumoSeedPolicy::Fixed; }
   std::string describe() const override {
