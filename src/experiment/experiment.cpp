@@ -82,6 +82,7 @@ config::Json comparable(config::Json j) {
   // Keys added later that change nothing at their defaults: a folder written before them resumes.
   if (j.contains("encoder") && j["encoder"].value("kind", "") != "positions") j["encoder"].erase("max_users");
   if (!j.contains("heldout") || j["heldout"].value("tasks", 0) == 0) j.erase("heldout");
+  if (j["experiment"].value("baseline", "comps") == "comps") j["experiment"].erase("baseline");
   j.erase("live");  // uabs live only
   return j;
 }

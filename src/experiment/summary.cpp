@@ -4,12 +4,14 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <ostream>
 #include <sstream>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/experiment/experiment_pairs.hpp"
+#include "uabs/learn/method_registry.hpp"
 
 namespace uabs::service {
 
@@ -48,12 +50,30 @@ std::vector<double> readTaskMeans(const fs::path& file) {
   return out;
 }
 
+using BySeed = std::map<std::uint64_t, double>;  // seed -> a pair's value
+
+/// The baseline's values against another method's, paired by seed: the differences
+/// (baseline minus other) and how many seeds the baseline wins.
+struct PairedSeeds {
+  std::vector<double> differences;
+  int wins = 0;
+};
+PairedSeeds pairBySeed(const BySeed& baseline, const BySeed& other) {
+  PairedSeeds p;
+  for (const auto& [seed, v] : other) {
+    const auto it = baseline.find(seed);
+    if (it == baseline.end()) continue;
+    p.differences.push_back(it->second - v);
+    p.wins += it->second > v ? 1 : 0;
+  }
+  return p;
+}
+
 /// The held-out evaluation (heldout.hpp), only when it is enabled: per method, stream
 /// position i and n, the mean over held-out tasks of the packets after n episodes
-/// (mean +- std over seeds), and CoMPS against each other learner, paired by seed.
-Json heldoutSummary(const fs::path& out, const Json& config) {
-  using Cell = std::map<std::uint64_t, double>;  // seed -> mean over held-out tasks
-  std::map<std::string, std::map<std::pair<int, int>, Cell>> cells;
+/// (mean +- std over seeds), and the baseline against each other learner, paired by seed.
+Json heldoutSummary(const fs::path& out, const Json& config, const std::string& baseline) {
+  std::map<std::string, std::map<std::pair<int, int>, BySeed>> cells;  // mean over held-out tasks
   for (const auto& m : config.at("experiment").at("methods")) {
     for (const auto& sd : config.at("experiment").at("seeds")) {
       const std::uint64_t seed = sd.get<std::uint64_t>();
@@ -83,29 +103,143 @@ Json heldoutSummary(const fs::path& out, const Json& config) {
     }
   h["rows"] = rows;
   Json paired = Json::array();
-  if (cells.count("comps")) {
+  if (cells.count(baseline)) {
     for (const auto& [method, by_key] : cells) {
-      if (method == "comps") continue;
+      if (method == baseline) continue;
       for (const auto& [key, by_seed] : by_key) {
-        const auto c = cells["comps"].find(key);
-        if (c == cells["comps"].end()) continue;
-        std::vector<double> d;
-        int wins = 0;
-        for (const auto& [seed, v] : by_seed) {
-          const auto it = c->second.find(seed);
-          if (it == c->second.end()) continue;
-          d.push_back(it->second - v);
-          wins += it->second > v ? 1 : 0;
-        }
-        if (d.empty()) continue;
-        paired.push_back({{"comparison", "comps_vs_" + method}, {"after_task", key.first}, {"episodes_n", key.second},
-                          {"seeds", d.size()}, {"mean_difference", r3(mean(d))}, {"comps_wins", wins},
-                          {"p_value_sign_flip", r3(signFlipPValue(d))}});
+        const auto c = cells[baseline].find(key);
+        if (c == cells[baseline].end()) continue;
+        const PairedSeeds p = pairBySeed(c->second, by_seed);
+        if (p.differences.empty()) continue;
+        paired.push_back({{"comparison", baseline + "_vs_" + method}, {"after_task", key.first},
+                          {"episodes_n", key.second}, {"seeds", p.differences.size()},
+                          {"mean_difference", r3(mean(p.differences))}, {baseline + "_wins", p.wins},
+                          {"p_value_sign_flip", r3(signFlipPValue(p.differences))}});
       }
     }
   }
   h["paired"] = paired;
   return h;
+}
+
+/// What the finished pairs of a run hold: per method and seed the mean packets of every
+/// task (tasks.jsonl), per method the pairs' wall and CPU times (done.json).
+struct PairResults {
+  std::map<std::string, std::map<std::uint64_t, std::vector<double>>> curves;
+  std::map<std::string, std::vector<double>> wall, cpu, heldout_cpu;
+};
+
+PairResults readPairs(const fs::path& out, const Json& config) {
+  PairResults r;
+  for (const auto& m : config.at("experiment").at("methods")) {
+    for (const auto& sd : config.at("experiment").at("seeds")) {
+      const std::string method = m.get<std::string>();
+      const fs::path folder = out / method / ("seed_" + std::to_string(sd.get<std::uint64_t>()));
+      if (!fs::exists(folder / "done.json")) continue;
+      r.curves[method][sd.get<std::uint64_t>()] = readTaskMeans(folder / "tasks.jsonl");
+      const Json done = config::loadJsonFile((folder / "done.json").string());
+      r.wall[method].push_back(done.value("seconds", 0.0));
+      // Pairs run before the CPU time was recorded have none; the mean is over those that do.
+      if (done.contains("cpu_seconds")) r.cpu[method].push_back(done["cpu_seconds"].get<double>());
+      if (done.contains("heldout_cpu_seconds")) r.heldout_cpu[method].push_back(done["heldout_cpu_seconds"].get<double>());
+    }
+  }
+  return r;
+}
+
+/// The mean of a pair's per-task means over tasks i >= from (all tasks when there are
+/// not more than `from`).
+double fromTask(const std::vector<double>& per_task, int from) {
+  if (static_cast<int>(per_task.size()) <= from) from = 0;
+  return mean(std::vector<double>(per_task.begin() + from, per_task.end()));
+}
+
+/// A method's row of the table: the metric over all tasks and over tasks i >= skip (mean
+/// +- std over seeds), the times per pair, the per-task curve over seeds. `late` gets
+/// each seed's metric over i >= skip.
+Json methodRow(const std::string& method, const std::map<std::uint64_t, std::vector<double>>& by_seed,
+               const PairResults& pairs, int skip, BySeed& late) {
+  std::vector<double> all, from;
+  for (const auto& [seed, per_task] : by_seed) {
+    all.push_back(fromTask(per_task, 0));
+    from.push_back(fromTask(per_task, skip));
+    late[seed] = from.back();
+  }
+  auto times = [&](const std::map<std::string, std::vector<double>>& t) {
+    const auto it = t.find(method);
+    return it == t.end() ? std::vector<double>{} : it->second;
+  };
+  const std::vector<double> cpu = times(pairs.cpu), heldout_cpu = times(pairs.heldout_cpu);
+  Json row;
+  row["seeds"] = by_seed.size();
+  row["all_tasks"] = {{"mean", r3(mean(all))}, {"std", r3(stddev(all))}};
+  row["tasks_from_skip"] = {{"mean", r3(mean(from))}, {"std", r3(stddev(from))}};
+  row["wall_seconds_per_pair"] = r3(mean(times(pairs.wall)));
+  // The pair's own thread: the stream's episodes and updates, without the held-out evaluation.
+  row["cpu_seconds_per_pair"] = cpu.empty() ? Json(nullptr) : Json(r3(mean(cpu)));
+  if (!heldout_cpu.empty()) row["heldout_cpu_seconds_per_pair"] = r3(mean(heldout_cpu));
+  std::size_t K = 0;
+  for (const auto& [seed, per_task] : by_seed) K = std::max(K, per_task.size());
+  Json cm = Json::array(), cs = Json::array();
+  for (std::size_t i = 0; i < K; ++i) {
+    std::vector<double> v;
+    for (const auto& [seed, per_task] : by_seed)
+      if (i < per_task.size()) v.push_back(per_task[i]);
+    cm.push_back(r3(mean(v)));
+    cs.push_back(r3(stddev(v)));
+  }
+  row["curve_mean"] = cm;
+  row["curve_std"] = cs;
+  return row;
+}
+
+/// The baseline against every other method over tasks i >= skip, paired by seed.
+Json pairedSummary(const std::map<std::string, BySeed>& late, const std::string& baseline) {
+  Json paired = Json::object();
+  const auto base = late.find(baseline);
+  if (base == late.end()) return paired;
+  for (const auto& [method, by_seed] : late) {
+    if (method == baseline) continue;
+    const PairedSeeds p = pairBySeed(base->second, by_seed);
+    if (p.differences.empty()) continue;
+    paired[baseline + "_vs_" + method] = {{"seeds", p.differences.size()},
+                                          {"mean_difference", r3(mean(p.differences))},
+                                          {"std_difference", r3(stddev(p.differences))},
+                                          {baseline + "_wins", p.wins},
+                                          {"p_value_sign_flip", r3(signFlipPValue(p.differences))}};
+  }
+  return paired;
+}
+
+/// The method the summary compares the others with (experiment.baseline; folders from
+/// before the key: comps).
+std::string baselineOf(const Json& config) { return config.at("experiment").value("baseline", std::string("comps")); }
+
+/// The summary of a run folder whose configuration is `config`.
+Json summarizeRun(const fs::path& out, const Json& config, int skip) {
+  Json s;
+  s["name"] = config.at("name");
+  s["tasks"] = config.at("experiment").at("tasks");
+  s["episodes"] = config.at("experiment").at("episodes");
+  s["skip_tasks"] = skip;
+  s["metric"] = "mean packets per episode (over the N episodes of a task), averaged over tasks";
+  const PairResults pairs = readPairs(out, config);
+  Json table = Json::object();
+  std::map<std::string, BySeed> late;  // metric over i >= skip, by seed
+  for (const auto& [method, by_seed] : pairs.curves) table[method] = methodRow(method, by_seed, pairs, skip, late[method]);
+  if (table.contains("greedy")) {
+    const double g = table["greedy"]["tasks_from_skip"]["mean"].get<double>();
+    for (auto& [method, row] : table.items())
+      row["ratio_to_greedy"] = g > 0 ? Json(r3(row["tasks_from_skip"]["mean"].get<double>() / g)) : Json(nullptr);
+  }
+  s["methods"] = table;
+  const std::string baseline = baselineOf(config);
+  s["paired"] = pairedSummary(late, baseline);
+  if (config.contains("heldout") && config["heldout"].value("tasks", 0) > 0)
+    s["heldout"] = heldoutSummary(out, config, baseline);
+  // Only an incomplete run (a cluster run with pairs still to do) has this key.
+  if (Json missing = missingPairs(out); !missing.empty()) s["missing_pairs"] = missing;
+  return s;
 }
 
 }  // namespace
@@ -137,104 +271,20 @@ double signFlipPValue(const std::vector<double>& d) {
 }
 
 Json summarize(const fs::path& out, int skip) {
-  const Json config = config::loadJsonFile((out / "config.json").string());
-  const auto methods = config.at("experiment").at("methods");
-  const auto seeds = config.at("experiment").at("seeds");
-  Json s;
-  s["name"] = config.at("name");
-  s["tasks"] = config.at("experiment").at("tasks");
-  s["episodes"] = config.at("experiment").at("episodes");
-  s["skip_tasks"] = skip;
-  s["metric"] = "mean packets per episode (over the N episodes of a task), averaged over tasks";
-  // per method: per seed: per task mean packets
-  std::map<std::string, std::map<std::uint64_t, std::vector<double>>> curves;
-  std::map<std::string, std::vector<double>> wall, cpu, heldout_cpu;
-  for (const auto& m : methods) {
-    for (const auto& sd : seeds) {
-      const fs::path folder = out / m.get<std::string>() / ("seed_" + std::to_string(sd.get<std::uint64_t>()));
-      if (!fs::exists(folder / "done.json")) continue;
-      curves[m.get<std::string>()][sd.get<std::uint64_t>()] = readTaskMeans(folder / "tasks.jsonl");
-      const Json done = config::loadJsonFile((folder / "done.json").string());
-      wall[m.get<std::string>()].push_back(done.value("seconds", 0.0));
-      // Pairs run before the CPU time was recorded have none; the mean is over those that do.
-      if (done.contains("cpu_seconds")) cpu[m.get<std::string>()].push_back(done["cpu_seconds"].get<double>());
-      if (done.contains("heldout_cpu_seconds"))
-        heldout_cpu[m.get<std::string>()].push_back(done["heldout_cpu_seconds"].get<double>());
-    }
-  }
-  auto metric = [&](const std::vector<double>& per_task, int from) {
-    if (static_cast<int>(per_task.size()) <= from) from = 0;
-    return mean(std::vector<double>(per_task.begin() + from, per_task.end()));
-  };
-  Json table = Json::object();
-  std::map<std::string, std::map<std::uint64_t, double>> late;  // metric over i >= skip, by seed
-  for (const auto& [method, by_seed] : curves) {
-    std::vector<double> all, from;
-    for (const auto& [seed, per_task] : by_seed) {
-      all.push_back(metric(per_task, 0));
-      from.push_back(metric(per_task, skip));
-      late[method][seed] = from.back();
-    }
-    Json row;
-    row["seeds"] = by_seed.size();
-    row["all_tasks"] = {{"mean", r3(mean(all))}, {"std", r3(stddev(all))}};
-    row["tasks_from_skip"] = {{"mean", r3(mean(from))}, {"std", r3(stddev(from))}};
-    row["wall_seconds_per_pair"] = r3(mean(wall[method]));
-    // The pair's own thread: the stream's episodes and updates, without the held-out evaluation.
-    row["cpu_seconds_per_pair"] = cpu[method].empty() ? Json(nullptr) : Json(r3(mean(cpu[method])));
-    if (!heldout_cpu[method].empty()) row["heldout_cpu_seconds_per_pair"] = r3(mean(heldout_cpu[method]));
-    // per task curve over seeds
-    std::size_t K = 0;
-    for (const auto& [seed, per_task] : by_seed) K = std::max(K, per_task.size());
-    Json cm = Json::array(), cs = Json::array();
-    for (std::size_t i = 0; i < K; ++i) {
-      std::vector<double> v;
-      for (const auto& [seed, per_task] : by_seed)
-        if (i < per_task.size()) v.push_back(per_task[i]);
-      cm.push_back(r3(mean(v)));
-      cs.push_back(r3(stddev(v)));
-    }
-    row["curve_mean"] = cm;
-    row["curve_std"] = cs;
-    table[method] = row;
-  }
-  if (table.contains("greedy")) {
-    const double g = table["greedy"]["tasks_from_skip"]["mean"].get<double>();
-    for (auto& [method, row] : table.items())
-      row["ratio_to_greedy"] = g > 0 ? Json(r3(row["tasks_from_skip"]["mean"].get<double>() / g)) : Json(nullptr);
-  }
-  s["methods"] = table;
-  Json paired = Json::object();
-  if (late.count("comps")) {
-    for (const auto& [method, by_seed] : late) {
-      if (method == "comps") continue;
-      std::vector<double> d;
-      int wins = 0;
-      for (const auto& [seed, v] : by_seed) {
-        const auto it = late["comps"].find(seed);
-        if (it == late["comps"].end()) continue;
-        d.push_back(it->second - v);
-        wins += it->second > v ? 1 : 0;
-      }
-      if (d.empty()) continue;
-      paired["comps_vs_" + method] = {{"seeds", d.size()},
-                                      {"mean_difference", r3(mean(d))},
-                                      {"std_difference", r3(stddev(d))},
-                                      {"comps_wins", wins},
-                                      {"p_value_sign_flip", r3(signFlipPValue(d))}};
-    }
-  }
-  s["paired"] = paired;
-  if (config.contains("heldout") && config["heldout"].value("tasks", 0) > 0) s["heldout"] = heldoutSummary(out, config);
-  // Only an incomplete run (a cluster run with pairs still to do) has this key.
-  if (Json missing = missingPairs(out); !missing.empty()) s["missing_pairs"] = missing;
-  return s;
+  return summarizeRun(out, config::loadJsonFile((out / "config.json").string()), skip);
 }
 
-void writeSummary(const fs::path& out, int skip) {
-  const Json s = summarize(out, skip);
-  writeFileAtomic(out / "summary.json", s.dump(2) + "\n");
-  std::ostringstream md;
+namespace {
+
+/// The baseline in table headings: its registry label without the parenthesis ("CoMPS
+/// (meta-RL)" -> "CoMPS"), else its name.
+std::string baselineHeading(const std::string& baseline) {
+  const learn::MethodInfo* m = learn::findMethod(baseline);
+  if (m == nullptr) return baseline;
+  return m->label.substr(0, m->label.find(" ("));
+}
+
+void methodsTable(std::ostream& md, const Json& s, int skip) {
   md << "| method | seeds | packets/episode, tasks i >= " << skip
      << " | all tasks | ratio to greedy | wall s/pair | CPU s/pair |\n";
   md << "|---|---|---|---|---|---|---|\n";
@@ -247,46 +297,62 @@ void writeSummary(const fs::path& out, int skip) {
     std::snprintf(line, sizeof line, "| %s | %d | %.2f +- %.2f | %.2f +- %.2f | %s | %.1f | %s |\n", method.c_str(),
                   row["seeds"].get<int>(), row["tasks_from_skip"]["mean"].get<double>(),
                   row["tasks_from_skip"]["std"].get<double>(), row["all_tasks"]["mean"].get<double>(),
-                  row["all_tasks"]["std"].get<double>(), ratio.is_number() ? std::to_string(ratio.get<double>()).substr(0, 5).c_str() : "-",
-                  row["wall_seconds_per_pair"].get<double>(),
-                  cpu_cell);
+                  row["all_tasks"]["std"].get<double>(),
+                  ratio.is_number() ? std::to_string(ratio.get<double>()).substr(0, 5).c_str() : "-",
+                  row["wall_seconds_per_pair"].get<double>(), cpu_cell);
     md << line;
   }
-  if (!s["paired"].empty()) {
-    md << "\n| comparison (tasks i >= " << skip << ") | mean difference | std | CoMPS wins | sign-flip p |\n|---|---|---|---|---|\n";
-    for (const auto& [name, p] : s["paired"].items()) {
-      char line[256];
-      std::snprintf(line, sizeof line, "| %s | %+.2f | %.2f | %d/%d | %.4f |\n", name.c_str(),
-                    p["mean_difference"].get<double>(), p["std_difference"].get<double>(), p["comps_wins"].get<int>(),
-                    p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
-      md << line;
-    }
+}
+
+void pairedTable(std::ostream& md, const Json& paired, int skip, const std::string& baseline) {
+  if (paired.empty()) return;
+  md << "\n| comparison (tasks i >= " << skip << ") | mean difference | std | " << baselineHeading(baseline)
+     << " wins | sign-flip p |\n|---|---|---|---|---|\n";
+  for (const auto& [name, p] : paired.items()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %+.2f | %.2f | %d/%d | %.4f |\n", name.c_str(),
+                  p["mean_difference"].get<double>(), p["std_difference"].get<double>(),
+                  p[baseline + "_wins"].get<int>(), p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
+    md << line;
   }
-  if (s.contains("heldout")) {
-    const Json& h = s["heldout"];
-    md << "\nPackets after n episodes on unseen tasks (" << h["tasks"].get<int>()
-       << " held-out tasks, mean over them; mean +- std over seeds):\n\n"
-       << "| method | after task i | n | seeds | packets |\n|---|---|---|---|---|\n";
-    for (const auto& r : h["rows"]) {
-      char line[256];
-      std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %.2f +- %.2f |\n", r["method"].get<std::string>().c_str(),
-                    r["after_task"].get<int>(), r["episodes_n"].get<int>(), r["seeds"].get<int>(),
-                    r["mean"].get<double>(), r["std"].get<double>());
-      md << line;
-    }
-    if (!h["paired"].empty()) {
-      md << "\n| held-out comparison | after task i | n | mean difference | CoMPS wins | sign-flip p |\n"
-         << "|---|---|---|---|---|---|\n";
-      for (const auto& p : h["paired"]) {
-        char line[256];
-        std::snprintf(line, sizeof line, "| %s | %d | %d | %+.2f | %d/%d | %.4f |\n",
-                      p["comparison"].get<std::string>().c_str(), p["after_task"].get<int>(),
-                      p["episodes_n"].get<int>(), p["mean_difference"].get<double>(), p["comps_wins"].get<int>(),
-                      p["seeds"].get<int>(), p["p_value_sign_flip"].get<double>());
-        md << line;
-      }
-    }
+}
+
+void heldoutTables(std::ostream& md, const Json& h, const std::string& baseline) {
+  md << "\nPackets after n episodes on unseen tasks (" << h["tasks"].get<int>()
+     << " held-out tasks, mean over them; mean +- std over seeds):\n\n"
+     << "| method | after task i | n | seeds | packets |\n|---|---|---|---|---|\n";
+  for (const auto& r : h["rows"]) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %.2f +- %.2f |\n", r["method"].get<std::string>().c_str(),
+                  r["after_task"].get<int>(), r["episodes_n"].get<int>(), r["seeds"].get<int>(),
+                  r["mean"].get<double>(), r["std"].get<double>());
+    md << line;
   }
+  if (h["paired"].empty()) return;
+  md << "\n| held-out comparison | after task i | n | mean difference | " << baselineHeading(baseline)
+     << " wins | sign-flip p |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const auto& p : h["paired"]) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %+.2f | %d/%d | %.4f |\n",
+                  p["comparison"].get<std::string>().c_str(), p["after_task"].get<int>(), p["episodes_n"].get<int>(),
+                  p["mean_difference"].get<double>(), p[baseline + "_wins"].get<int>(), p["seeds"].get<int>(),
+                  p["p_value_sign_flip"].get<double>());
+    md << line;
+  }
+}
+
+}  // namespace
+
+void writeSummary(const fs::path& out, int skip) {
+  const Json config = config::loadJsonFile((out / "config.json").string());
+  const std::string baseline = baselineOf(config);
+  const Json s = summarizeRun(out, config, skip);
+  writeFileAtomic(out / "summary.json", s.dump(2) + "\n");
+  std::ostringstream md;
+  methodsTable(md, s, skip);
+  pairedTable(md, s["paired"], skip, baseline);
+  if (s.contains("heldout")) heldoutTables(md, s["heldout"], baseline);
   if (s.contains("missing_pairs")) {
     md << "\nIncomplete: " << s["missing_pairs"].size() << " pairs missing:";
     for (const auto& p : s["missing_pairs"]) md << " " << pairLabel(p) << ";";

@@ -112,6 +112,30 @@ TEST(Cli, CentroidReferenceInSummaryAndPlot) {
   EXPECT_GT(fs::file_size(out / "fig_packets.png"), 1000u);
 }
 
+// experiment.baseline decides whom the summary compares every other method with.
+TEST(Cli, SummaryPairsEveryMethodWithTheConfiguredBaseline) {
+  const auto out = scratch("baseline");
+  const auto r = runUabs({"experiment", "toy", "--methods", "hover,random,greedy", "--seeds", "2", "-K", "2", "-N", "2",
+                          "--set", "experiment.baseline=greedy", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream summary_in(out / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_in);
+  const auto& paired = summary["paired"];
+  ASSERT_EQ(paired.size(), 2u) << paired.dump();
+  for (const std::string other : {"hover", "random"}) {
+    const auto& p = paired["greedy_vs_" + other];
+    ASSERT_TRUE(p.contains("greedy_wins")) << paired.dump();
+    EXPECT_EQ(p["seeds"], 2);
+    const double difference = summary["methods"]["greedy"]["tasks_from_skip"]["mean"].get<double>() -
+                              summary["methods"][other]["tasks_from_skip"]["mean"].get<double>();
+    EXPECT_NEAR(p["mean_difference"].get<double>(), difference, 0.0021) << other;  // each rounded to 1/1000
+  }
+  std::ifstream md_in(out / "summary.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("| greedy wins |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| greedy_vs_random |"), std::string::npos) << md;
+}
+
 TEST(Cli, BadConfigurationsNameTheFileAndKey) {
   const fs::path dir = scratch("bad");
   fs::create_directories(dir);

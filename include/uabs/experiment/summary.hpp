@@ -2,8 +2,9 @@
 /// \file summary.hpp
 /// Tables over seeds from a run folder: per method, mean packets per episode over all
 /// tasks and over tasks i >= 10 (mean +- std over seeds), the ratio to the greedy
-/// reference, a paired comparison of CoMPS against every other method (per-seed
-/// differences, wins, exact sign-flip permutation p-value), and per-task curves.
+/// reference, a paired comparison of the baseline (experiment.baseline, CoMPS by default)
+/// against every other method (per-seed differences, wins, exact sign-flip permutation
+/// p-value), and per-task curves.
 
 #include <filesystem>
 #include <vector>

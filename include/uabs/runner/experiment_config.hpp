@@ -29,6 +29,7 @@ struct GridConfig {
   std::vector<std::uint64_t> seeds{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   std::vector<std::string> methods{"conventional", "transfer", "comps", "hover", "random", "greedy"};
   int workers = 0;     ///< parallel (seed, method) pairs; 0 = number of cores
+  std::string baseline = "comps";  ///< the summary compares every other method with this one
 
   template <class V>
   void fields(V& v) {
@@ -38,6 +39,9 @@ struct GridConfig {
     v("seeds", seeds, any(), "experiment seeds (policy init, actions, packets, LoS draws)");
     v("methods", methods, any(), "methods to compare (registered: learn/methods.def; `uabs config --methods`)");
     v("workers", workers, between(0, 1024), "(seed, method) pairs run in parallel; 0 = all cores");
+    v("baseline", baseline, any(),
+      "the method the summary compares every other method with, paired by seed (<baseline>_vs_<method>); a "
+      "registered method");
   }
   template <class R>
   void validate(const R& r) const {
@@ -47,6 +51,8 @@ struct GridConfig {
       if (!learn::findMethod(methods[k]))
         r.failField("methods[" + std::to_string(k) + "]",
                     "unknown method \"" + methods[k] + "\" (one of: " + learn::methodNames() + ")");
+    if (!learn::findMethod(baseline))
+      r.failField("baseline", "unknown method \"" + baseline + "\" (one of: " + learn::methodNames() + ")");
     // Each (seed, method) pair has one folder and one pair index (experiment_pairs.hpp).
     for (std::size_t i = 0; i < seeds.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
