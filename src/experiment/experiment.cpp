@@ -109,13 +109,9 @@ void recordInvocation(const fs::path& out, const std::string& started, const Exp
   JsonlWriter(out / "invocations.jsonl").write(line);
 }
 
-}  // namespace
-
-ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
-  const ExperimentConfig config = withRunFolder(given, out.string());
-  const auto start = std::chrono::steady_clock::now();
-  const std::string started = nowIso8601();
-  makeDirectories(out);
+/// config.json: written by the first invocation, checked by every later one (a folder
+/// holds one experiment).
+void checkConfigFile(const fs::path& out, const ExperimentConfig& config, ExperimentPhase phase) {
   const config::Json resolved = resolvedJson(config);
   const fs::path config_file = out / "config.json";
   if (fs::exists(config_file)) {
@@ -123,54 +119,29 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
     if (comparable(previous) != comparable(resolved))
       throw ConfigError(config_file.string(), "",
                         "this folder holds an experiment with a different configuration; choose another --out");
-  } else if (options.phase == ExperimentPhase::Summarize) {
+  } else if (phase == ExperimentPhase::Summarize) {
     throw IoError(config_file.string() + ": no experiment in this folder to summarize (run --prepare and the pairs first)");
   } else {
     writeFileAtomic(config_file, resolved.dump(2) + "\n");
   }
-  writeMethodsFile(out / "methods.json", config.experiment.methods);
-  ExperimentResult result;
-  auto elapsed = [&start]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  if (options.phase == ExperimentPhase::Summarize) {
-    writeSummary(out);
-    result.pairs_total = static_cast<int>(experimentPairs(config).size());
-    result.pairs_skipped = result.pairs_total - static_cast<int>(missingPairs(out).size());
-    result.seconds = elapsed();
-    recordInvocation(out, started, result, 0, options);
-    return result;
-  }
-  const auto stream = makeTaskStream(config, out);
-  if (options.phase != ExperimentPhase::Pairs || !fs::exists(out / "tasks.json")) {
-    config::Json tasks = config::Json::array();
-    for (int i = 0; i < stream->size(); ++i) {
-      const auto t = stream->task(i);
-      config::Json d = t.description();
-      d["index"] = i;
-      d["id"] = t.id;
-      d["fixed_traffic"] = t.fixed_traffic;
-      d["traffic_seed"] = t.traffic_seed;
-      tasks.push_back(d);
-    }
-    writeFileAtomic(out / "tasks.json", tasks.dump(2) + "\n");
-  }
+}
 
-  // Expensive traffic work first, in this thread (libsumo runs one simulation per process).
-  for (int i = 0; i < stream->size(); ++i) {
+/// The expensive traffic work of every task, in this thread (libsumo runs one simulation
+/// per process), before any pair runs.
+void prepareTraffic(const ExperimentConfig& config, const tasks::TaskStream& stream, int episodes,
+                    const ExperimentOptions& options) {
+  for (int i = 0; i < stream.size(); ++i) {
     if (options.stop != nullptr && options.stop->load()) break;
     if (options.progress != nullptr && config.scenario.kind == "sumo")
-      *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream->size() << "\n";
-    stream->prepare(i, config.experiment.episodes);
+      *options.progress << "[" << config.name << "] preparing traffic of task " << i + 1 << "/" << stream.size() << "\n";
+    stream.prepare(i, episodes);
   }
-  const auto heldout = HeldoutEvaluation::make(config, out);  // null unless heldout.tasks > 0
-  if (heldout) heldout->prepare(options.progress, options.stop);
-  if (options.phase == ExperimentPhase::Prepare) {
-    result.pairs_total = static_cast<int>(experimentPairs(config).size());
-    result.stopped = options.stop != nullptr && options.stop->load();
-    result.seconds = elapsed();
-    recordInvocation(out, started, result, 0, options);
-    return result;
-  }
+}
 
+/// The pairs this invocation runs: those it selects without done.json (counted in
+/// `result`), the slow learners first so that the cores stay busy to the end.
+std::vector<Pair> pairsToRun(const ExperimentConfig& config, const fs::path& out, const ExperimentOptions& options,
+                             ExperimentResult& result) {
   std::vector<Pair> todo;
   for (const ExperimentPair& p : experimentPairs(config)) {  // methods-major, as the pair index
     if (options.phase == ExperimentPhase::Pairs && !options.pairs.selects(p.index)) continue;
@@ -180,32 +151,45 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
     else
       todo.push_back({p.method, p.seed});
   }
-  // The slow learners first, so that the cores stay busy to the end.
   std::stable_sort(todo.begin(), todo.end(), [](const Pair& a, const Pair& b) {
     return learn::isLearner(a.method) && !learn::isLearner(b.method);
   });
+  return todo;
+}
 
-  const std::uint64_t total = static_cast<std::uint64_t>(todo.size()) * static_cast<std::uint64_t>(stream->size()) *
-                              static_cast<std::uint64_t>(config.experiment.episodes);
-  std::unique_ptr<Progress> progress;
-  if (options.progress != nullptr) {
-    progress = std::make_unique<Progress>(config.name, total, *options.progress, options.progress_interval_s);
-    for (const auto& p : todo)
-      progress->expect(p.method, stream->size(), config.experiment.episodes, learn::isLearner(p.method));
-    *options.progress << "[" << config.name << "] " << todo.size() << " (seed, method) pairs to run, "
-                      << result.pairs_skipped << " already done; " << stream->size() << " tasks x "
-                      << config.experiment.episodes << " episodes each; output " << out.string() << "\n";
-  }
+/// The progress line of the pairs (null when quiet), and what is to do.
+std::unique_ptr<Progress> pairsProgress(const ExperimentConfig& config, const std::vector<Pair>& todo, int tasks,
+                                        int episodes, const ExperimentResult& result, const fs::path& out,
+                                        const ExperimentOptions& options) {
+  if (options.progress == nullptr) return nullptr;
+  const std::uint64_t total = static_cast<std::uint64_t>(todo.size()) * static_cast<std::uint64_t>(tasks) *
+                              static_cast<std::uint64_t>(episodes);
+  auto progress = std::make_unique<Progress>(config.name, total, *options.progress, options.progress_interval_s);
+  for (const auto& p : todo) progress->expect(p.method, tasks, episodes, learn::isLearner(p.method));
+  *options.progress << "[" << config.name << "] " << todo.size() << " (seed, method) pairs to run, "
+                    << result.pairs_skipped << " already done; " << tasks << " tasks x " << episodes
+                    << " episodes each; output " << out.string() << "\n";
+  return progress;
+}
+
+/// experiment.workers (0: the cores), one for live SUMO traffic, at most one per pair.
+int workerCount(const ExperimentConfig& config, std::size_t pairs, std::ostream* progress) {
   int workers = config.experiment.workers > 0 ? config.experiment.workers
                                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (config.scenario.kind == "sumo" &&
       (config.scenario.sumo->traffic.mode == traffic::TrafficMode::Live || config.scenario.sumo->traffic.sumo.gui.enabled)) {
-    if (workers > 1 && options.progress != nullptr)
-      *options.progress << "[" << config.name << "] live SUMO traffic: one (seed, method) pair at a time\n";
+    if (workers > 1 && progress != nullptr)
+      *progress << "[" << config.name << "] live SUMO traffic: one (seed, method) pair at a time\n";
     workers = 1;  // one live simulation per process (libsumo) and a libtraci used from one thread
   }
-  workers = std::max(1, std::min<int>(workers, static_cast<int>(todo.size())));
+  return std::max(1, std::min<int>(workers, static_cast<int>(pairs)));
+}
 
+/// Runs `todo` on `workers` threads (result.pairs_run counts the finished ones); true
+/// when a pair was stopped. The first failure is rethrown once every thread has ended.
+bool runPairs(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
+              const std::vector<Pair>& todo, int workers, const fs::path& out, Progress* progress,
+              const std::atomic<bool>* stop, ExperimentResult& result) {
   std::mutex mutex;
   std::size_t next = 0;
   std::exception_ptr failure;
@@ -219,7 +203,7 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
         pair = todo[next++];
       }
       try {
-        const bool done = runPair(config, *stream, heldout.get(), pair, pairFolder(out, pair.method, pair.seed), progress.get(), options.stop);
+        const bool done = runPair(config, stream, heldout, pair, pairFolder(out, pair.method, pair.seed), progress, stop);
         std::lock_guard<std::mutex> lock(mutex);
         if (done)
           ++result.pairs_run;
@@ -229,13 +213,53 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
       }
-      if (options.stop != nullptr && options.stop->load()) return;
+      if (stop != nullptr && stop->load()) return;
     }
   };
   std::vector<std::thread> threads;
   for (int w = 0; w < workers; ++w) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
+  return stopped;
+}
+
+}  // namespace
+
+ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
+  const ExperimentConfig config = withRunFolder(given, out.string());
+  const auto start = std::chrono::steady_clock::now();
+  const std::string started = nowIso8601();
+  makeDirectories(out);
+  checkConfigFile(out, config, options.phase);
+  writeMethodsFile(out / "methods.json", config.experiment.methods);
+  ExperimentResult result;
+  auto elapsed = [&start]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (options.phase == ExperimentPhase::Summarize) {
+    writeSummary(out);
+    result.pairs_total = static_cast<int>(experimentPairs(config).size());
+    result.pairs_skipped = result.pairs_total - static_cast<int>(missingPairs(out).size());
+    result.seconds = elapsed();
+    recordInvocation(out, started, result, 0, options);
+    return result;
+  }
+  const int episodes = episodesPerTask(config, Command::Experiment);  // N
+  const auto stream = makeTaskStream(config, out);
+  if (options.phase != ExperimentPhase::Pairs || !fs::exists(out / "tasks.json"))
+    writeFileAtomic(out / "tasks.json", tasks::streamDescription(*stream).dump(2) + "\n");
+  prepareTraffic(config, *stream, episodes, options);
+  const auto heldout = HeldoutEvaluation::make(config, out);  // null unless heldout.tasks > 0
+  if (heldout) heldout->prepare(options.progress, options.stop);
+  if (options.phase == ExperimentPhase::Prepare) {
+    result.pairs_total = static_cast<int>(experimentPairs(config).size());
+    result.stopped = options.stop != nullptr && options.stop->load();
+    result.seconds = elapsed();
+    recordInvocation(out, started, result, 0, options);
+    return result;
+  }
+  const std::vector<Pair> todo = pairsToRun(config, out, options, result);
+  const auto progress = pairsProgress(config, todo, stream->size(), episodes, result, out, options);
+  const int workers = workerCount(config, todo.size(), options.progress);
+  const bool stopped = runPairs(config, *stream, heldout.get(), todo, workers, out, progress.get(), options.stop, result);
   result.stopped = stopped || (options.stop != nullptr && options.stop->load());
   if (progress) progress->finish();
   if (!result.stopped && options.phase == ExperimentPhase::All) writeSummary(out);

@@ -51,17 +51,8 @@ std::unique_ptr<HeldoutEvaluation> HeldoutEvaluation::make(const ExperimentConfi
 
 void HeldoutEvaluation::prepare(std::ostream* progress, const std::atomic<bool>* stop) const {
   const int episodes = config_.episodes.back() + 1;  // adaptation episodes 0..n-1 and evaluation n share traffic n
-  config::Json described = config::Json::array();
-  for (int h = 0; h < stream_->size(); ++h) {
-    const auto t = stream_->task(h);
-    config::Json d = t.description();
-    d["index"] = h;
-    d["id"] = t.id;
-    d["traffic_seed"] = t.traffic_seed;
-    described.push_back(d);
-  }
   makeDirectories(folder_);
-  writeFileAtomic(folder_ / "tasks.json", described.dump(2) + "\n");
+  writeFileAtomic(folder_ / "tasks.json", tasks::streamDescription(*stream_).dump(2) + "\n");
   for (int h = 0; h < stream_->size(); ++h) {
     if (stop != nullptr && stop->load()) return;
     if (progress != nullptr && stream_->task(h).kind == "sumo")

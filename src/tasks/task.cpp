@@ -1,4 +1,5 @@
-// TaskInstance: the SUMO seed of an episode and the task's description for the logs.
+// TaskInstance: the SUMO seed of an episode and the task's description for the logs; a
+// stream's description for tasks.json.
 
 #include "uabs/tasks/task.hpp"
 
@@ -22,6 +23,20 @@ nlohmann::ordered_json TaskInstance::description() const {
   j["uabs_start"] = params.uabs.start;
   j["p_msg"] = params.p_msg;
   return j;
+}
+
+nlohmann::ordered_json streamDescription(const TaskStream& stream) {
+  nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
+  for (int i = 0; i < stream.size(); ++i) {
+    const TaskInstance t = stream.task(i);
+    nlohmann::ordered_json d = t.description();
+    d["index"] = i;
+    d["id"] = t.id;
+    d["fixed_traffic"] = t.fixed_traffic;
+    d["traffic_seed"] = t.traffic_seed;
+    tasks.push_back(d);
+  }
+  return tasks;
 }
 
 }  // namespace uabs::tasks

@@ -54,4 +54,9 @@ class TaskStream {
   virtual void prepare(int /*i*/, int /*episodes*/) const {}
 };
 
+/// What a run folder's tasks.json says about a stream (the experiment's, the held-out
+/// tasks'): per task its description with its index, id, whether its traffic is the same
+/// in every episode and the SUMO seed of episode 0.
+nlohmann::ordered_json streamDescription(const TaskStream& stream);
+
 }  // namespace uabs::tasks
