@@ -4,12 +4,10 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <ostream>
 #include <set>
 #include <thread>
 
-#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
@@ -66,6 +64,7 @@ class Service {
         lock_(state_),
         log_(state_),
         settings_(resolveSettings(o)),
+        task_params_(taskParams(settings_.config, Command::Serve)),
         task_scenario_(taskScenario(settings_.config.scenario, state_)),
         journal_(state_ / "journal.jsonl"),
         kinds_(tasks::TaskKinds::standard()),
@@ -74,7 +73,7 @@ class Service {
     makeDirectories(spool_);
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
     if (!settings_.scenario.empty() && settings_.generate != 0) {
-      generator_ = tasks::makeScenarioGenerator(settings_.config.task, &task_scenario_, settings_.scenario,
+      generator_ = tasks::makeScenarioGenerator(task_params_, &task_scenario_, settings_.scenario,
                                                 settings_.generate, settings_.seed, state_ / "work" / "generator", o.gui,
                                                 o.realtime);
     } else if (settings_.generate != 0) {
@@ -93,7 +92,7 @@ class Service {
                    {"spool", spool_.string()}});
     recover();
     spdlog::info("serve: state {} spool {} method {} N={} | {} done, {} failed so far, checkpoint v{}", state_.string(),
-                 spool_.string(), settings_.method, settings_.config.experiment.episodes,
+                 spool_.string(), settings_.method, episodesPerTask(settings_.config, Command::Serve),
                  journal_.doneCount(), journal_.failedCount(), ckpt_.version);
     tasks_log_ = JsonlWriter(state_ / "logs" / "tasks.jsonl");
     const auto started = Clock::now();
@@ -281,7 +280,7 @@ class Service {
       return t;
     }
     tasks::TaskFileContext c;
-    c.task = &settings_.config.task;
+    c.task = &task_params_;
     c.scenario = &task_scenario_;
     c.file = r.file;
     c.name = r.name;
@@ -299,13 +298,73 @@ class Service {
     return kinds_.load(c);
   }
 
+  /// Runs a loaded task's N episodes through the one task runner.
+  learn::TaskOutcome runLoaded(const tasks::TaskInstance& task, const TaskRecord& rec, const LineContext& context,
+                               const std::string& label) {
+    TaskRunnerOptions ro = taskRunnerOptions(settings_.config, Command::Serve, state_ / "logs", context);
+    if (o_.log_steps) ro.steps_file = state_ / "logs" / "steps.jsonl";
+    ro.live_view = o_.gui;
+    ro.realtime = o_.realtime;
+    std::unique_ptr<Progress> progress;
+    if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", ro.episodes, *o_.progress, 2.0);
+    ro.progress = progress.get();
+    ro.stop = o_.stop;
+    TaskRunner runner(ro);
+    spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, groundUsersJson(task).dump(), rec.source);
+    return runner.run(*method_, task, *encoder_, settings_.seed, label);
+  }
+
+  /// A task stopped by a signal: journaled as aborted, it runs again from its start.
+  void journalStopped(int seq, const std::string& label, const learn::TaskOutcome& outcome) {
+    if (outcome.packets.empty()) {
+      journal_.aborted(seq, "stopped by a signal before the first episode", "signal");
+      return;
+    }
+    journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets.size()) +
+                              "; the task runs again from its start",
+                     "signal");
+    spdlog::warn("serve: {} stopped after {} of {} episodes; it runs again on restart", label, outcome.packets.size(),
+                 episodesPerTask(settings_.config, Command::Serve));
+  }
+
+  /// A finished task: its initialisation and tasks.jsonl line, the checkpoint (the commit
+  /// point), the journal line, its file moved to tasks/.
+  void commitTask(const TaskRecord& rec, int index, const std::string& attempt, const tasks::TaskInstance& task,
+                  const LineContext& context, const learn::TaskOutcome& outcome, double wall, const std::string& label) {
+    const int seq = rec.seq;
+    saveInitialisation(settings_.config.log, state_, index, outcome);
+    Json line = taskLine(context, task, outcome);
+    line["seq"] = seq;
+    line["source"] = rec.source;
+    line["file"] = rec.source == "spool" ? (spool_ / rec.name).string() : std::string();
+    line["G"] = groundUsersJson(task);
+    line["uabs_start"] = task.params.uabs.start;
+    line["first_episode_packets"] = outcome.packets.empty() ? 0.0 : outcome.packets.front();
+    line["episodes_to_90pct"] = episodesToFraction(outcome.packets, 0.9);
+    line["wall_seconds"] = round3(wall);
+    tasks_log_.write(line);
+    tasks_log_.sync();
+
+    ckpt_ = commitCheckpoint(state_, *method_, ckpt_.version + 1, index + 1, seq, attempt);
+    journal_.done(seq, attempt, index,
+                  {{"mean_packets", round3(outcome.meanPackets())},
+                   {"best_episode", outcome.best_episode},
+                   {"wall_seconds", round3(wall)},
+                   {"checkpoint", ckpt_.version}});
+    if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "tasks" / seqName(seq, rec.name));
+    ++result_.done;
+    spdlog::info("serve: {} done: mean packets {:.1f}, best episode {} ({:.0f}), {:.1f} s; checkpoint v{}", label,
+                 outcome.meanPackets(), outcome.best_episode,
+                 outcome.packets.empty() ? 0.0 : outcome.packets[static_cast<std::size_t>(outcome.best_episode)], wall,
+                 ckpt_.version);
+  }
+
   void runTask(int seq) {
     const TaskRecord rec = *journal_.find(seq);
     const int index = journal_.doneCount();
     const std::string attempt = journal_.started(seq, index);
     abortIfTestCrashTask(rec.name);
     const auto t0 = Clock::now();
-    const int N = settings_.config.experiment.episodes;
     Phase phase = Phase::Prepare;
     try {
       tasks::TaskInstance task = loadTask(rec);
@@ -313,74 +372,15 @@ class Service {
       if (task.id.empty()) task.id = rec.name;
       phase = Phase::Run;
       const LineContext context{settings_.method, settings_.seed, attempt};
-      TaskRunnerOptions ro;
-      ro.episodes_file = state_ / "logs" / "episodes.jsonl";
-      if (o_.log_steps || settings_.config.log.steps) ro.steps_file = state_ / "logs" / "steps.jsonl";
-      ro.context = context;
-      ro.trajectories = settings_.config.log.trajectories;
-      ro.episodes = N;
-      ro.initial_rollout = settings_.config.log.initial_rollout;
-      ro.live_view = o_.gui;
-      ro.realtime = o_.realtime;
-      std::unique_ptr<Progress> progress;
-      if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", N, *o_.progress, 2.0);
-      ro.progress = progress.get();
-      ro.stop = o_.stop;
-      TaskRunner runner(ro);
       const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
-      spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, groundUsersJson(task).dump(), rec.source);
-      const learn::TaskOutcome outcome = runner.run(*method_, task, *encoder_, settings_.seed, label);
-      if (outcome.aborted && outcome.packets.empty()) {
-        journal_.aborted(seq, "stopped by a signal before the first episode", "signal");
-        return;
-      }
+      const learn::TaskOutcome outcome = runLoaded(task, rec, context, label);
       if (outcome.aborted) {
-        journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets.size()) +
-                                  "; the task runs again from its start",
-                        "signal");
-        spdlog::warn("serve: {} stopped after {} of {} episodes; it runs again on restart", label,
-                     outcome.packets.size(), N);
+        journalStopped(seq, label, outcome);
         return;
       }
       phase = Phase::Commit;
       const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (settings_.config.log.save_initialisations && outcome.theta0) {
-        makeDirectories(state_ / "init");
-        char name[32];
-        std::snprintf(name, sizeof name, "task_%06d.vec", index);
-        writeVectorFile(state_ / "init" / name, *outcome.theta0);
-      }
-      Json line = taskLine(context, task, outcome);
-      line["seq"] = seq;
-      line["source"] = rec.source;
-      line["file"] = rec.source == "spool" ? (spool_ / rec.name).string() : std::string();
-      line["G"] = groundUsersJson(task);
-      line["uabs_start"] = task.params.uabs.start;
-      line["first_episode_packets"] = outcome.packets.empty() ? 0.0 : outcome.packets.front();
-      line["episodes_to_90pct"] = episodesToFraction(outcome.packets, 0.9);
-      line["wall_seconds"] = round3(wall);
-      tasks_log_.write(line);
-      tasks_log_.sync();
-
-      CheckpointInfo next;
-      next.version = ckpt_.version + 1;
-      next.tasks_done = index + 1;
-      next.last_seq = seq;
-      next.last_attempt = attempt;
-      writeCheckpoint(state_, *method_, next);  // the commit point
-      ckpt_ = next;
-      pruneCheckpoints(state_, ckpt_.version);
-      journal_.done(seq, attempt, index,
-                    {{"mean_packets", round3(outcome.meanPackets())},
-                     {"best_episode", outcome.best_episode},
-                     {"wall_seconds", round3(wall)},
-                     {"checkpoint", ckpt_.version}});
-      if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "tasks" / seqName(seq, rec.name));
-      ++result_.done;
-      spdlog::info("serve: {} done: mean packets {:.1f}, best episode {} ({:.0f}), {:.1f} s; checkpoint v{}", label,
-                   outcome.meanPackets(), outcome.best_episode,
-                   outcome.packets.empty() ? 0.0 : outcome.packets[static_cast<std::size_t>(outcome.best_episode)], wall,
-                   ckpt_.version);
+      commitTask(rec, index, attempt, task, context, outcome, wall, label);
     } catch (const ConfigError& e) {
       if (phase == Phase::Commit) throw;
       failTask(seq, reasonOf(rec, "config", e.what(), e.key()));
@@ -434,6 +434,7 @@ class Service {
   StateLock lock_;
   ServiceLog log_;  ///< <state>/logs/service.log: the lines before a crash survive it
   Settings settings_;
+  env::TaskParams task_params_;          ///< what every task starts from (taskParams)
   tasks::ScenarioConfig task_scenario_;  ///< what SUMO file tasks start from (taskScenario)
   Journal journal_;
   const tasks::TaskKinds& kinds_;
