@@ -99,72 +99,139 @@ std::string csvField(const Json& v) {
 
 }  // namespace
 
-InspectData inspect(const fs::path& path) {
-  InspectData d;
+namespace {
+
+/// The files `uabs inspect` reads for `path` (a state folder, a folder with the logs, or
+/// one of the two logs) and the service state folder, if any.
+struct InspectSources {
   fs::path tasks_file, episodes_file, state;
+};
+
+InspectSources locate(const fs::path& path) {
+  InspectSources f;
   if (fs::is_directory(path)) {
-    if (fs::exists(path / "journal.jsonl")) state = path;
+    if (fs::exists(path / "journal.jsonl")) f.state = path;
     const fs::path logs = fs::exists(path / "logs") ? path / "logs" : path;
-    tasks_file = logs / "tasks.jsonl";
-    episodes_file = logs / "episodes.jsonl";
+    f.tasks_file = logs / "tasks.jsonl";
+    f.episodes_file = logs / "episodes.jsonl";
   } else if (fs::exists(path)) {
     const fs::path folder = path.parent_path();
     if (path.filename() == "episodes.jsonl") {
-      episodes_file = path;
-      tasks_file = folder / "tasks.jsonl";
+      f.episodes_file = path;
+      f.tasks_file = folder / "tasks.jsonl";
     } else {
-      tasks_file = path;
-      episodes_file = folder / "episodes.jsonl";
+      f.tasks_file = path;
+      f.episodes_file = folder / "episodes.jsonl";
     }
-    if (fs::exists(folder.parent_path() / "journal.jsonl")) state = folder.parent_path();
-    if (fs::exists(folder / "journal.jsonl")) state = folder;
+    if (fs::exists(folder.parent_path() / "journal.jsonl")) f.state = folder.parent_path();
+    if (fs::exists(folder / "journal.jsonl")) f.state = folder;
   } else {
     throw IoError(path.string() + ": no such file or folder");
   }
-  if (state.empty() && !fs::exists(tasks_file) && !fs::exists(episodes_file))
+  if (f.state.empty() && !fs::exists(f.tasks_file) && !fs::exists(f.episodes_file))
     throw IoError(path.string() + ": neither a service state folder nor a folder with tasks.jsonl / episodes.jsonl");
+  return f;
+}
 
-  Json summary;
-  summary["path"] = path.string();
-  std::map<int, TaskRecord> journal;
-  if (!state.empty()) {
-    journal = replayJournal(state / "journal.jsonl");
-    summary["state"] = state.string();
-    if (fs::exists(state / "service.json")) {
-      const Json s = config::loadJsonFile((state / "service.json").string());
-      summary["service"] = {{"method", s.value("method", "")},
-                            {"seed", s.value("seed", 0)},
-                            {"episodes", s["config"]["experiment"].value("episodes", 0)},
-                            {"generate", s.value("generate", 0)}};
-    }
-    try {
-      if (const auto c = currentCheckpoint(state))
-        summary["checkpoint"] = {{"version", c->version}, {"tasks_done", c->tasks_done}, {"time", c->time},
-                                 {"store_files", c->store_files}, {"folder", c->folder.string()}};
-    } catch (const std::exception& e) {
-      summary["checkpoint"] = {{"error", e.what()}};
-    }
+/// The service's settings and checkpoint into `summary`.
+void describeState(const fs::path& state, Json& summary) {
+  summary["state"] = state.string();
+  if (fs::exists(state / "service.json")) {
+    const Json s = config::loadJsonFile((state / "service.json").string());
+    summary["service"] = {{"method", s.value("method", "")},
+                          {"seed", s.value("seed", 0)},
+                          {"episodes", s["config"]["experiment"].value("episodes", 0)},
+                          {"generate", s.value("generate", 0)}};
   }
+  try {
+    if (const auto c = currentCheckpoint(state))
+      summary["checkpoint"] = {{"version", c->version}, {"tasks_done", c->tasks_done}, {"time", c->time},
+                               {"store_files", c->store_files}, {"folder", c->folder.string()}};
+  } catch (const std::exception& e) {
+    summary["checkpoint"] = {{"error", e.what()}};
+  }
+}
 
-  // Which attempts count.
+/// The attempts whose lines count: the journal's completed ones; without a journal, the
+/// last attempt of each task that has a task line.
+std::set<std::string> countedAttempts(const std::map<int, TaskRecord>& journal, const std::vector<Json>& task_lines,
+                                      bool have_state) {
   std::set<std::string> completed;
   for (const auto& [seq, r] : journal)
     if (r.status == TaskStatus::Done) completed.insert(r.completed_attempt);
-  std::vector<Json> task_lines = fs::exists(tasks_file) ? readLines(tasks_file, d.unparsable_lines) : std::vector<Json>{};
-  std::vector<Json> episode_lines =
-      fs::exists(episodes_file) ? readLines(episodes_file, d.unparsable_lines) : std::vector<Json>{};
-  if (state.empty()) {
-    // No journal: the last attempt with a task line wins.
-    std::map<int, std::pair<int, std::string>> last;  // seq -> (n, attempt)
-    for (const auto& t : task_lines) {
-      const std::string a = t.value("attempt", "");
-      if (a.empty()) continue;
-      const auto [seq, n] = attemptParts(a);
-      auto& l = last[seq];
-      if (n >= l.first) l = {n, a};
-    }
-    for (const auto& [seq, l] : last) completed.insert(l.second);
+  if (have_state) return completed;
+  std::map<int, std::pair<int, std::string>> last;  // seq -> (n, attempt)
+  for (const auto& t : task_lines) {
+    const std::string a = t.value("attempt", "");
+    if (a.empty()) continue;
+    const auto [seq, n] = attemptParts(a);
+    auto& l = last[seq];
+    if (n >= l.first) l = {n, a};
   }
+  for (const auto& [seq, l] : last) completed.insert(l.second);
+  return completed;
+}
+
+/// The journal's counts by status, the aborted attempts and the failed tasks into `summary`.
+void describeJournal(const std::map<int, TaskRecord>& journal, const InspectData& d, Json& summary) {
+  Json counts{{"done", 0}, {"failed", 0}, {"queued", 0}, {"running", 0}};
+  int aborted_attempts = 0;
+  Json failed = Json::array();
+  for (const auto& [seq, r] : journal) {
+    counts[statusName(r.status)] = counts[statusName(r.status)].get<int>() + 1;
+    aborted_attempts += std::max(0, r.attempts - (r.status == TaskStatus::Queued ? 0 : 1));
+    if (r.status == TaskStatus::Failed)
+      failed.push_back({{"seq", seq}, {"name", r.name}, {"error", r.failure.value("error", "")},
+                        {"field", r.failure.value("field", "")}, {"message", r.failure.value("message", "")}});
+  }
+  if (journal.empty()) counts["done"] = d.tasks.size();
+  summary["tasks"] = counts;
+  summary["aborted_attempts"] = aborted_attempts;
+  summary["failed"] = failed;
+  summary["dropped_lines"] = {{"tasks", d.dropped_task_lines}, {"episodes", d.dropped_episode_lines}};
+  summary["unparsable_lines"] = d.unparsable_lines;
+}
+
+/// Per task: mean, first-episode and best packets, episodes to 90 %; and their trends.
+void describeTasks(const std::vector<Json>& tasks, Json& summary) {
+  std::vector<double> mean_packets, first, to90;
+  Json rows = Json::array();
+  for (const auto& t : tasks) {
+    const auto& packets = t.value("packets", Json::array());
+    double best = 0;
+    for (const auto& p : packets) best = std::max(best, p.get<double>());
+    mean_packets.push_back(t.value("mean_packets", 0.0));
+    first.push_back(packets.empty() ? 0.0 : packets.front().get<double>());
+    if (t.contains("episodes_to_90pct")) to90.push_back(t["episodes_to_90pct"].get<double>());
+    rows.push_back({{"task", t.value("task", 0)}, {"seq", t.value("seq", -1)}, {"id", t.value("task_id", "")},
+                    {"G", t.value("G", Json())}, {"mean_packets", t.value("mean_packets", 0.0)},
+                    {"first_episode_packets", first.back()}, {"best_packets", best},
+                    {"episodes_to_90pct", t.value("episodes_to_90pct", Json())},
+                    {"wall_seconds", t.value("wall_seconds", t.value("seconds", 0.0))}});
+  }
+  summary["per_task"] = rows;
+  summary["trend"] = {{"mean_packets", trendOf(mean_packets)},
+                      {"first_episode_packets", trendOf(first)},
+                      {"episodes_to_90pct", trendOf(to90)}};
+}
+
+}  // namespace
+
+InspectData inspect(const fs::path& path) {
+  InspectData d;
+  const InspectSources f = locate(path);
+  Json summary;
+  summary["path"] = path.string();
+  std::map<int, TaskRecord> journal;
+  if (!f.state.empty()) {
+    journal = replayJournal(f.state / "journal.jsonl");
+    describeState(f.state, summary);
+  }
+  std::vector<Json> task_lines =
+      fs::exists(f.tasks_file) ? readLines(f.tasks_file, d.unparsable_lines) : std::vector<Json>{};
+  std::vector<Json> episode_lines =
+      fs::exists(f.episodes_file) ? readLines(f.episodes_file, d.unparsable_lines) : std::vector<Json>{};
+  const std::set<std::string> completed = countedAttempts(journal, task_lines, !f.state.empty());
   auto keep = [&](const Json& line) {
     const std::string a = line.value("attempt", "");
     return a.empty() || completed.count(a) != 0;
@@ -183,44 +250,8 @@ InspectData inspect(const fs::path& path) {
   }
   std::stable_sort(d.tasks.begin(), d.tasks.end(),
                    [](const Json& a, const Json& b) { return a.value("task", 0) < b.value("task", 0); });
-
-  // Counts.
-  Json counts{{"done", 0}, {"failed", 0}, {"queued", 0}, {"running", 0}};
-  int aborted_attempts = 0;
-  Json failed = Json::array();
-  for (const auto& [seq, r] : journal) {
-    counts[statusName(r.status)] = counts[statusName(r.status)].get<int>() + 1;
-    aborted_attempts += std::max(0, r.attempts - (r.status == TaskStatus::Queued ? 0 : 1));
-    if (r.status == TaskStatus::Failed)
-      failed.push_back({{"seq", seq}, {"name", r.name}, {"error", r.failure.value("error", "")},
-                        {"field", r.failure.value("field", "")}, {"message", r.failure.value("message", "")}});
-  }
-  if (journal.empty()) counts["done"] = d.tasks.size();
-  summary["tasks"] = counts;
-  summary["aborted_attempts"] = aborted_attempts;
-  summary["failed"] = failed;
-  summary["dropped_lines"] = {{"tasks", d.dropped_task_lines}, {"episodes", d.dropped_episode_lines}};
-  summary["unparsable_lines"] = d.unparsable_lines;
-
-  std::vector<double> mean_packets, first, to90;
-  Json rows = Json::array();
-  for (const auto& t : d.tasks) {
-    const auto& packets = t.value("packets", Json::array());
-    double best = 0;
-    for (const auto& p : packets) best = std::max(best, p.get<double>());
-    mean_packets.push_back(t.value("mean_packets", 0.0));
-    first.push_back(packets.empty() ? 0.0 : packets.front().get<double>());
-    if (t.contains("episodes_to_90pct")) to90.push_back(t["episodes_to_90pct"].get<double>());
-    rows.push_back({{"task", t.value("task", 0)}, {"seq", t.value("seq", -1)}, {"id", t.value("task_id", "")},
-                    {"G", t.value("G", Json())}, {"mean_packets", t.value("mean_packets", 0.0)},
-                    {"first_episode_packets", first.back()}, {"best_packets", best},
-                    {"episodes_to_90pct", t.value("episodes_to_90pct", Json())},
-                    {"wall_seconds", t.value("wall_seconds", t.value("seconds", 0.0))}});
-  }
-  summary["per_task"] = rows;
-  summary["trend"] = {{"mean_packets", trendOf(mean_packets)},
-                      {"first_episode_packets", trendOf(first)},
-                      {"episodes_to_90pct", trendOf(to90)}};
+  describeJournal(journal, d, summary);
+  describeTasks(d.tasks, summary);
   d.summary = std::move(summary);
   return d;
 }
