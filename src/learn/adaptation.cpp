@@ -6,6 +6,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/learn/actors.hpp"
+#include "uabs/learn/reinforce.hpp"
 
 namespace uabs::learn {
 
@@ -22,7 +23,7 @@ Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64
 std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::VectorXd& theta0, const TaskRun& run,
                                      const std::vector<int>& checkpoints) {
   const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
-  const auto phase = makeTaskPhase(policy, setup.reinforce);  // the learners' own within-task learner
+  const auto phase = makeTaskPhase(policy, setup.section<ReinforceConfig>("reinforce"));  // the learners' own
   phase->beginTask();
   Eigen::VectorXd theta = theta0;
   PolicyActor actor(policy, theta);

@@ -17,6 +17,7 @@
 #include "uabs/runner/setup.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/service/state_lock.hpp"
+#include "uabs/traffic/sumo_task_stream.hpp"
 #include "uabs/traffic/sumo_traffic.hpp"
 #include "uabs/traffic/window_recorder.hpp"
 #include "window_cut.hpp"
@@ -134,7 +135,7 @@ class LiveLoop {
 };
 
 Area operatingArea(const traffic::LiveTraffic& source, const service::LiveConfig& live) {
-  return centredArea(source.area(), live.area_size);
+  return traffic::centredArea(source.area(), live.area_size);
 }
 
 Vec2 startPosition(const ResumePoint& resume, const Area& area) {
@@ -145,16 +146,14 @@ Vec2 startPosition(const ResumePoint& resume, const Area& area) {
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
                    traffic::LiveTraffic& source, const traffic::LiveFacts& facts)
     : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
-      area_(operatingArea(source, s.config.live)), params_(s.config.task), version_(l.learned),
+      area_(operatingArea(source, s.config.live)), params_(service::taskParams(s.config, service::Command::Live)),
+      version_(l.learned),
       recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
       end_time_(source.endTime()), reloads_seen_(source.reloads()) {
   params_.area = area_;
-  params_.horizon_steps = live_.window_steps;
-  const int episodes = live_.episodes > 0 ? live_.episodes : s.config.experiment.episodes;
   // The deployed policy at the start, then the learner thread.
   actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
-  LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, episodes,
-                    l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
+  LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
   learner_ = std::make_unique<LiveLearner>(lc);
   for (auto& w : l.pending) learner_->push(std::move(w));
   l.pending.clear();
@@ -328,7 +327,7 @@ LiveResult runLive(const LiveOptions& o) {
   }
   const traffic::LiveFacts facts = source->facts();
   start["sumo"] = simulationJson(facts, source->describe(), source->simulationTime());
-  start["area"] = areaJson(centredArea(source->area(), s.config.live.area_size));
+  start["area"] = areaJson(operatingArea(*source, s.config.live));
   files.run.write(start);
   LiveLoop loop(o, s, files, l, *source, facts);
   return loop.run();

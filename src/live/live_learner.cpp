@@ -6,6 +6,7 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/runner/run_logs.hpp"
+#include "uabs/runner/setup.hpp"
 #include "uabs/service/checkpoint.hpp"
 
 namespace uabs::live {
@@ -15,16 +16,6 @@ using config::Json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-/// A window's traffic: its recorded trace, replayed (every make() a new replay).
-class WindowTraffic final : public tasks::TrafficFactory {
- public:
-  explicit WindowTraffic(std::shared_ptr<const traffic::Trace> trace) : trace_(std::move(trace)) {}
-  std::unique_ptr<traffic::TrafficSource> make() const override { return std::make_unique<traffic::TraceReplay>(trace_); }
-
- private:
-  std::shared_ptr<const traffic::Trace> trace_;
-};
 
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -42,11 +33,8 @@ LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks
       runners_.push_back(nullptr);
       continue;
     }
-    service::TaskRunnerOptions o;
-    o.episodes_file = c_.logs / "episodes.jsonl";
-    o.context = {c_.set->at(k).name(), c_.seed, ""};
-    o.trajectories = c_.config->log.trajectories;
-    o.episodes = c_.episodes;
+    service::TaskRunnerOptions o =
+        service::taskRunnerOptions(*c_.config, service::Command::Live, c_.logs, {c_.set->at(k).name(), c_.seed, ""});
     o.stop = &abandon_;
     runners_.push_back(std::make_unique<service::TaskRunner>(o));
   }
@@ -176,18 +164,8 @@ void LiveLearner::learn(WindowTask& w) {
   const auto begin = Clock::now();
   const int i = learned_.load();
   const int flew_version = flyingFor(w.policy_version).version;
-  tasks::TaskInstance task;
-  task.index = i;
-  task.id = "window-" + std::to_string(w.window);
-  task.kind = "live";
-  task.penetration_rate = c_.config->live.penetration_rate;
-  task.params = c_.params;
-  task.params.horizon_steps = w.trace->steps();
-  task.params.uabs.start = {w.start.x(), w.start.y()};
-  task.traffic = std::make_shared<WindowTraffic>(w.trace);
-  task.fixed_traffic = true;
-  task.traffic_seed = w.sumo_seed;
-  task.details = Json{{"window", w.window}, {"sim_begin_s", w.sim_begin_s}, {"sim_end_s", w.sim_end_s}, {"cut", w.cut}};
+  const tasks::TaskInstance task =
+      w.taskInstance(i, c_.params, service::penetrationRate(*c_.config, service::Command::Live));
   Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!runners_[k]) continue;
@@ -198,7 +176,7 @@ void LiveLearner::learn(WindowTask& w) {
     line["learned"] = Json{{"mean_packets", service::round3(out.meanPackets())},
                            {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
                            {"seconds", service::round3(out.seconds)}};
-    if (out.meta) line["meta_update"] = service::metaUpdateJson(*out.meta);
+    for (const auto& [key, value] : out.extras.items()) line[key] = service::roundedJson(value);
   }
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -208,13 +186,8 @@ void LiveLearner::learn(WindowTask& w) {
   }
   Flying next = c_.set->flying(i + 1, c_.config->live.handover);
   c_.set->setFlying(next);
-  service::CheckpointInfo info;
-  info.version = i + 1;
-  info.tasks_done = i + 1;
-  info.last_seq = w.window;
-  info.last_attempt = "window-" + std::to_string(w.window);
-  service::writeCheckpoint(c_.state, *c_.set, info);  // the commit point
-  service::pruneCheckpoints(c_.state, info.version);
+  const service::CheckpointInfo info =
+      service::commitCheckpoint(c_.state, *c_.set, i + 1, i + 1, w.window, "window-" + std::to_string(w.window));
   learned_ = i + 1;
   last_window_ = w.window;
   if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);

@@ -72,6 +72,7 @@ LiveSettings resolveLiveSettings(const LiveOptions& o) {
   Json now{{"format", kFormat}, {"config", service::resolvedJson(s.config)}, {"seed", s.seed}};
   if (stored) {
     Json before = *stored;
+    if (before.contains("config")) before["config"] = service::storedConfigJson(before["config"], file.string(), "config");
     for (Json* j : {&now, &before})
       if ((*j).contains("config") && (*j)["config"].contains("live")) (*j)["config"]["live"].erase("windows");
     before.erase("run");
@@ -95,7 +96,7 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
   t.seed_policy = traffic::SumoSeedPolicy::Fixed;
   t.sumo_seed = live.sumo_seed ? *live.sumo_seed
                                : static_cast<std::uint32_t>(deriveSeed(s.seed, kSumoSeedStream) % 2147483647u);
-  t.penetration_rate = live.penetration_rate;
+  t.penetration_rate = service::penetrationRate(s.config, service::Command::Live);
   t.selection_seed = deriveSeed(s.seed, 0x6E0E);
   t.sumo.step_length_s = s.config.task.step_s;
   t.sumo.warmup_s = s.connect ? 0.0 : warmup_s;
@@ -125,15 +126,6 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
     t.sumo.gui.realtime = o.realtime;
   }
   return t;
-}
-
-Area centredArea(const Area& net, const std::optional<std::array<double, 2>>& size) {
-  if (!size) return net;
-  const double w = std::min((*size)[0], net.width());
-  const double h = std::min((*size)[1], net.height());
-  const double cx = 0.5 * (net.x_min + net.x_max);
-  const double cy = 0.5 * (net.y_min + net.y_max);
-  return Area{cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h};
 }
 
 ResumePoint resumePoint(const fs::path& state, int last_learned_window, const std::vector<WindowTask>& pending) {

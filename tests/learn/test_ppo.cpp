@@ -177,8 +177,7 @@ TEST(Ppo, LearnsTheToyTaskForEveryFixedSeed) {
     setup.method = std::string("conventional");
     setup.input_dim = encoder->dim();
     setup.seed = seed;
-    setup.reinforce.task_phase = "ppo";
-    setup.reinforce.learning_rate = 0.003;
+    setup.settings["reinforce"] = {{"task_phase", "ppo"}, {"learning_rate", 0.003}};
     const auto method = learn::makeMethod(setup);
     learn::TaskRun run;
     run.env = &environment;

@@ -6,6 +6,7 @@
 /// folder's config.json, from which the run can be repeated exactly.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct GridConfig {
   std::vector<std::uint64_t> seeds{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   std::vector<std::string> methods{"conventional", "transfer", "comps", "hover", "random", "greedy"};
   int workers = 0;     ///< parallel (seed, method) pairs; 0 = number of cores
+  std::string baseline = "comps";  ///< the summary compares every other method with this one
 
   template <class V>
   void fields(V& v) {
@@ -37,6 +39,9 @@ struct GridConfig {
     v("seeds", seeds, any(), "experiment seeds (policy init, actions, packets, LoS draws)");
     v("methods", methods, any(), "methods to compare (registered: learn/methods.def; `uabs config --methods`)");
     v("workers", workers, between(0, 1024), "(seed, method) pairs run in parallel; 0 = all cores");
+    v("baseline", baseline, any(),
+      "the method the summary compares every other method with, paired by seed (<baseline>_vs_<method>); a "
+      "registered method");
   }
   template <class R>
   void validate(const R& r) const {
@@ -46,6 +51,8 @@ struct GridConfig {
       if (!learn::findMethod(methods[k]))
         r.failField("methods[" + std::to_string(k) + "]",
                     "unknown method \"" + methods[k] + "\" (one of: " + learn::methodNames() + ")");
+    if (!learn::findMethod(baseline))
+      r.failField("baseline", "unknown method \"" + baseline + "\" (one of: " + learn::methodNames() + ")");
     // Each (seed, method) pair has one folder and one pair index (experiment_pairs.hpp).
     for (std::size_t i = 0; i < seeds.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
@@ -137,6 +144,26 @@ struct ExperimentConfig {
   }
 };
 
+/// The command that runs a configuration: the few settings every command reads but whose
+/// key differs by command have one reader each below (docs/architecture.md, "Where each
+/// setting lives").
+enum class Command { Experiment, Serve, Live };
+
+/// N, the episodes per task: experiment.episodes (`uabs serve -N` and `uabs experiment -N`
+/// set it); `uabs live`: live.episodes when > 0, else experiment.episodes.
+int episodesPerTask(const ExperimentConfig& config, Command command);
+
+/// The task parameters every task of a command starts from (a task kind may override
+/// some: a task file's "task" object, a stream's area and p_u[0]): task.*, with T, the
+/// steps per episode, task.horizon_steps; `uabs live`: live.window_steps, the longest
+/// window (a window cut early is a task of its trace's steps).
+env::TaskParams taskParams(const ExperimentConfig& config, Command command);
+
+/// The penetration rate of the scenario's own vehicles (the fraction that are ground users):
+/// `uabs live`: live.penetration_rate; otherwise scenario.sumo.traffic.penetration_rate
+/// (null: SUMO's rule, 1 without added demand, 0 with it; a SUMO task file may set its own).
+std::optional<double> penetrationRate(const ExperimentConfig& config, Command command);
+
 /// Reads a configuration: `source` is a preset name (toy, urban, ...) or a JSON file.
 /// A file may start from a preset with "preset": "<name>" and override any key.
 /// `overrides` are "dotted.key=value" settings applied last (value parsed as JSON, else
@@ -145,6 +172,11 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
 
 /// The fully resolved configuration as JSON (radio constants filled in).
 config::Json resolvedJson(const ExperimentConfig& config);
+
+/// A configuration stored by a state folder (service.json, live.json) as this build
+/// writes it: read back and resolved, so keys added since then appear at their defaults.
+/// For comparing a restart's settings with the stored ones.
+config::Json storedConfigJson(const config::Json& stored, const std::string& file, const std::string& path);
 
 /// Fills what a run folder decides: the SUMO task file and trace folder inside `out`
 /// (unless set), k = experiment.tasks.

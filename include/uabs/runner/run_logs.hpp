@@ -23,8 +23,9 @@ namespace uabs::service {
 /// Rounds for logs (positions to mm, dB to 1/1000 dB): shorter lines, nothing lost that matters.
 double round3(double x);
 config::Json pointJson(const Vec2& p);
-/// A meta-update's statistics as the logs write them (iterations, losses, seconds).
-config::Json metaUpdateJson(const learn::MetaUpdateStats& meta);
+/// A method's extras (TaskOutcome::extras) as the logs write them: every floating-point
+/// number rounded by round3, the rest as is.
+config::Json roundedJson(const config::Json& j);
 config::Json trajectoryJson(const std::vector<Vec2>& trajectory);
 
 /// Fields that identify a line: method, seed, task index and id, plus `extra`.
@@ -108,6 +109,11 @@ class ObserverList final : public env::StepObserver {
 /// methods.json: what the plot scripts need to know about a run's methods (name, label,
 /// colour, whether it learns), from the method registry.
 void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods);
+
+/// theta_i^0 of task i as <folder>/init/task_<i>.vec (i in 6 digits, as the experience
+/// store's task files), when log.save_initialisations and the method had one (learners).
+void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
+                        const learn::TaskOutcome& outcome);
 
 /// The tasks.jsonl line of a finished task.
 config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& outcome);

@@ -55,13 +55,12 @@ namespace {
 class SumoLiveFactory final : public LiveFactory {
  public:
   explicit SumoLiveFactory(SumoTrafficConfig c) : c_(std::move(c)) { c_.mode = TrafficMode::Live; }
-  std::unique_ptr<TrafficSource> make() override { return std::make_unique<SumoTraffic>(c_); }
+  std::unique_ptr<TrafficSource> make() const override { return std::make_unique<SumoTraffic>(c_); }
   std::uint64_t sumoSeed(std::uint64_t seed) const override { return sumoSeedFor(c_.seed_policy, c_.sumo_seed, seed); }
   bool fixedSeed() const override { return c_.seed_policy == SumoSeedPolicy::Fixed; }
   std::string describe() const override {
     std::string s = c_.sumo.backend == SumoBackend::Embedded ? "libsumo" : "traci";
-    const std::string& f = !c_.sumo.sumocfg.empty() ? c_.sumo.sumocfg : c_.sumo.net_file;
-    s += ": " + fs::path(f).filename().string();
+    s += ": " + fs::path(scenarioFile(c_.sumo)).filename().string();
     if (!c_.demand.vehicles.empty()) s += ", " + std::to_string(c_.demand.vehicles.size()) + " synthetic ground users";
     return s;
   }
