@@ -52,7 +52,7 @@ std::filesystem::path defaultOut(const std::string& name) {
   return std::filesystem::path("runs") / (name + "-" + stamp);
 }
 
-int runGrid(const GridOptions& o, service::ExperimentConfig config, const PhaseOptions* phase = nullptr) {
+int runGrid(const GridOptions& o, runner::ExperimentConfig config, const PhaseOptions* phase = nullptr) {
   if (o.tasks > 0) config.experiment.tasks = o.tasks;
   if (o.episodes > 0) config.experiment.episodes = o.episodes;
   if (o.workers >= 0) config.experiment.workers = o.workers;
@@ -67,10 +67,10 @@ int runGrid(const GridOptions& o, service::ExperimentConfig config, const PhaseO
   if (phase != nullptr && phase->requested()) return runPhase(*phase, config, o.out);
   const std::filesystem::path out = o.out.empty() ? defaultOut(config.name) : std::filesystem::path(o.out);
   installStopHandlers();
-  service::ExperimentOptions options;
+  experiment::ExperimentOptions options;
   options.progress = &std::cerr;
   options.stop = &stopFlag();
-  const auto result = service::runExperiment(config, out, options);
+  const auto result = experiment::runExperiment(config, out, options);
   if (result.stopped) {
     spdlog::warn("stopped; {} of {} pairs done. Run the same command again to finish: it resumes in {}",
                  result.pairs_run + result.pairs_skipped, result.pairs_total, out.string());
@@ -107,7 +107,7 @@ void addExperimentCommands(CLI::App& app, Action& action) {
         for (std::size_t k = 0; k < methods->size(); ++k) list += (k ? ",\"" : "\"") + (*methods)[k] + "\"";
         set.push_back("experiment.methods=" + list + "]");
       }
-      return runGrid(*grid, service::loadExperimentConfig(grid->source, set), phase.get());
+      return runGrid(*grid, runner::loadExperimentConfig(grid->source, set), phase.get());
     };
   });
 
@@ -123,7 +123,7 @@ void addExperimentCommands(CLI::App& app, Action& action) {
       std::vector<std::string> set = one->set;
       set.push_back("experiment.methods=[\"" + *method + "\"]");
       set.push_back("experiment.seeds=[" + std::to_string(*seed) + "]");
-      return runGrid(*one, service::loadExperimentConfig(one->source, set));
+      return runGrid(*one, runner::loadExperimentConfig(one->source, set));
     };
   });
 }

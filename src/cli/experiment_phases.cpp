@@ -39,8 +39,8 @@ void addPhaseOptions(CLI::App* cmd, PhaseOptions& o) {
       if (a != b) a->excludes(b);
 }
 
-int runPhase(const PhaseOptions& o, const service::ExperimentConfig& config, const std::string& out_text) {
-  const auto pairs = service::experimentPairs(config);
+int runPhase(const PhaseOptions& o, const runner::ExperimentConfig& config, const std::string& out_text) {
+  const auto pairs = experiment::experimentPairs(config);
   const int total = static_cast<int>(pairs.size());
   if (o.count_pairs) {
     std::cout << total << "\n";
@@ -49,7 +49,7 @@ int runPhase(const PhaseOptions& o, const service::ExperimentConfig& config, con
   if (o.list_pairs) {
     for (const auto& p : pairs) {
       const bool done =
-          !out_text.empty() && fs::exists(service::pairFolder(out_text, p.method, p.seed) / "done.json");
+          !out_text.empty() && fs::exists(experiment::pairFolder(out_text, p.method, p.seed) / "done.json");
       std::cout << p.index << "\t" << p.method << "\t" << p.seed << "\t" << (done ? "done" : "todo")
                 << "\n";
     }
@@ -58,44 +58,44 @@ int runPhase(const PhaseOptions& o, const service::ExperimentConfig& config, con
   if (out_text.empty()) throw Error("--prepare, --pair, --shard and --summarize need --out RUN (the shared run folder)");
   const fs::path out(out_text);
   installStopHandlers();
-  service::ExperimentOptions options;
+  experiment::ExperimentOptions options;
   options.progress = &std::cerr;
   options.stop = &stopFlag();
   if (o.prepare) {
-    options.phase = service::ExperimentPhase::Prepare;
+    options.phase = experiment::ExperimentPhase::Prepare;
   } else if (o.summarize) {
-    options.phase = service::ExperimentPhase::Summarize;
+    options.phase = experiment::ExperimentPhase::Summarize;
   } else {
-    options.phase = service::ExperimentPhase::Pairs;
+    options.phase = experiment::ExperimentPhase::Pairs;
     if (!o.shard.empty()) {
-      options.pairs = service::parseShard(o.shard);
+      options.pairs = experiment::parseShard(o.shard);
     } else {
       if (o.pair >= total)
         throw Error("--pair " + std::to_string(o.pair) + ": this experiment has " + std::to_string(total) +
                     " pairs (0.." + std::to_string(total - 1) + ")");
       options.pairs = {o.pair, total};
       const auto& p = pairs[static_cast<std::size_t>(o.pair)];
-      if (fs::exists(service::pairFolder(out, p.method, p.seed) / "done.json")) {  // a re-submitted array
+      if (fs::exists(experiment::pairFolder(out, p.method, p.seed) / "done.json")) {  // a re-submitted array
         spdlog::info("pair {} ({} s{}) is already done in {}", o.pair, p.method, p.seed, out.string());
         std::cout << out.string() << "\n";
         return 0;
       }
     }
   }
-  const auto result = service::runExperiment(config, out, options);
+  const auto result = experiment::runExperiment(config, out, options);
   if (result.stopped) {
     spdlog::warn("stopped before the end; run the same command again to resume in {}", out.string());
     return 75;  // EX_TEMPFAIL: a signal (Slurm's at the time limit, scancel), not an error
   }
   switch (options.phase) {
-    case service::ExperimentPhase::Prepare:
+    case experiment::ExperimentPhase::Prepare:
       spdlog::info("prepared {} in {:.1f} s: {} (seed, method) pairs", out.string(), result.seconds, total);
       std::cout << total << "\n";
       return 0;
-    case service::ExperimentPhase::Summarize: {
-      const auto missing = service::missingPairs(out);
+    case experiment::ExperimentPhase::Summarize: {
+      const auto missing = experiment::missingPairs(out);
       if (!missing.empty()) {
-        for (const auto& p : missing) spdlog::warn("missing pair {}", service::pairLabel(p));
+        for (const auto& p : missing) spdlog::warn("missing pair {}", experiment::pairLabel(p));
         spdlog::warn("summary of {} of {} pairs in {}; {} missing (listed in summary.json as missing_pairs)",
                      total - static_cast<int>(missing.size()), total, out.string(), missing.size());
         return 3;

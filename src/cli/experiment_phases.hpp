@@ -26,6 +26,6 @@ void addPhaseOptions(CLI::App* cmd, PhaseOptions& o);
 /// Runs the requested phase on `out` (empty: not given). Exit codes: 0 done; 75 stopped by
 /// a signal (run again to resume); 3 --summarize wrote a summary with pairs missing (named
 /// on stderr); errors throw (uabs exits 1).
-int runPhase(const PhaseOptions& o, const service::ExperimentConfig& config, const std::string& out);
+int runPhase(const PhaseOptions& o, const runner::ExperimentConfig& config, const std::string& out);
 
 }  // namespace uabs::cli

@@ -18,10 +18,10 @@ void addInfoCommands(CLI::App& app, Action& action) {
   preset->callback([&action, name, list]() {
     action = [name, list]() {
       if (*list || name->empty()) {
-        for (const auto& n : service::presetNames()) std::cout << n << "\n";
+        for (const auto& n : runner::presetNames()) std::cout << n << "\n";
         return 0;
       }
-      std::cout << service::presetFileJson(*name).dump(2) << "\n";  // radio constants: null = from the environment
+      std::cout << runner::presetFileJson(*name).dump(2) << "\n";  // radio constants: null = from the environment
       return 0;
     };
   });
@@ -34,7 +34,7 @@ void addInfoCommands(CLI::App& app, Action& action) {
   cfg->callback([&action, source, describe]() {
     action = [source, describe]() {
       if (*describe) {
-        const service::ExperimentConfig defaults;
+        const runner::ExperimentConfig defaults;
         for (const auto& row : config::describe(defaults)) {
           std::cout << row.key << " = " << row.default_value;
           if (!row.allowed.empty()) std::cout << "   (" << row.allowed << ")";
@@ -46,7 +46,7 @@ void addInfoCommands(CLI::App& app, Action& action) {
         std::cerr << "give a configuration (or --describe)\n";
         return 2;
       }
-      std::cout << service::resolvedJson(service::loadExperimentConfig(*source)).dump(2) << "\n";
+      std::cout << runner::resolvedJson(runner::loadExperimentConfig(*source)).dump(2) << "\n";
       return 0;
     };
   });

@@ -17,7 +17,9 @@
 #include "uabs/experiment/heldout.hpp"
 #include "uabs/experiment/summary.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
+
+using namespace uabs::runner;  // the runner layer (one namespace down)
 
 namespace fs = std::filesystem;
 
@@ -268,4 +270,4 @@ ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& ou
   return result;
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

@@ -5,7 +5,9 @@
 #include "uabs/core/error.hpp"
 #include "uabs/runner/experiment_config.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
+
+using namespace uabs::runner;  // the runner layer (one namespace down)
 
 namespace fs = std::filesystem;
 using config::Json;
@@ -62,4 +64,4 @@ std::string pairLabel(const Json& pair) {
          std::to_string(pair.at("pair").get<int>()) + ")";
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

@@ -13,7 +13,9 @@
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/runner/setup.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
+
+using namespace uabs::runner;  // the runner layer (one namespace down)
 
 namespace fs = std::filesystem;
 
@@ -95,4 +97,4 @@ void HeldoutEvaluation::afterTask(int i, const learn::Method& method, std::uint6
   }
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

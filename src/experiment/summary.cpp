@@ -13,7 +13,7 @@
 #include "uabs/experiment/experiment_pairs.hpp"
 #include "uabs/learn/method_registry.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
 
 namespace fs = std::filesystem;
 using config::Json;
@@ -361,4 +361,4 @@ void writeSummary(const fs::path& out, int skip) {
   writeFileAtomic(out / "summary.md", md.str());
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

@@ -10,7 +10,7 @@ namespace uabs::live {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> liveMethods(const service::LiveConfig& live) {
+std::vector<std::string> liveMethods(const runner::LiveConfig& live) {
   std::vector<std::string> names{live.deployed};
   names.insert(names.end(), live.shadows.begin(), live.shadows.end());
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -23,12 +23,12 @@ std::vector<std::string> liveMethods(const service::LiveConfig& live) {
   return names;
 }
 
-LearnerSet::LearnerSet(const service::ExperimentConfig& config, std::uint64_t seed, int input_dim,
+LearnerSet::LearnerSet(const runner::ExperimentConfig& config, std::uint64_t seed, int input_dim,
                        const fs::path& store_folder)
-    : Method(service::methodSetup(config, "live", seed, input_dim, store_folder)) {
+    : Method(runner::methodSetup(config, "live", seed, input_dim, store_folder)) {
   for (const auto& name : liveMethods(config.live))
-    methods_.push_back(learn::makeMethod(service::methodSetup(config, name, seed, input_dim, store_folder)));
-  loaded_ = flying(0, service::Handover::Initialisation);  // the fresh start, explicit
+    methods_.push_back(learn::makeMethod(runner::methodSetup(config, name, seed, input_dim, store_folder)));
+  loaded_ = flying(0, runner::Handover::Initialisation);  // the fresh start, explicit
   current_ = loaded_;
 }
 
@@ -37,11 +37,11 @@ bool LearnerSet::learns(std::size_t k) const {
   return info != nullptr && info->learns;
 }
 
-Flying LearnerSet::flying(int version, service::Handover handover) const {
+Flying LearnerSet::flying(int version, runner::Handover handover) const {
   Flying f;
   f.version = version;
   for (const auto& m : methods_)
-    f.thetas.push_back(m->deployable(handover == service::Handover::Adapted));
+    f.thetas.push_back(m->deployable(handover == runner::Handover::Adapted));
   return f;
 }
 

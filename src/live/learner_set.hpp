@@ -23,7 +23,7 @@ struct Flying {
 class LearnerSet final : public learn::Method {
  public:
   /// The deployed method first, then the shadows; CoMPS's store in `store_folder`.
-  LearnerSet(const service::ExperimentConfig& config, std::uint64_t seed, int input_dim,
+  LearnerSet(const runner::ExperimentConfig& config, std::uint64_t seed, int input_dim,
              const std::filesystem::path& store_folder);
 
   std::size_t size() const noexcept { return methods_.size(); }
@@ -32,7 +32,7 @@ class LearnerSet final : public learn::Method {
   bool learns(std::size_t k) const;
 
   /// What every method flies now: theta*_i (adapted) or theta_{i+1}^0 (initialisation).
-  Flying flying(int version, service::Handover handover) const;
+  Flying flying(int version, runner::Handover handover) const;
   /// An actor of method k over `flying` (learner thread only: it copies the network).
   std::unique_ptr<env::Actor> actor(std::size_t k, const Flying& flying, bool argmax) const;
   /// The flying parameters loaded with the last checkpoint (version = windows learned).
@@ -57,6 +57,6 @@ class LearnerSet final : public learn::Method {
 };
 
 /// The methods of a live run: deployed, then shadows (checked: registered, distinct).
-std::vector<std::string> liveMethods(const service::LiveConfig& live);
+std::vector<std::string> liveMethods(const runner::LiveConfig& live);
 
 }  // namespace uabs::live

@@ -48,13 +48,13 @@ struct RunFiles {
   JsonlWriter windows;
 };
 
-RunFiles openRunFiles(const fs::path& state, const service::LiveConfig& live) {
+RunFiles openRunFiles(const fs::path& state, const runner::LiveConfig& live) {
   RunFiles f;
   f.logs = state / "live";
   makeDirectories(f.logs);
   f.run = JsonlWriter(f.logs / "run.jsonl");
   f.windows = JsonlWriter(f.logs / "windows.jsonl");
-  service::writeMethodsFile(f.logs / "methods.json", liveMethods(live));
+  runner::writeMethodsFile(f.logs / "methods.json", liveMethods(live));
   return f;
 }
 
@@ -73,7 +73,7 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
   Learners l;
   const auto checkpoint = service::currentCheckpoint(state);
   service::restoreStore(state, checkpoint);
-  l.encoder = service::makeConfiguredEncoder(s.config);
+  l.encoder = runner::makeConfiguredEncoder(s.config);
   l.set = std::make_unique<LearnerSet>(s.config, s.seed, l.encoder->dim(), state / "store");
   if (checkpoint) service::loadCheckpoint(*checkpoint, *l.set);
   l.learned = checkpoint ? checkpoint->tasks_done : 0;
@@ -109,7 +109,7 @@ class LiveLoop {
 
   const LiveOptions& o_;
   const LiveSettings& s_;
-  const service::LiveConfig& live_;
+  const runner::LiveConfig& live_;
   RunFiles& files_;
   Learners& l_;
   traffic::LiveTraffic& source_;
@@ -121,20 +121,20 @@ class LiveLoop {
   std::atomic<bool> never_{false};
   std::unique_ptr<LiveLearner> learner_;
   traffic::WindowRecorder recorder_;
-  std::unique_ptr<service::StepLog> steps_;
-  service::LiveViewObserver view_;
+  std::unique_ptr<runner::StepLog> steps_;
+  runner::LiveViewObserver view_;
   Vec2 position_;
   double elapsed_;
   const std::optional<double> end_time_;
   Clock::time_point run_start_;
-  std::optional<service::Pacer> pacer_;
+  std::optional<runner::Pacer> pacer_;
   long long paced_steps_ = 0;
   WindowStats run_stats_;  ///< every step of this run: latency over the whole run
   int reloads_seen_;
   LiveResult result_;
 };
 
-Area operatingArea(const traffic::LiveTraffic& source, const service::LiveConfig& live) {
+Area operatingArea(const traffic::LiveTraffic& source, const runner::LiveConfig& live) {
   return traffic::centredArea(source.area(), live.area_size);
 }
 
@@ -146,7 +146,7 @@ Vec2 startPosition(const ResumePoint& resume, const Area& area) {
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
                    traffic::LiveTraffic& source, const traffic::LiveFacts& facts)
     : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
-      area_(operatingArea(source, s.config.live)), params_(service::taskParams(s.config, service::Command::Live)),
+      area_(operatingArea(source, s.config.live)), params_(runner::taskParams(s.config, runner::Command::Live)),
       version_(l.learned),
       recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
       end_time_(source.endTime()), reloads_seen_(source.reloads()) {
@@ -158,7 +158,7 @@ LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files,
   for (auto& w : l.pending) learner_->push(std::move(w));
   l.pending.clear();
   if (o.log_steps)
-    steps_ = std::make_unique<service::StepLog>(files.logs / "steps.jsonl", service::LineContext{live_.deployed, s.seed, ""});
+    steps_ = std::make_unique<runner::StepLog>(files.logs / "steps.jsonl", runner::LineContext{live_.deployed, s.seed, ""});
   run_start_ = Clock::now();
   if (o.realtime > 0 && !o.gui) {
     pacer_.emplace(o.realtime, params_.step_s);
@@ -190,7 +190,7 @@ Flight LiveLoop::fly(int w) {
   p.uabs.start = {position_.x(), position_.y()};
   env::UabsEnv env(p, recorder_);
   const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
-  service::ObserverList observers;
+  runner::ObserverList observers;
   if (steps_) {
     tasks::TaskInstance window;  // what a step line names: the window
     window.index = w;

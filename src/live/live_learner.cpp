@@ -33,10 +33,10 @@ LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks
       runners_.push_back(nullptr);
       continue;
     }
-    service::TaskRunnerOptions o =
-        service::taskRunnerOptions(*c_.config, service::Command::Live, c_.logs, {c_.set->at(k).name(), c_.seed, ""});
+    runner::TaskRunnerOptions o =
+        runner::taskRunnerOptions(*c_.config, runner::Command::Live, c_.logs, {c_.set->at(k).name(), c_.seed, ""});
     o.stop = &abandon_;
-    runners_.push_back(std::make_unique<service::TaskRunner>(o));
+    runners_.push_back(std::make_unique<runner::TaskRunner>(o));
   }
   thread_ = std::thread([this] { loop(); });
 }
@@ -155,7 +155,7 @@ config::Json LiveLearner::replayAll(const Flying& flying, const WindowTask& w, c
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     const auto actor = c_.set->actor(k, flying, c_.config->live.argmax);
     const env::Experience e = env::runEpisode(env, *c_.encoder, *actor, w.seeds);
-    methods[c_.set->at(k).name()] = Json{{"packets", e.packets()}, {"coverage", service::round3(e.coverageRatio())}};
+    methods[c_.set->at(k).name()] = Json{{"packets", e.packets()}, {"coverage", runner::round3(e.coverageRatio())}};
   }
   return methods;
 }
@@ -165,7 +165,7 @@ void LiveLearner::learn(WindowTask& w) {
   const int i = learned_.load();
   const int flew_version = flyingFor(w.policy_version).version;
   const tasks::TaskInstance task =
-      w.taskInstance(i, c_.params, service::penetrationRate(*c_.config, service::Command::Live));
+      w.taskInstance(i, c_.params, runner::penetrationRate(*c_.config, runner::Command::Live));
   Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!runners_[k]) continue;
@@ -173,10 +173,10 @@ void LiveLearner::learn(WindowTask& w) {
     const auto out = runners_[k]->run(m, task, *c_.encoder, c_.seed, m.name() + " window " + std::to_string(w.window));
     if (out.aborted) return;  // stopping: the window stays pending
     auto& line = methods[m.name()];
-    line["learned"] = Json{{"mean_packets", service::round3(out.meanPackets())},
+    line["learned"] = Json{{"mean_packets", runner::round3(out.meanPackets())},
                            {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
-                           {"seconds", service::round3(out.seconds)}};
-    for (const auto& [key, value] : out.extras.items()) line[key] = service::roundedJson(value);
+                           {"seconds", runner::round3(out.seconds)}};
+    for (const auto& [key, value] : out.extras.items()) line[key] = runner::roundedJson(value);
   }
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -213,8 +213,8 @@ void LiveLearner::learn(WindowTask& w) {
                         {"methods", methods},
                         {"checkpoint", info.version},
                         {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
-                        {"learner_s", service::round3(seconds(begin, end))},
-                        {"waited_s", service::round3(seconds(w.queued_at, begin))}});
+                        {"learner_s", runner::round3(seconds(begin, end))},
+                        {"waited_s", runner::round3(seconds(w.queued_at, begin))}});
 }
 
 }  // namespace uabs::live

@@ -25,7 +25,7 @@
 namespace uabs::live {
 
 struct LearnerContext {
-  const service::ExperimentConfig* config = nullptr;
+  const runner::ExperimentConfig* config = nullptr;
   LearnerSet* set = nullptr;
   const env::StateEncoder* encoder = nullptr;
   env::TaskParams params;                ///< every window's task parameters (start and T set per window)
@@ -73,7 +73,7 @@ class LiveLearner {
   const Flying& flyingFor(int version) const;
 
   LearnerContext c_;
-  std::vector<std::unique_ptr<service::TaskRunner>> runners_;
+  std::vector<std::unique_ptr<runner::TaskRunner>> runners_;
   JsonlWriter tasks_log_;
   std::map<int, Flying> history_;  ///< what each method flew after v learned windows
   mutable std::mutex mutex_;

@@ -32,7 +32,7 @@ Json areaJson(const Area& area) {
   return Json{{"x_min", area.x_min}, {"y_min", area.y_min}, {"x_max", area.x_max}, {"y_max", area.y_max}};
 }
 
-Json windowLine(const Flight& f, const service::LiveConfig& live, double warmup_s) {
+Json windowLine(const Flight& f, const runner::LiveConfig& live, double warmup_s) {
   const WindowTask& t = f.task;
   return Json{{"window", t.window},
               {"steps", f.steps},
@@ -43,14 +43,14 @@ Json windowLine(const Flight& f, const service::LiveConfig& live, double warmup_
               {"method", live.deployed},
               {"policy", {{"version", t.policy_version}, {"handover", config::enumName(live.handover)}, {"argmax", live.argmax}}},
               {"packets", f.packets},
-              {"coverage", service::round3(f.coverage)},
+              {"coverage", runner::round3(f.coverage)},
               {"ground_users", f.stats.usersJson()},
-              {"start", service::pointJson(t.start)},
-              {"end_position", service::pointJson(f.end_position)},
+              {"start", runner::pointJson(t.start)},
+              {"end_position", runner::pointJson(f.end_position)},
               {"sumo", {{"seed", t.sumo_seed}, {"warmup_s", warmup_s}}},
               {"seeds", {{"env", t.seeds.env}, {"actor", t.seeds.actor}}},
               {"step_latency_ms", f.stats.latencyJson()},
-              {"wall_s", service::round3(f.wall_s)},
+              {"wall_s", runner::round3(f.wall_s)},
               {"task", f.learnable ? Json("queued") : Json("too_short")}};
 }
 
@@ -62,7 +62,7 @@ Json lagJson(const LiveLearner& learner, const Flight& f) {
               {"windows_behind", f.task.window - learner.lastWindow()},
               {"skipped_total", learner.skipped()},
               {"late_steps", f.stats.lateSteps()},
-              {"max_late_s", service::round3(f.stats.maxLate())}};
+              {"max_late_s", runner::round3(f.stats.maxLate())}};
 }
 
 void progressLine(std::ostream& out, const Flight& f, const std::string& deployed, const LiveLearner& learner) {
@@ -82,8 +82,8 @@ Json endLine(const Ending& ending, const LiveResult& result, const RunTotals& to
               {"windows_skipped", result.windows_skipped},
               {"learned_total", result.learned_total},
               {"simulated_s", totals.simulated_s},
-              {"loop_s", service::round3(totals.loop_s)},
-              {"wall_s", service::round3(totals.wall_s)},
+              {"loop_s", runner::round3(totals.loop_s)},
+              {"wall_s", runner::round3(totals.wall_s)},
               {"step_latency_ms", totals.steps->latencyJson()},
               {"ground_users", totals.steps->usersJson()},
               {"learner_failure", totals.learner_failure ? Json(*totals.learner_failure) : Json(nullptr)}};

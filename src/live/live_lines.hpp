@@ -36,7 +36,7 @@ config::Json simulationJson(const traffic::LiveFacts& facts, const std::string& 
 config::Json areaJson(const Area& area);
 
 /// windows.jsonl's line of a window, without its "lag".
-config::Json windowLine(const Flight& f, const service::LiveConfig& live, double warmup_s);
+config::Json windowLine(const Flight& f, const runner::LiveConfig& live, double warmup_s);
 /// The "lag" of a window's line, read before the window is queued.
 config::Json lagJson(const LiveLearner& learner, const Flight& f);
 /// One progress line of a window.

@@ -20,15 +20,15 @@ namespace {
 constexpr const char* kFormat = "uabs-live-1";
 constexpr std::uint64_t kSumoSeedStream = 0x5EED11FE;
 
-std::string scenarioOf(const service::ExperimentConfig& c) {
+std::string scenarioOf(const runner::ExperimentConfig& c) {
   return c.scenario.sumo ? c.scenario.sumo->traffic.sumo.sumocfg : std::string();
 }
 
-service::ExperimentConfig defaultConfig(const LiveOptions& o) {
-  if (!o.config_source.empty()) return service::loadExperimentConfig(o.config_source, o.overrides);
-  service::ExperimentConfig bologna = service::loadExperimentConfig("urban-bologna", o.overrides);
+runner::ExperimentConfig defaultConfig(const LiveOptions& o) {
+  if (!o.config_source.empty()) return runner::loadExperimentConfig(o.config_source, o.overrides);
+  runner::ExperimentConfig bologna = runner::loadExperimentConfig("urban-bologna", o.overrides);
   if (fs::exists(scenarioOf(bologna))) return bologna;
-  return service::loadExperimentConfig("urban", o.overrides);
+  return runner::loadExperimentConfig("urban", o.overrides);
 }
 
 }  // namespace
@@ -69,10 +69,10 @@ LiveSettings resolveLiveSettings(const LiveOptions& o) {
     if (!fs::exists(s.sumocfg)) throw ConfigError("--sumocfg", "", s.sumocfg + ": no such file");
   }
   // What must not change across restarts: the configuration (but the per-run stop) and the seed.
-  Json now{{"format", kFormat}, {"config", service::resolvedJson(s.config)}, {"seed", s.seed}};
+  Json now{{"format", kFormat}, {"config", runner::resolvedJson(s.config)}, {"seed", s.seed}};
   if (stored) {
     Json before = *stored;
-    if (before.contains("config")) before["config"] = service::storedConfigJson(before["config"], file.string(), "config");
+    if (before.contains("config")) before["config"] = runner::storedConfigJson(before["config"], file.string(), "config");
     for (Json* j : {&now, &before})
       if ((*j).contains("config") && (*j)["config"].contains("live")) (*j)["config"]["live"].erase("windows");
     before.erase("run");
@@ -96,7 +96,7 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
   t.seed_policy = traffic::SumoSeedPolicy::Fixed;
   t.sumo_seed = live.sumo_seed ? *live.sumo_seed
                                : static_cast<std::uint32_t>(deriveSeed(s.seed, kSumoSeedStream) % 2147483647u);
-  t.penetration_rate = service::penetrationRate(s.config, service::Command::Live);
+  t.penetration_rate = runner::penetrationRate(s.config, runner::Command::Live);
   t.selection_seed = deriveSeed(s.seed, 0x6E0E);
   t.sumo.step_length_s = s.config.task.step_s;
   t.sumo.warmup_s = s.connect ? 0.0 : warmup_s;

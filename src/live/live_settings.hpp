@@ -14,7 +14,7 @@
 namespace uabs::live {
 
 struct LiveSettings {
-  service::ExperimentConfig config;
+  runner::ExperimentConfig config;
   std::uint64_t seed = 0;
   bool connect = false;
   std::string sumocfg;  ///< launch: absolute path

@@ -9,7 +9,7 @@
 #define UABS_SOURCE_DIR "."
 #endif
 
-namespace uabs::service {
+namespace uabs::runner {
 
 namespace fs = std::filesystem;
 
@@ -131,4 +131,4 @@ config::Json resolvedJson(const ExperimentConfig& config) {
   return config::toJson(c);
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

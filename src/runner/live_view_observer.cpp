@@ -2,7 +2,7 @@
 
 #include "uabs/traffic/live_view.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 double coverageRadius(const radio::ChannelModel& channel, double altitude_m) {
   double lo = 0.0;
@@ -33,4 +33,4 @@ void LiveViewObserver::show(const env::UabsEnv& env) {
   view->show(env.uabsPosition(), radius_, covered_);
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

@@ -3,7 +3,7 @@
 
 #include <thread>
 
-namespace uabs::service {
+namespace uabs::runner {
 
 Pacer::Pacer(double factor, double step_s) : period_(step_s / factor) {}
 
@@ -16,4 +16,4 @@ std::optional<double> Pacer::wait(long long n) {
   return std::nullopt;
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

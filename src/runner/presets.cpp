@@ -3,7 +3,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/runner/experiment_config.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 namespace {
 
@@ -109,4 +109,4 @@ config::Json presetFileJson(const std::string& name) {
   return config::toJson(loadExperimentConfig(name, {}));
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

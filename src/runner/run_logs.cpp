@@ -7,7 +7,7 @@
 #include "uabs/env/action.hpp"
 #include "uabs/learn/method_registry.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
 
@@ -166,4 +166,4 @@ void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::
   writeFileAtomic(file, list.dump(2) + "\n");
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

@@ -5,7 +5,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/tasks/task_kinds.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 learn::MethodSetup methodSetup(const ExperimentConfig& config, const std::string& method, std::uint64_t seed,
                                int input_dim, const std::filesystem::path& store_folder) {
@@ -54,4 +54,4 @@ std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config
   return tasks::TaskKinds::standard().stream(context);
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

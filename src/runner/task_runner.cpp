@@ -5,7 +5,7 @@
 
 #include "uabs/runner/pacer.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 TaskRunner::TaskRunner(TaskRunnerOptions options)
     : o_(std::move(options)),
@@ -47,4 +47,4 @@ learn::TaskOutcome TaskRunner::run(learn::Method& method, const tasks::TaskInsta
   return method.runTask(run);
 }
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

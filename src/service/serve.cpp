@@ -27,6 +27,8 @@
 
 namespace uabs::service {
 
+using namespace uabs::runner;  // the runner layer (one namespace down)
+
 namespace fs = std::filesystem;
 using config::Json;
 using Clock = std::chrono::steady_clock;

@@ -9,6 +9,8 @@
 
 namespace uabs::service {
 
+using namespace uabs::runner;  // the runner layer (one namespace down)
+
 namespace fs = std::filesystem;
 using config::Json;
 

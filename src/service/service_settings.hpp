@@ -12,14 +12,14 @@ namespace uabs::service {
 inline constexpr const char* kSettingsFormat = "uabs-service-1";
 
 struct Settings {
-  ExperimentConfig config;
+  runner::ExperimentConfig config;
   std::string method = "comps";
   std::uint64_t seed = 0;
   std::string scenario;
   long long generate = 0;  ///< -1 endless, 0 none, else K
 
   config::Json json() const {
-    return config::Json{{"format", kSettingsFormat}, {"config", resolvedJson(config)}, {"method", method},
+    return config::Json{{"format", kSettingsFormat}, {"config", runner::resolvedJson(config)}, {"method", method},
                 {"seed", seed},              {"scenario", scenario},           {"generate", generate}};
   }
 };

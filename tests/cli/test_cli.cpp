@@ -36,11 +36,11 @@ TEST(Cli, RunWritesResolvedConfigAndEpisodeLogs) {
                           "--log-steps"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // config.json is complete: reading it back gives the same configuration.
-  const auto config = uabs::service::loadExperimentConfig((out / "config.json").string());
+  const auto config = uabs::runner::loadExperimentConfig((out / "config.json").string());
   EXPECT_EQ(config.experiment.seeds, std::vector<std::uint64_t>{3});
   EXPECT_EQ(config.experiment.tasks, 2);
   EXPECT_TRUE(config.task.radio.los_a.has_value());  // resolved preset constants
-  EXPECT_EQ(uabs::service::resolvedJson(config), uabs::config::loadJsonFile((out / "config.json").string()));
+  EXPECT_EQ(uabs::runner::resolvedJson(config), uabs::config::loadJsonFile((out / "config.json").string()));
   const fs::path pair = out / "conventional" / "seed_3";
   const auto episodes = readLines(pair / "episodes.jsonl");
   ASSERT_EQ(episodes.size(), 8u);
@@ -172,8 +172,8 @@ TEST(Cli, PresetCopyWithAnotherEnvironmentGetsThatEnvironmentsConstants) {
   EXPECT_TRUE(j["task"]["radio"]["los_a"].is_null()) << "derived constants are written as null (from the environment)";
   j["task"]["radio"]["environment"] = "suburban";
   { std::ofstream(dir / "my.json") << j.dump(2); }
-  const auto config = uabs::service::loadExperimentConfig((dir / "my.json").string());
-  const auto resolved = uabs::service::resolvedJson(config);
+  const auto config = uabs::runner::loadExperimentConfig((dir / "my.json").string());
+  const auto resolved = uabs::runner::resolvedJson(config);
   EXPECT_EQ(resolved["task"]["radio"]["environment"], "suburban");
   EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["los_a"].get<double>(), 4.88);
   EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["los_b"].get<double>(), 0.43);
@@ -181,8 +181,8 @@ TEST(Cli, PresetCopyWithAnotherEnvironmentGetsThatEnvironmentsConstants) {
   EXPECT_DOUBLE_EQ(resolved["task"]["radio"]["eta_nlos_db"].get<double>(), 21.0);
   // The unedited copy is the preset: the same resolved configuration.
   { std::ofstream(dir / "same.json") << preset.output; }
-  EXPECT_EQ(uabs::service::resolvedJson(uabs::service::loadExperimentConfig((dir / "same.json").string())),
-            uabs::service::resolvedJson(uabs::service::loadExperimentConfig("urban")));
+  EXPECT_EQ(uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig((dir / "same.json").string())),
+            uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig("urban")));
 }
 
 TEST(Cli, DescribeListsTableOneParameters) {

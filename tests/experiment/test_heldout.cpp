@@ -40,22 +40,22 @@ const std::vector<std::string> kSmall{"experiment.tasks=6", "experiment.episodes
                                       "experiment.methods=[\"transfer\",\"comps\"]", "experiment.workers=1",
                                       "log.keep_experience=true"};
 
-service::ExperimentConfig small(std::vector<std::string> extra) {
+runner::ExperimentConfig small(std::vector<std::string> extra) {
   std::vector<std::string> o = kSmall;
   o.insert(o.end(), extra.begin(), extra.end());
-  return service::loadExperimentConfig("toy", o);
+  return runner::loadExperimentConfig("toy", o);
 }
 
 TEST(Heldout, OffByDefault) {
-  EXPECT_EQ(service::loadExperimentConfig("toy").heldout.tasks, 0);
-  EXPECT_EQ(service::loadExperimentConfig("urban").heldout.tasks, 0);
+  EXPECT_EQ(runner::loadExperimentConfig("toy").heldout.tasks, 0);
+  EXPECT_EQ(runner::loadExperimentConfig("urban").heldout.tasks, 0);
 }
 
 TEST(Heldout, ChangesNoStreamResultNorTheStoreAndLogsEveryCell) {
   const fs::path off = scratch("off");
   const fs::path on = scratch("on");
-  service::runExperiment(small({}), off, {});
-  service::runExperiment(
+  experiment::runExperiment(small({}), off, {});
+  experiment::runExperiment(
       small({"heldout.tasks=2", "heldout.after=[0,2,5]", "heldout.episodes=[0,1,3]"}), on, {});
   for (const std::string method : {"transfer", "comps"}) {
     const fs::path a = off / method / "seed_3";
@@ -101,7 +101,7 @@ TEST(Heldout, ChangesNoStreamResultNorTheStoreAndLogsEveryCell) {
 // pairs' mean.
 TEST(Heldout, CpuTimeIsThePairsOwnThread) {
   const fs::path out = scratch("cpu");
-  service::runExperiment(small({"heldout.tasks=1", "heldout.after=[5]", "heldout.episodes=[0,2]",
+  experiment::runExperiment(small({"heldout.tasks=1", "heldout.after=[5]", "heldout.episodes=[0,2]",
                                 "experiment.workers=2", "experiment.seeds=[3,4]"}),
                          out, {});
   const json s = json::parse(readText(out / "summary.json"));
@@ -123,7 +123,7 @@ TEST(Heldout, CpuTimeIsThePairsOwnThread) {
 }
 
 TEST(Heldout, PositionsPastTheStreamAreRejected) {
-  EXPECT_THROW(service::runExperiment(small({"heldout.tasks=1", "heldout.after=[6]"}), scratch("past"), {}),
+  EXPECT_THROW(experiment::runExperiment(small({"heldout.tasks=1", "heldout.after=[6]"}), scratch("past"), {}),
                ConfigError);
   EXPECT_THROW(small({"heldout.tasks=1", "heldout.episodes=[3,1]"}), ConfigError);
 }

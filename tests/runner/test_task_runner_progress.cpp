@@ -16,6 +16,7 @@
 namespace fs = std::filesystem;
 using namespace uabs;
 using namespace uabs::service;
+using namespace uabs::runner;
 
 TEST(TaskRunnerProgress, TheEtaIsZeroWhenEveryExpectedEpisodeAndTaskEndRan) {
   const fs::path dir = test::freshDir("runner_progress");

@@ -12,7 +12,7 @@
 using namespace uabs;
 
 TEST(TimeConventions, ToyPresetGuesAppearAtTheirStartStepsOneTwoThree) {
-  const auto config = service::loadExperimentConfig("toy", {});
+  const auto config = runner::loadExperimentConfig("toy", {});
   ASSERT_EQ(config.scenario.toy.start_steps, (std::vector<int>{1, 2, 3}));
   for (const bool clockwise : {true, false}) {
     traffic::ScriptedTraffic traffic(env::toyVehicles(config.scenario.toy, config.task.area, clockwise),

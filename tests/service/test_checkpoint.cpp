@@ -15,6 +15,7 @@
 namespace fs = std::filesystem;
 using namespace uabs;
 using namespace uabs::service;
+using namespace uabs::runner;
 
 namespace {
 

@@ -14,6 +14,7 @@
 namespace fs = std::filesystem;
 using namespace uabs;
 using namespace uabs::service;
+using namespace uabs::runner;
 using namespace uabs::tasks;
 
 namespace {

@@ -25,7 +25,7 @@
 #include "uabs/runner/experiment_config.hpp"
 #include "uabs/runner/setup.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
 
 struct ExperimentOptions {
   std::ostream* progress = nullptr;          ///< progress lines (stderr); null = quiet
@@ -43,10 +43,10 @@ struct ExperimentResult {
   double seconds = 0.0;
 };
 
-ExperimentResult runExperiment(const ExperimentConfig& config, const std::filesystem::path& out,
+ExperimentResult runExperiment(const runner::ExperimentConfig& config, const std::filesystem::path& out,
                                const ExperimentOptions& options);
 
 /// The folder of one (seed, method) pair.
 std::filesystem::path pairFolder(const std::filesystem::path& out, const std::string& method, std::uint64_t seed);
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

@@ -25,9 +25,9 @@
 #include "uabs/core/config_fields.hpp"
 #include "uabs/learn/method.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
 
-struct ExperimentConfig;
+struct runner::ExperimentConfig;
 
 enum class ExperimentPhase {
   All,        ///< prepare, run every pair, summarize (a plain `uabs experiment`)
@@ -53,7 +53,7 @@ struct ExperimentPair {
 };
 
 /// Every pair of a configuration, by index.
-std::vector<ExperimentPair> experimentPairs(const ExperimentConfig& config);
+std::vector<ExperimentPair> experimentPairs(const runner::ExperimentConfig& config);
 
 /// The pairs of a run folder (from its config.json) without done.json, by index, as
 /// [{"pair": I, "method": "...", "seed": s}, ...]; empty when the run is complete.
@@ -62,4 +62,4 @@ config::Json missingPairs(const std::filesystem::path& out);
 /// "comps s1 (pair 5)" for a missingPairs() entry.
 std::string pairLabel(const config::Json& pair);
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

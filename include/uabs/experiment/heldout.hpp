@@ -31,13 +31,13 @@
 #include "uabs/runner/experiment_config.hpp"
 #include "uabs/tasks/task.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
 
 class HeldoutEvaluation {
  public:
   /// Null when the configuration has no held-out evaluation. `config` has its run folder
   /// filled in (withRunFolder); derived files go to <out>/heldout/.
-  static std::unique_ptr<HeldoutEvaluation> make(const ExperimentConfig& config, const std::filesystem::path& out);
+  static std::unique_ptr<HeldoutEvaluation> make(const runner::ExperimentConfig& config, const std::filesystem::path& out);
 
   /// Writes <out>/heldout/tasks.json (what each held-out task is) and does the held-out
   /// tasks' expensive traffic work (single-threaded, before the pairs run).
@@ -51,12 +51,12 @@ class HeldoutEvaluation {
   const tasks::TaskStream& tasks() const noexcept { return *stream_; }
 
  private:
-  HeldoutEvaluation(HeldoutConfig config, std::string name, std::filesystem::path folder,
+  HeldoutEvaluation(runner::HeldoutConfig config, std::string name, std::filesystem::path folder,
                     std::unique_ptr<tasks::TaskStream> stream);
-  HeldoutConfig config_;
+  runner::HeldoutConfig config_;
   std::string name_;
   std::filesystem::path folder_;
   std::unique_ptr<tasks::TaskStream> stream_;
 };
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

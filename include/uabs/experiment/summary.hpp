@@ -11,7 +11,7 @@
 
 #include "uabs/core/config_fields.hpp"
 
-namespace uabs::service {
+namespace uabs::experiment {
 
 /// Two-sided p-value of the paired sign-flip permutation test of mean(d) = 0: exact
 /// (all 2^n sign patterns) for n <= 20, else 200000 random patterns with a fixed seed.
@@ -23,4 +23,4 @@ config::Json summarize(const std::filesystem::path& out, int skip_tasks = 10);
 /// Writes summary.json and summary.md into `out`.
 void writeSummary(const std::filesystem::path& out, int skip_tasks = 10);
 
-}  // namespace uabs::service
+}  // namespace uabs::experiment

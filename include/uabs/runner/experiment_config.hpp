@@ -20,7 +20,7 @@
 #include "uabs/runner/live_config.hpp"
 #include "uabs/tasks/scenario.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// K tasks x N episodes x seeds x methods.
 struct GridConfig {
@@ -182,13 +182,13 @@ config::Json storedConfigJson(const config::Json& stored, const std::string& fil
 /// (unless set), k = experiment.tasks.
 ExperimentConfig withRunFolder(ExperimentConfig config, const std::string& out);
 
-}  // namespace uabs::service
+}  // namespace uabs::runner
 
 template <>
-struct uabs::config::EnumNames<uabs::service::TrajectoryLog> {
-  static constexpr std::array<std::pair<uabs::service::TrajectoryLog, const char*>, 3> values{{
-      {uabs::service::TrajectoryLog::All, "all"},
-      {uabs::service::TrajectoryLog::FirstLast, "first_last"},
-      {uabs::service::TrajectoryLog::None, "none"},
+struct uabs::config::EnumNames<uabs::runner::TrajectoryLog> {
+  static constexpr std::array<std::pair<uabs::runner::TrajectoryLog, const char*>, 3> values{{
+      {uabs::runner::TrajectoryLog::All, "all"},
+      {uabs::runner::TrajectoryLog::FirstLast, "first_last"},
+      {uabs::runner::TrajectoryLog::None, "none"},
   }};
 };

@@ -11,7 +11,7 @@
 
 #include "uabs/core/config_fields.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// Which policy the learner hands to the live UABS after window i.
 enum class Handover {
@@ -73,12 +73,12 @@ struct LiveConfig {
   }
 };
 
-}  // namespace uabs::service
+}  // namespace uabs::runner
 
 template <>
-struct uabs::config::EnumNames<uabs::service::Handover> {
-  static constexpr std::array<std::pair<uabs::service::Handover, const char*>, 2> values{{
-      {uabs::service::Handover::Adapted, "adapted"},
-      {uabs::service::Handover::Initialisation, "initialisation"},
+struct uabs::config::EnumNames<uabs::runner::Handover> {
+  static constexpr std::array<std::pair<uabs::runner::Handover, const char*>, 2> values{{
+      {uabs::runner::Handover::Adapted, "adapted"},
+      {uabs::runner::Handover::Initialisation, "initialisation"},
   }};
 };

@@ -7,7 +7,7 @@
 
 #include "uabs/env/experience.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// The horizontal distance at which a GUE is covered with probability 1/2 (the disc the
 /// live view draws): 5.1 m for the toy preset, about 230 m for the urban one.
@@ -24,4 +24,4 @@ class LiveViewObserver final : public env::StepObserver {
   std::vector<traffic::VehicleId> covered_;
 };
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

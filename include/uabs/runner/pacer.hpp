@@ -9,7 +9,7 @@
 
 #include "uabs/env/experience.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 class Pacer final : public env::StepObserver {
  public:
@@ -33,4 +33,4 @@ class Pacer final : public env::StepObserver {
   Clock::time_point start_ = Clock::now();
 };
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

@@ -13,7 +13,7 @@
 
 #include "uabs/core/config_fields.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// The names of the presets.
 std::vector<std::string> presetNames();
@@ -28,4 +28,4 @@ config::Json presetJson(const std::string& name);
 /// so a copy whose "environment" is edited gets that environment's constants.
 config::Json presetFileJson(const std::string& name);
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

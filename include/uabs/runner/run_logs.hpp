@@ -18,7 +18,7 @@
 #include "uabs/learn/method.hpp"
 #include "uabs/runner/experiment_config.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// Rounds for logs (positions to mm, dB to 1/1000 dB): shorter lines, nothing lost that matters.
 double round3(double x);
@@ -118,4 +118,4 @@ void saveInitialisation(const LogConfig& log, const std::filesystem::path& folde
 /// The tasks.jsonl line of a finished task.
 config::Json taskLine(const LineContext& context, const tasks::TaskInstance& task, const learn::TaskOutcome& outcome);
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

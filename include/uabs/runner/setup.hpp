@@ -14,7 +14,7 @@
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/tasks/task.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 /// What method `method` is built from: the network, gamma (reinforce.discount) and the
 /// configuration sections its registry entry names (MethodInfo::settings); an unregistered
@@ -37,4 +37,4 @@ std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig&
 /// `work` is a folder for derived files (traces, the SUMO task file).
 std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config, const std::filesystem::path& work);
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

@@ -18,7 +18,7 @@
 #include "uabs/runner/run_logs.hpp"
 #include "uabs/tasks/task.hpp"
 
-namespace uabs::service {
+namespace uabs::runner {
 
 struct TaskRunnerOptions {
   std::filesystem::path episodes_file;              ///< episodes.jsonl (appended)
@@ -50,4 +50,4 @@ class TaskRunner {
   LiveViewObserver live_view_;
 };
 
-}  // namespace uabs::service
+}  // namespace uabs::runner

@@ -75,7 +75,7 @@ std::optional<config::Json> serviceSettings(const std::filesystem::path& state);
 
 /// The ExperimentConfig, method kind and seed of a state folder (from service.json).
 struct StoredService {
-  ExperimentConfig config;
+  runner::ExperimentConfig config;
   std::string method = "comps";
   std::uint64_t seed = 0;
 };
