@@ -187,15 +187,19 @@ TEST(SumoCfg, ResolvePathsMakesNamesAbsolute) {
 TEST(OperatingArea, CentredInTheNetAndClippedToIt) {
   const Area net{0.0, 0.0, 1513.24, 916.5};  // sumo_scenarios/default's convBoundary
   const Area a = centredArea(net, std::array<double, 2>{1500.0, 900.0});
-  EXPECT_DOUBLE_EQ(a.x_min, 6.62);  // 756.62 - 750
-  EXPECT_DOUBLE_EQ(a.x_max, 1506.62);
-  EXPECT_DOUBLE_EQ(a.y_min, 8.25);  // 458.25 - 450
-  EXPECT_DOUBLE_EQ(a.y_max, 908.25);
+  EXPECT_NEAR(a.x_min, 6.62, 1e-9);  // 756.62 - 750
+  EXPECT_NEAR(a.x_max, 1506.62, 1e-9);
+  EXPECT_NEAR(a.y_min, 8.25, 1e-9);  // 458.25 - 450
+  EXPECT_NEAR(a.y_max, 908.25, 1e-9);
+  // Inside the net, no side is clipped: the centre minus (plus) half the size, the very
+  // operations of the rule uabs live had before (so its areas keep their bits).
+  EXPECT_EQ(a.x_min, 0.5 * (net.x_min + net.x_max) - 0.5 * 1500.0);
+  EXPECT_EQ(a.y_max, 0.5 * (net.y_min + net.y_max) + 0.5 * 900.0);
   const Area wide = centredArea(Area{-3.83, -6.18, 1509.41, 910.32}, std::array<double, 2>{3000.0, 100.0});
   EXPECT_EQ(wide.x_min, -3.83);  // clipped: the net's own bounds, bit for bit
   EXPECT_EQ(wide.x_max, 1509.41);
-  EXPECT_DOUBLE_EQ(wide.y_min, 402.07);
-  EXPECT_DOUBLE_EQ(wide.y_max, 502.07);
+  EXPECT_NEAR(wide.y_min, 402.07, 1e-9);
+  EXPECT_NEAR(wide.y_max, 502.07, 1e-9);
   const Area whole = centredArea(net, std::nullopt);
   EXPECT_EQ(whole.x_min, net.x_min);
   EXPECT_EQ(whole.y_max, net.y_max);
