@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/live/live.hpp"
 #include "uabs/traffic/live_traffic.hpp"
 

@@ -10,7 +10,7 @@
 #include <functional>
 #include <set>
 
-#include "service/test_util.hpp"
+#include "support/test_util.hpp"
 #include "uabs/live/live.hpp"
 #include "uabs/traffic/live_traffic.hpp"
 

@@ -15,7 +15,6 @@
 
 namespace fs = std::filesystem;
 using namespace uabs;
-using namespace uabs::service;
 using namespace uabs::runner;
 
 TEST(TaskRunnerProgress, TheEtaIsZeroWhenEveryExpectedEpisodeAndTaskEndRan) {

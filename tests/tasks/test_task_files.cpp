@@ -13,7 +13,6 @@
 
 namespace fs = std::filesystem;
 using namespace uabs;
-using namespace uabs::service;
 using namespace uabs::runner;
 using namespace uabs::tasks;
 

@@ -25,9 +25,11 @@
 #include "uabs/core/config_fields.hpp"
 #include "uabs/learn/method.hpp"
 
-namespace uabs::experiment {
+namespace uabs::runner {
+struct ExperimentConfig;
+}  // namespace uabs::runner
 
-struct runner::ExperimentConfig;
+namespace uabs::experiment {
 
 enum class ExperimentPhase {
   All,        ///< prepare, run every pair, summarize (a plain `uabs experiment`)
