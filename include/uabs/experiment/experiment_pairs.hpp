@@ -24,10 +24,7 @@
 
 #include "uabs/core/config_fields.hpp"
 #include "uabs/learn/method.hpp"
-
-namespace uabs::runner {
-struct ExperimentConfig;
-}  // namespace uabs::runner
+#include "uabs/runner/experiment_config.hpp"
 
 namespace uabs::experiment {
 
