@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "support/comps_problem.hpp"
 #include "support/toy_fixture.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/learn/entropy.hpp"
@@ -48,9 +49,7 @@ Eigen::VectorXd centralDifferences(F f, const Eigen::VectorXd& x, double h) {
   return g;
 }
 
-double relativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return (a - b).norm() / std::max(1e-300, std::max(a.norm(), b.norm()));
-}
+using fixture::relativeError;
 
 TEST(Entropy, UniformPolicyHasLogNPerStep) {
   policy::MlpPolicy pol(3, 9, policy::MlpConfig{{}, 0.0});
