@@ -4,39 +4,26 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <sstream>
 
-#include "support/test_util.hpp"
-#include "uabs/live/live.hpp"
-#include "uabs/traffic/live_traffic.hpp"
+#include "live_loop_support.hpp"
 
 namespace uabs::live {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::readJsonl;
 using traffic::ScriptedLiveConfig;
 
-const Area kArea{-20.0, 0.0, 20.0, 40.0};  // the toy preset's area: the whole net is the operating area
+using support::checkpointTasks;
+const Area& kArea = support::kToyArea;
 
 /// The toy preset, T = 60, N = 2, no warm-up, synchronous, plus `extra`.
 LiveOptions options(const fs::path& state, const ScriptedLiveConfig& traffic, std::vector<std::string> extra = {}) {
-  LiveOptions o;
-  o.state = state;
-  o.config_source = "toy";
-  o.overrides = {"live.window_steps=60", "live.min_window_steps=30", "live.episodes=2", "live.warmup_s=0",
-                 "live.area_size=null",  "live.synchronous=true",    "comps.meta_iterations=20"};
-  o.overrides.insert(o.overrides.end(), extra.begin(), extra.end());
-  o.sumocfg = UABS_SOURCE_DIR "/sumo_scenarios/default/default.sumocfg";  // named in the logs; never run
-  o.seed = 7;
-  o.traffic = [traffic](double warmup_s) {
-    ScriptedLiveConfig c = traffic;
-    c.warmup_s = warmup_s;
-    return std::make_unique<traffic::ScriptedLiveTraffic>(c);
-  };
-  return o;
+  std::vector<std::string> o{"live.window_steps=60", "live.min_window_steps=30", "live.episodes=2", "live.warmup_s=0",
+                             "live.area_size=null",  "live.synchronous=true",    "comps.meta_iterations=20"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return support::scriptedOptions(state, std::move(o), 7, traffic);
 }
 
 /// `count` ground users on the road from pattern step `from` to `to`.
@@ -48,7 +35,7 @@ ScriptedLiveConfig crowd(int count, int from = 0, int to = 100000) {
   return c;
 }
 
-std::vector<json> lines(const fs::path& state, const std::string& file) { return readJsonl(state / "live" / file); }
+std::vector<json> lines(const fs::path& state, const std::string& file) { return support::liveLines(state, file); }
 
 std::vector<int> field(const std::vector<json>& lines, const std::string& key) {
   std::vector<int> out;
@@ -56,10 +43,6 @@ std::vector<int> field(const std::vector<json>& lines, const std::string& key) {
   return out;
 }
 
-int checkpointTasks(const fs::path& state) {
-  std::ifstream in(state / "checkpoint.json");
-  return json::parse(in).at("tasks_done").get<int>();
-}
 
 TEST(LiveLoop, WindowsOfTStepsFollowEachOtherAndReplayExactly) {
   const auto state = test::freshDir("live_length");

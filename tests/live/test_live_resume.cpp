@@ -6,48 +6,35 @@
 
 #include <algorithm>
 #include <atomic>
-#include <fstream>
 #include <functional>
 #include <set>
 
-#include "support/test_util.hpp"
-#include "uabs/live/live.hpp"
-#include "uabs/traffic/live_traffic.hpp"
+#include "live_loop_support.hpp"
 
 namespace uabs::live {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::readJsonl;
 using traffic::ScriptedLiveConfig;
 
-const Area kArea{-20.0, 0.0, 20.0, 40.0};
+using support::checkpointTasks;
 
 /// The toy preset with T = `steps` over 8 scripted ground users; `after_step` sees the
 /// source's steps (from its reset, the warm-up's included).
 LiveOptions options(const fs::path& state, int steps, std::vector<std::string> extra,
                     std::function<void(int)> after_step = {}) {
-  LiveOptions o;
-  o.state = state;
-  o.config_source = "toy";
-  o.overrides = {"live.window_steps=" + std::to_string(steps), "live.min_window_steps=30", "live.episodes=2",
-                 "live.warmup_s=0", "live.area_size=null", "comps.meta_iterations=20"};
-  o.overrides.insert(o.overrides.end(), extra.begin(), extra.end());
-  o.sumocfg = UABS_SOURCE_DIR "/sumo_scenarios/default/default.sumocfg";  // named in the logs; never run
-  o.seed = 11;
-  o.traffic = [after_step](double warmup_s) {
-    ScriptedLiveConfig c;
-    c.area = kArea;
-    c.vehicles = traffic::scriptedCrowd("gue", 8, kArea, 0, 100000);
-    c.warmup_s = warmup_s;  // a restart fast-forwards the stream
-    c.after_step = after_step;
-    return std::make_unique<traffic::ScriptedLiveTraffic>(c);
-  };
-  return o;
+  std::vector<std::string> o{"live.window_steps=" + std::to_string(steps), "live.min_window_steps=30", "live.episodes=2",
+                             "live.warmup_s=0", "live.area_size=null", "comps.meta_iterations=20"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  ScriptedLiveConfig c;
+  c.area = support::kToyArea;
+  c.vehicles = traffic::scriptedCrowd("gue", 8, support::kToyArea, 0, 100000);
+  c.after_step = std::move(after_step);
+  return support::scriptedOptions(state, std::move(o), 11, std::move(c));
 }
 
-std::vector<json> lines(const fs::path& state, const std::string& file) { return readJsonl(state / "live" / file); }
+std::vector<json> lines(const fs::path& state, const std::string& file) { return support::liveLines(state, file); }
 
 std::vector<int> windowsOf(const std::vector<json>& lines, bool skipped) {
   std::vector<int> out;
@@ -56,10 +43,6 @@ std::vector<int> windowsOf(const std::vector<json>& lines, bool skipped) {
   return out;
 }
 
-int checkpointTasks(const fs::path& state) {
-  std::ifstream in(state / "checkpoint.json");
-  return json::parse(in).at("tasks_done").get<int>();
-}
 
 TEST(LiveResume, AStoppedStreamResumesWhereItStoppedAndLearnsItsPendingWindowFirst) {
   const auto state = test::freshDir("live_resume");
