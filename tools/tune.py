@@ -302,15 +302,14 @@ def main():
         rows = collect(space, trials)
         done = sum(r["score"] is not None for r in rows)
         print(f"tune: {done}/{len(rows)} trials finished")
-        if True:
-            with open(os.path.join(a.study, "trials.jsonl.tmp"), "w") as f:
-                for r in rows:
-                    f.write(json.dumps(r) + "\n")
-            os.replace(os.path.join(a.study, "trials.jsonl.tmp"), os.path.join(a.study, "trials.jsonl"))
-            best = winners(rows)
-            write_json(os.path.join(a.study, "winners.json"), best)
-            for name, r in best.items():
-                print(f"  {name}: trial {r['trial']} score {r['score']:.1f}  {json.dumps(r['keys'])}")
+        with open(os.path.join(a.study, "trials.jsonl.tmp"), "w") as f:
+            for r in rows:
+                f.write(json.dumps(r) + "\n")
+        os.replace(os.path.join(a.study, "trials.jsonl.tmp"), os.path.join(a.study, "trials.jsonl"))
+        best = winners(rows)
+        write_json(os.path.join(a.study, "winners.json"), best)
+        for name, r in best.items():
+            print(f"  {name}: trial {r['trial']} score {r['score']:.1f}  {json.dumps(r['keys'])}")
         return
     if not os.access(a.bin, os.X_OK):
         fail(f"{a.bin} is not an executable (build it, or pass --bin)")
