@@ -35,6 +35,8 @@ import subprocess
 import sys
 import time
 
+import compare_summaries  # tools/: the run folders' per-task lines
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 NAME = re.compile(r"^[a-z0-9_-]{1,64}$")
@@ -157,21 +159,11 @@ def score(space, folder):
         return None
     start = space.get("score", {}).get("from_task", 10)
     values, seeds = [], set()
-    run = os.path.join(folder, "run")
-    for method in sorted(os.listdir(run)):
-        mdir = os.path.join(run, method)
-        if not os.path.isdir(mdir):
-            continue
-        for sdir in sorted(os.listdir(mdir)):
-            path = os.path.join(mdir, sdir, "tasks.jsonl")
-            if not os.path.exists(path):
-                continue
-            with open(path) as f:
-                for line in f:
-                    t = json.loads(line)
-                    if t["task"] >= start:
-                        values.append(t["mean_packets"])
-                        seeds.add(t["seed"])
+    for (_, seed), tasks in compare_summaries.task_lines(os.path.join(folder, "run")).items():
+        scored = [t["mean_packets"] for t in tasks if t["task"] >= start]
+        values += scored
+        if scored:
+            seeds.add(int(seed.removeprefix("seed_")))
     return {"score": sum(values) / len(values), "tasks_scored": len(values), "seeds": sorted(seeds)} if values else None
 
 
