@@ -192,11 +192,7 @@ Flight LiveLoop::fly(int w) {
   const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
   runner::ObserverList observers;
   if (steps_) {
-    tasks::TaskInstance window;  // what a step line names: the window
-    window.index = w;
-    window.id = "window-" + std::to_string(w);
-    window.kind = "live";
-    steps_->beginTask(window);
+    steps_->beginTask(WindowTask::identity(w, w));  // what a step line names: the window
     observers.add(steps_.get());
   }
   if (o_.gui) observers.add(&view_);

@@ -55,12 +55,17 @@ WindowTask WindowTask::fromFacts(const Json& j, const std::string& file) {
   }
 }
 
-tasks::TaskInstance WindowTask::taskInstance(int i, const env::TaskParams& params,
-                                             std::optional<double> penetration_rate) const {
+tasks::TaskInstance WindowTask::identity(int i, int window) {
   tasks::TaskInstance task;
   task.index = i;
   task.id = "window-" + std::to_string(window);
   task.kind = "live";
+  return task;
+}
+
+tasks::TaskInstance WindowTask::taskInstance(int i, const env::TaskParams& params,
+                                             std::optional<double> penetration_rate) const {
+  tasks::TaskInstance task = identity(i, window);
   task.penetration_rate = penetration_rate;
   task.params = params;
   task.params.horizon_steps = trace->steps();

@@ -40,6 +40,9 @@ struct WindowTask {
   /// its trace replayed with the SUMO seed it ran with, the scenario's own vehicles at
   /// `penetration_rate` as ground users. The one place a window becomes a TaskInstance.
   tasks::TaskInstance taskInstance(int i, const env::TaskParams& params, std::optional<double> penetration_rate) const;
+  /// What names window w as task i in the logs: index i, id "window-<w>", kind live (the
+  /// step log names the live window so; taskInstance() starts from it).
+  static tasks::TaskInstance identity(int i, int window);
 };
 
 /// <state>/windows/window-<w>.uabstrace and .json: the trace first, then the facts (the
