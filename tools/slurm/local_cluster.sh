@@ -50,7 +50,11 @@ local_cluster_wait() {
 _local_cluster_node_idle() { [ "$(sinfo -h -N -o %T 2>/dev/null | head -1)" = idle ]; }
 
 local_cluster_start() {
-  local dir="$1"
+  local dir="${1:?local_cluster_start: a folder}"
+  # A restart in the same folder begins with empty Slurm state: the jobs a dead cluster left
+  # there are not this cluster's (its ClusterName is new, and slurmctld refuses to read them);
+  # work that resumes, such as tools/tune.py's trials, keeps its progress in its own folders.
+  rm -rf "$dir/state" "$dir/spool"
   mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
   chmod 700 "$dir" "$dir/munge"
   dir="$(cd "$dir" && pwd)"
