@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "uabs/live/live.hpp"
+#include "uabs/live/supervisor.hpp"
 
 namespace uabs::cli {
 
@@ -21,6 +22,15 @@ void addLiveCommands(CLI::App& app, Action& action) {
   sumocfg->excludes(connect);
   cmd->add_option("--client-order", o->client_order, "connect: this client's order in every step (TraCI setOrder)")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--connect-timeout", o->connect_timeout_s,
+                  "TraCI: keep trying a server that refuses the connection (not listening yet) for S s (default: connect: "
+                  "one attempt; launch: 30 s for the server to start)")
+      ->type_name("S")
+      ->check(CLI::Range(0.0, 3600.0));
+  cmd->add_option("--step-timeout", o->step_timeout_s,
+                  "TraCI: the longest wait for an answer of the server, to a step or to the handshake (default 30 s)")
+      ->type_name("S")
+      ->check(CLI::Range(0.1, 86400.0));
   cmd->add_option("--backend", o->backend, "launch: embedded (libsumo, default) or traci (a sumo server)");
   cmd->add_option("--num-clients", o->num_clients, "launch: TraCI clients of the server (uabs is client 1; others join)")
       ->check(CLI::Range(1, 64));
@@ -28,7 +38,8 @@ void addLiveCommands(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--seed", *seed, "run seed: learners, actions, packets (and, launch, SUMO's --seed)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--windows,-W", o->windows, "stop after this many windows (overrides live.windows)")
+  cmd->add_option("--windows,-W", o->windows,
+                  "stop after this many windows of this run (a restart counts again from 0; overrides live.windows)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--set", o->overrides, "override a configuration key, e.g. --set live.window_steps=60")
       ->type_name("KEY=VALUE");
@@ -44,11 +55,16 @@ void addLiveCommands(CLI::App& app, Action& action) {
       opts.progress = &std::cerr;
       installStopHandlers();
       opts.stop = &stopFlag();
-      const auto r = live::runLive(opts);
-      std::cout << "live: " << r.windows_flown << " windows flown, " << r.windows_learned << " learned, "
-                << r.windows_skipped << " skipped this run; " << r.learned_total << " in the checkpoint; ended: " << r.end
-                << "\n";
-      return r.end == "sumo_failed" || r.end == "learner_failed" ? 2 : 0;
+      // The work runs in a watched child: an abort inside embedded SUMO still ends the run
+      // with run.jsonl's end line and status 2 (supervisor.hpp).
+      return live::superviseLive(opts.state, [&opts] {
+        const auto r = live::runLive(opts);
+        std::cout << "live: " << r.windows_flown << " windows flown, " << r.windows_learned << " learned, "
+                  << r.windows_skipped << " skipped this run; " << r.learned_total << " in the checkpoint; ended: " << r.end
+                  << "\n";
+        const bool fault = r.end == "sumo_failed" || r.end == "learner_failed" || r.end == "peer_protocol_error";
+        return fault ? 2 : 0;
+      });
     };
   });
 }

@@ -3,3 +3,5 @@ add_library(uabs_live STATIC live.cpp live_settings.cpp live_learner.cpp learner
 target_link_libraries(uabs_live PUBLIC uabs_service uabs_sumo Threads::Threads PRIVATE uabs_warnings spdlog::spdlog)
 # The live loop's parts: its log lines and the window-cut rule.
 target_sources(uabs_live PRIVATE live_lines.cpp window_cut.cpp)
+# The watched worker process of the command (supervisor.hpp).
+target_sources(uabs_live PRIVATE live_supervisor.cpp)

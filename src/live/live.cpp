@@ -86,7 +86,21 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
 /// fast-forwards a restarted stream to where it stopped: `warmup_s`).
 std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const LiveOptions& o, double warmup_s) {
   if (o.traffic) return o.traffic(warmup_s);
-  return std::make_unique<traffic::SumoTraffic>(liveTraffic(s, o, warmup_s));
+  traffic::SumoTrafficConfig t = liveTraffic(s, o, warmup_s);
+  // Joining a server: one attempt unless asked to wait (a closed port fails at once).
+  if (s.connect) t.sumo.connect_timeout_s = o.connect_timeout_s.value_or(0.0);
+  if (!s.connect && o.connect_timeout_s) t.sumo.connect_timeout_s = *o.connect_timeout_s;
+  if (o.step_timeout_s) t.sumo.step_timeout_s = *o.step_timeout_s;
+  return std::make_unique<traffic::SumoTraffic>(std::move(t));
+}
+
+/// A failure's kind: a TraCI connection that was cut for the server's bytes or silence.
+Failure failureKind(const SimulationError& e) {
+  const auto* traci = dynamic_cast<const traffic::TraciError*>(&e);
+  if (traci == nullptr) return Failure::Simulation;
+  if (traci->fault() == traffic::TraciFault::Protocol) return Failure::Protocol;
+  if (traci->fault() == traffic::TraciFault::NoAnswer) return Failure::NoAnswer;
+  return Failure::Simulation;
 }
 
 /// The loop over windows once the simulation runs: fly a window, log it, hand it to the
@@ -210,6 +224,7 @@ Flight LiveLoop::fly(int w) {
   state.connect = s_.connect;
   state.step_s = params_.step_s;
   state.end_s = end_time_;
+  state.filling = result_.windows_flown == 0 && recorder_.vehicles().empty();
   for (;;) {
     state.done = stepper.done();
     state.stop = o_.stop != nullptr && o_.stop->load();
@@ -243,6 +258,7 @@ void LiveLoop::step(env::EpisodeStepper& stepper, CutState& state, WindowStats& 
     stepper.step();
   } catch (const SimulationError& e) {
     state.failure = e.what();
+    state.failure_kind = failureKind(e);
     return;
   }
   stats.step(since(t0), static_cast<int>(recorder_.vehicles().size()));
@@ -317,12 +333,13 @@ LiveResult runLive(const LiveOptions& o) {
   try {
     source->reset(0);
   } catch (const SimulationError& e) {
+    const std::string cause = failureKind(e) == Failure::Protocol ? "peer_protocol_error" : "sumo_failed";
     start["error"] = e.what();
     files.run.write(start);
-    files.run.write(startFailedLine(e.what()));
+    files.run.write(startFailedLine(e.what(), cause));
     spdlog::error("live: {}", e.what());
     LiveResult result;
-    result.end = "sumo_failed";
+    result.end = cause;
     result.learned_total = l.learned;
     return result;
   }

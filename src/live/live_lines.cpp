@@ -89,8 +89,8 @@ Json endLine(const Ending& ending, const LiveResult& result, const RunTotals& to
               {"learner_failure", totals.learner_failure ? Json(*totals.learner_failure) : Json(nullptr)}};
 }
 
-Json startFailedLine(const std::string& message) {
-  return Json{{"event", "end"}, {"time", nowIso8601()}, {"cause", "sumo_failed"}, {"message", message}};
+Json startFailedLine(const std::string& message, const std::string& cause) {
+  return Json{{"event", "end"}, {"time", nowIso8601()}, {"cause", cause}, {"message", message}};
 }
 
 }  // namespace uabs::live

@@ -51,7 +51,8 @@ struct RunTotals {
   std::optional<std::string> learner_failure;
 };
 config::Json endLine(const Ending& ending, const LiveResult& result, const RunTotals& totals);
-/// run.jsonl's end line when the simulation did not start.
-config::Json startFailedLine(const std::string& message);
+/// run.jsonl's end line when the simulation did not start (or the worker process died:
+/// supervisor.hpp): the cause and the message only.
+config::Json startFailedLine(const std::string& message, const std::string& cause = "sumo_failed");
 
 }  // namespace uabs::live

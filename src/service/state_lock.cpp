@@ -6,7 +6,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
@@ -14,6 +16,24 @@
 namespace uabs::service {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// "uabs live", "uabs serve", ...: the holder's program and command from its command
+/// line (/proc/<pid>/cmdline), or "uabs" when it cannot be read.
+std::string holderCommand(const std::string& pid) {
+  std::ifstream in("/proc/" + pid + "/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  std::string arg;
+  while (std::getline(in, arg, '\0')) args.push_back(arg);
+  if (args.empty()) return "uabs";
+  std::string command = fs::path(args[0]).filename().string();
+  for (std::size_t k = 1; k < args.size(); ++k)
+    if (!args[k].empty() && args[k][0] != '-') return command + " " + args[k];
+  return command;
+}
+
+}  // namespace
 
 StateLock::StateLock(const fs::path& state) {
   makeDirectories(state);
@@ -29,8 +49,8 @@ StateLock::StateLock(const fs::path& state) {
     std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
     if (err == EWOULDBLOCK)
-      throw Error(state.string() + ": state folder is in use by another uabs serve (pid " + holder +
-                  "); one service per state folder");
+      throw Error(state.string() + ": state folder is in use by another " + holderCommand(holder) + " (pid " + holder +
+                  "); one process per state folder");
     throw IoError(file.string() + ": flock failed: " + std::strerror(err));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";

@@ -20,6 +20,8 @@ add_library(uabs_sumo STATIC
   sumo/api_libtraci.cpp        # the SUMO calls over TraCI, and the TraCI-only ones
   sumo/stderr_capture.cpp      # libsumo's stderr while it starts or loads
   sumo/traci_connection.cpp    # TraCI: server launch, ports, sockets, watchdog
+  sumo/traci_relay.cpp         # TraCI connect: the relay that checks every answer
+  sumo/traci_frames.cpp        # its framing checks
   sumo/process.cpp             # server processes, executables, ports
   sumo/xml_scan.cpp            # the XML scanner for scenario files
   sumo/scenario.cpp            # .sumocfg reading and SUMO arguments

@@ -45,6 +45,11 @@ struct LiveOptions {
   int port = 0;                         ///< launch over TraCI: the server's port (0 = free)
   std::string connect;                  ///< "host:port": join a running server instead
   int client_order = 1;                 ///< connect: this client's order
+  /// TraCI: how long a refused server is tried again (sumo.connect_timeout_s); none =
+  /// connect: one attempt; launch: the configuration's (the server's start).
+  std::optional<double> connect_timeout_s;
+  /// TraCI: the longest wait for an answer (a step, the handshake; sumo.step_timeout_s).
+  std::optional<double> step_timeout_s;
   std::uint64_t seed = 0;               ///< learner seed (and, launch, the SUMO seed's base)
   bool gui = false;                     ///< sumo-gui
   double realtime = 0.0;                ///< pace the live loop (1 = real time; 0 = unpaced)
@@ -63,7 +68,7 @@ struct LiveResult {
   int windows_learned = 0;  ///< this run
   int windows_skipped = 0;  ///< this run (learner backlog)
   int learned_total = 0;    ///< in the checkpoint
-  std::string end;          ///< why the run ended: windows, simulation_end, stopped, sumo_failed, ...
+  std::string end;          ///< why the run ended: windows, simulation_end, stopped, sumo_failed, peer_protocol_error, ...
 };
 
 /// Runs the live mode until the simulation ends, `windows` windows, a stop or a fault.

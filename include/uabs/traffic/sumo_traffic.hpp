@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "uabs/core/error.hpp"
 #include "uabs/traffic/live_traffic.hpp"
 #include "uabs/traffic/live_view.hpp"
 #include "uabs/traffic/sumo_config.hpp"
@@ -49,6 +50,23 @@ namespace uabs::traffic {
 /// sumo.step_timeout_s (the start: connect_timeout_s): libsumo cannot be interrupted, so the
 /// watchdog ends the process (docs/sumo.md, "Hangs"). TraCI sources fail the call instead.
 inline constexpr int kEmbeddedHangExitStatus = 4;
+
+/// How a TraCI connection ended badly (the fault of a TraciError).
+enum class TraciFault {
+  Lost,      ///< the server closed the connection, died, or the network failed
+  NoAnswer,  ///< no answer within the timeout: the watchdog cut the connection
+  Protocol,  ///< the server sent bytes that are no TraCI answer to the request
+};
+
+/// A SimulationError of a TraCI connection that is dead from now on, and why.
+class TraciError : public SimulationError {
+ public:
+  TraciError(TraciFault fault, const std::string& what) : SimulationError(what), fault_(fault) {}
+  TraciFault fault() const noexcept { return fault_; }
+
+ private:
+  TraciFault fault_;
+};
 
 /// Live SUMO traffic. The ground users are the scenario's own vehicles selected by the
 /// penetration rate plus the demand's vehicles; every other vehicle is background

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "api.hpp"
@@ -383,7 +385,8 @@ class ApiImpl final : public Api {
  private:
   void select() {
 #ifdef LIBTRACI
-    if (traci_.dead()) throw SimulationError(traci_.deadText());
+    if (traci_.dead()) throw TraciError(traci_.fault(), traci_.deadText());
+    traci_.beginCall();
     S::Simulation::switchConnection(traci_.label());
 #endif
   }
@@ -401,34 +404,55 @@ class ApiImpl final : public Api {
     }
   }
 
-  /// Turns the exception in flight into a SimulationError that says what failed and why.
+  /// Turns the exception in flight into a SimulationError that says what failed and why
+  /// (TraCI: a TraciError once the connection is dead).
   [[noreturn]] void rethrow(const std::string& what) {
     std::string message;
-    bool fatal = false;
+    bool fatal = true;
+    bool malformed = false;  // libtraci could not read an answer
     try {
       throw;
     } catch (const libsumo::TraCIException& e) {
       message = e.what();
+#ifdef LIBTRACI
+      malformed = traci_.answeredOk();  // libtraci refused the content of an answer the server called ok
+#endif
+      fatal = malformed;
     } catch (const libsumo::FatalTraCIError& e) {
       message = e.what();
-      fatal = true;
+    } catch (const std::invalid_argument& e) {  // tcpip::Storage read past an answer's end
+      message = e.what();
+      malformed = true;
+    } catch (const std::length_error& e) {  // a size read from an answer
+      message = e.what();
+      malformed = true;
+    } catch (const std::bad_alloc& e) {
+      message = e.what();
+      malformed = true;
     } catch (const std::exception& e) {
       message = e.what();
-      fatal = true;
     } catch (...) {
       message = "unknown error";
-      fatal = true;
     }
     std::string text = c_.owner + ": " + describe() + ": " + what + " failed: " + message;
 #ifdef LIBTRACI
-    if (fatal) text = traci_.lost(what, message);
+    if (fatal) {
+      text = traci_.lost(what, message, malformed);
+      throw TraciError(traci_.fault(), withErrors(text));
+    }
 #else
     (void)fatal;
+    (void)malformed;
 #endif
+    throw SimulationError(withErrors(text));
+  }
+
+  /// `text` and SUMO's error messages (its captured stderr, else its error log).
+  std::string withErrors(std::string text) const {
     std::string errors = errorMessages(captured_);
     if (errors.empty()) errors = errorMessages(fileText(c_.error_log));
     if (!errors.empty() && text.find(errors) == std::string::npos) text += " [SUMO: " + errors + "]";
-    throw SimulationError(text);
+    return text;
   }
 
   void loadEdges() {

@@ -31,7 +31,7 @@ void ApiImpl::launch(const std::vector<std::string>& args) {
   traci_.beginHandshake(traci_.port(), cfg.connect_timeout_s, "the TraCI handshake");
   try {
     S::Simulation::init(traci_.port(), 3, "localhost", traci_.label());
-    traci_.disarm();
+    traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");  // the rest of it (the handshake's arm replaced the start's)
   } catch (...) {
     traci_.disarm();
     open_ = true;  // so that rethrow's message is complete; close() below cleans up
@@ -52,17 +52,25 @@ void ApiImpl::launch(const std::vector<std::string>& args) {
 
 void ApiImpl::connect() {
   const SumoConfig& cfg = c_.config;
-  traci_.beginHandshake(cfg.port, cfg.connect_timeout_s + 2.0, "the connection to " + cfg.host + ":" + std::to_string(cfg.port));
-  const int retries = std::max(0, static_cast<int>(std::ceil(cfg.connect_timeout_s)) - 1);
+  // uabs connects to the server itself (a refused one is tried for connect_timeout_s) and
+  // libtraci to the relay that checks every answer before libtraci reads it.
+  const int relay_port = traci_.openRelay();
+  traci_.beginHandshake(relay_port, cfg.step_timeout_s, "the TraCI handshake (getVersion)");
   try {
-    S::Simulation::init(cfg.port, retries, cfg.host, traci_.label());
+    S::Simulation::init(relay_port, 0, "127.0.0.1", traci_.label());
     traci_.disarm();
-  } catch (const std::exception& e) {
+  } catch (...) {
     traci_.disarm();
-    throw SimulationError(c_.owner + ": cannot connect to a SUMO TraCI server at " + cfg.host + ":" + std::to_string(cfg.port) +
-                          " within " + numberText(cfg.connect_timeout_s) + " s (sumo.connect_timeout_s): " + e.what());
+    open_ = true;  // so that rethrow's message is complete; close() below cleans up
+    traci_.markDead();
+    try {
+      rethrow("the TraCI handshake (getVersion)");
+    } catch (...) {
+      close();
+      throw;
+    }
   }
-  traci_.findSocket();
+  traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");  // the rest of it (the handshake's arm replaced the start's)
   open_ = true;
   call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
 }

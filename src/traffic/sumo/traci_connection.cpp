@@ -63,8 +63,15 @@ void TraciConnection::startServer(const std::vector<std::string>& args) {
   }
 }
 
+int TraciConnection::openRelay() {
+  const SumoConfig& cfg = c_.config;
+  port_ = cfg.port;
+  relay_ = std::make_unique<TraciRelay>(cfg.host, cfg.port, cfg.connect_timeout_s, c_.owner);
+  return relay_->localPort();
+}
+
 void TraciConnection::beginHandshake(int port, double seconds, const std::string& what) {
-  port_ = port;
+  if (!relay_) port_ = port;
   before_ = socketFds();
   arm(seconds, what);
 }
@@ -79,8 +86,11 @@ void TraciConnection::arm(double seconds, const std::string& what) { watchdog_.a
 void TraciConnection::disarm() { watchdog_.disarm(); }
 
 void TraciConnection::cut() {
+  if (relay_) relay_->cut();
   if (server_) {
     server_->kill();
+  } else if (relay_) {
+    // the relay's cut makes libtraci's read return
   } else if (sock_fd_ >= 0) {
     ::shutdown(sock_fd_, SHUT_RDWR);
   } else {
@@ -90,20 +100,35 @@ void TraciConnection::cut() {
   }
 }
 
-std::string TraciConnection::lost(const std::string& what, const std::string& message) {
-  std::string text;
+std::string TraciConnection::lost(const std::string& what, const std::string& message, bool malformed) {
   dead_ = true;
   // A killed server resets the connection a moment before it can be reaped.
   if (server_ && !watchdog_.fired())
     for (int k = 0; k < 100 && server_->alive(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  if (watchdog_.fired()) {
-    text = c_.owner + ": " + describe() + ": no answer to " + watchdog_.what() + " within " + numberText(watchdog_.seconds()) +
-           " s (sumo.step_timeout_s / connect_timeout_s); " +
+  const std::string head = c_.owner + ": " + describe() + ": ";
+  const auto violation = relay_ ? relay_->violation() : std::nullopt;
+  std::string text;
+  fault_ = TraciFault::Lost;
+  if (violation) {
+    fault_ = TraciFault::Protocol;
+    text = head + "the server broke the TraCI protocol during " + what + ": " + *violation + "; uabs cut the connection";
+  } else if (watchdog_.fired()) {
+    fault_ = TraciFault::NoAnswer;
+    text = head + "no answer to " + watchdog_.what() + " within " + numberText(watchdog_.seconds()) +
+           " s (sumo.step_timeout_s / connect_timeout_s; uabs live --step-timeout)" + (relay_ ? relay_->partialText() : std::string()) + "; " +
            (server_ ? std::string("the server was killed") : std::string("the connection was shut down"));
+    if (watchdog_.what().find("handshake") != std::string::npos)
+      text += " (a SUMO server answers once all of its --num-clients clients have connected)";
+  } else if (malformed) {
+    fault_ = TraciFault::Protocol;
+    text = head + "the server's answer to " + what + " is malformed: " + message + "; uabs cut the connection";
+    if (relay_) relay_->cut();
   } else if (server_ && !server_->alive()) {
-    text = c_.owner + ": " + describe() + " died during " + what + " (" + server_->exitText() + ")";
+    text = head + "died during " + what + " (" + server_->exitText() + ")";
+  } else if (relay_ && relay_->serverClosed()) {
+    text = head + "the server closed the connection during " + what;
   } else {
-    text = c_.owner + ": " + describe() + ": connection lost during " + what + ": " + message;
+    text = head + "connection lost during " + what + ": " + message;
   }
   if (server_) {
     const std::string tail = server_->logTail(6);
@@ -122,6 +147,7 @@ void TraciConnection::stopServer() noexcept {
       server_.reset();
     }
   }
+  relay_.reset();
   sock_fd_ = -1;
 }
 

@@ -3,8 +3,10 @@
 /// The TraCI side of a connection to SUMO that is not a SUMO call (SUMO-free): launching a
 /// sumo / sumo-gui server on a free port and waiting until it listens, the connection's
 /// label and socket, the watchdog that cuts a hung read, stopping the server, and the
-/// text that explains a lost connection. Used by the libtraci Api only (api_impl.inc).
+/// text that explains a lost connection. Connect mode goes through a checking relay
+/// (traci_relay.hpp). Used by the libtraci Api only (api_impl.inc).
 
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -12,6 +14,8 @@
 
 #include "api.hpp"
 #include "process.hpp"
+#include "traci_relay.hpp"
+#include "uabs/traffic/sumo_traffic.hpp"
 
 namespace uabs::traffic::sumo_detail {
 
@@ -30,6 +34,11 @@ class TraciConnection {
   /// another one. Throws SimulationError with the server's errors and log tail.
   void startServer(const std::vector<std::string>& args);
 
+  /// Connect mode: connects to the configured server through a relay (trying a refused
+  /// server for sumo.connect_timeout_s) and returns the relay's loopback port, which
+  /// libtraci connects to. Throws SimulationError.
+  int openRelay();
+
   /// Before the TraCI handshake with the server on `port`: notes the sockets open now (the
   /// connection is the one that appears) and arms the watchdog for `seconds`.
   void beginHandshake(int port, double seconds, const std::string& what);
@@ -45,10 +54,20 @@ class TraciConnection {
   bool dead() const noexcept { return dead_; }
   void markDead() noexcept { dead_ = true; }
   const std::string& deadText() const noexcept { return dead_text_; }
-  /// After a fatal error during `what` (`message` from libtraci): marks the connection
-  /// dead and returns the explanation (watchdog fired, server died, connection lost, with
-  /// the server log's last lines), which deadText() repeats from now on.
-  std::string lost(const std::string& what, const std::string& message);
+  /// After a fatal error during `what` (`message` from libtraci; `malformed`: libtraci
+  /// could not read an answer): marks the connection dead and returns the explanation
+  /// (the relay refused an answer, the watchdog fired, the server died or closed, with the
+  /// server log's last lines), which deadText() repeats from now on; fault() says which.
+  std::string lost(const std::string& what, const std::string& message, bool malformed);
+  TraciFault fault() const noexcept { return fault_; }
+
+  /// Before each call: forgets the status of the relay's last answer.
+  void beginCall() noexcept {
+    if (relay_) relay_->forgetStatus();
+  }
+  /// The server answered the current call with status ok (so a TraCIException of
+  /// libtraci's during the call is its refusal of the answer's content).
+  bool answeredOk() const noexcept { return relay_ && relay_->lastStatus() == 0; }
 
   /// Stops a launched server (or leaves a sumo-gui window open if configured); forgets
   /// the socket. Never throws.
@@ -66,12 +85,14 @@ class TraciConnection {
   Connection c_;
   std::string label_;
   std::optional<ServerProcess> server_;
+  std::unique_ptr<TraciRelay> relay_;
   Watchdog watchdog_;
   int port_ = 0;
   int sock_fd_ = -1;
   std::set<int> before_;
   bool dead_ = false;
   std::string dead_text_;
+  TraciFault fault_ = TraciFault::Lost;
 };
 
 }  // namespace uabs::traffic::sumo_detail
