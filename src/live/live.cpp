@@ -94,13 +94,17 @@ std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const Li
   return std::make_unique<traffic::SumoTraffic>(std::move(t));
 }
 
-/// A failure's kind: a TraCI connection that was cut for the server's bytes or silence.
+/// A failure's kind: SUMO's error, or a TraCI connection that ended (closed, cut for the
+/// server's silence or for its bytes).
 Failure failureKind(const SimulationError& e) {
   const auto* traci = dynamic_cast<const traffic::TraciError*>(&e);
   if (traci == nullptr) return Failure::Simulation;
-  if (traci->fault() == traffic::TraciFault::Protocol) return Failure::Protocol;
-  if (traci->fault() == traffic::TraciFault::NoAnswer) return Failure::NoAnswer;
-  return Failure::Simulation;
+  switch (traci->fault()) {
+    case traffic::TraciFault::Protocol: return Failure::Protocol;
+    case traffic::TraciFault::NoAnswer: return Failure::NoAnswer;
+    case traffic::TraciFault::Lost: return Failure::Closed;
+  }
+  return Failure::Closed;
 }
 
 /// The loop over windows once the simulation runs: fly a window, log it, hand it to the

@@ -6,8 +6,8 @@ namespace uabs::live {
 std::optional<Cut> windowCut(const CutState& s, const CutRules& r, const WindowStats& stats) {
   if (s.stepped) {
     if (s.failure) {
-      std::string name = s.connect ? "server_closed" : "sumo_failed";
-      if (s.failure_kind == Failure::NoAnswer) name = "sumo_failed";
+      std::string name = "sumo_failed";
+      if (s.failure_kind == Failure::Closed && s.connect) name = "server_closed";
       if (s.failure_kind == Failure::Protocol) name = "peer_protocol_error";
       return Cut{name, Ending{name, *s.failure, true}};
     }

@@ -18,7 +18,8 @@ struct Ending {
 
 /// What kind of failure a failed step was.
 enum class Failure {
-  Simulation,  ///< the simulation failed, or (connect) the server closed the connection
+  Simulation,  ///< the simulation failed (SUMO's error)
+  Closed,      ///< the connection ended: the server closed it or died
   NoAnswer,    ///< no answer within the step timeout (the connection was cut)
   Protocol,    ///< the server sent what is no TraCI answer (the connection was cut)
 };
@@ -29,7 +30,7 @@ struct CutState {
   bool stepped = false;                ///< a step was tried since the window began
   std::optional<std::string> failure;  ///< that step failed: the simulation's message
   Failure failure_kind = Failure::Simulation;
-  bool connect = false;                ///< joined a server (a failure is the server closing)
+  bool connect = false;                ///< joined a server (a closed connection is its ending)
   bool reloaded = false;               ///< the simulation's clock went back during that step
   int expected_vehicles = -1;          ///< the simulation's, after that step
   double sim_time_s = 0.0;             ///< the simulation's clock after that step
@@ -56,8 +57,8 @@ struct Cut {
 };
 
 /// The window's cut, or none when it goes on. In this order: after a step, its failure
-/// (a protocol violation: peer_protocol_error; no answer: sumo_failed; else sumo_failed,
-/// connect: server_closed), a reload (reloaded), the simulation's end (no vehicle left or
+/// (a protocol violation: peer_protocol_error; a closed connection in connect mode:
+/// server_closed; else sumo_failed), a reload (reloaded), the simulation's end (no vehicle left or
 /// expected, or its end time within half a step: end), an abrupt change of the ground
 /// users in `stats` from min_window_steps steps on, unless `filling` (abrupt); then T
 /// steps (length); then a stop (stopped).

@@ -27,3 +27,7 @@ target_include_directories(test_window_stats PRIVATE ${PROJECT_SOURCE_DIR}/src/l
 # The live loop on scripted traffic (no SUMO): window cuts, resume, lag.
 uabs_add_test(test_live_loop SOURCES test_window_cut.cpp test_live_loop.cpp test_live_resume.cpp LIBS uabs_live)
 target_include_directories(test_live_loop PRIVATE ${PROJECT_SOURCE_DIR}/src/live)
+
+# The TraCI relay's framing checks (src/traffic/sumo/traci_frames.hpp), no SUMO running.
+uabs_add_test(test_traci_frames SOURCES test_traci_frames.cpp LIBS uabs_sumo)
+target_include_directories(test_traci_frames PRIVATE ${PROJECT_SOURCE_DIR}/src/traffic/sumo)

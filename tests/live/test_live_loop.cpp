@@ -126,6 +126,27 @@ TEST(LiveLoop, ASustainedJumpOfTheGroundUsersCutsTheWindowNotBeforeMinWindowStep
   EXPECT_EQ(abruptWindowSteps(100), 100);  // abrupt since step 90; cut at the earliest allowed step
 }
 
+TEST(LiveLoop, AnEmptySimulationFillingUpIsNoAbruptChangeButALaterJumpIs) {
+  // Joined at t = 0: no user at first, 5 from step 10, 20 from step 80 (abruptWindowSteps'
+  // jump, after an empty start); then 40 more from step 300, in window 1 (after step
+  // 200 + j: 20 users for j < 100, 60 from j = 100; the mean of the last 30 first exceeds
+  // 2 x 20 at j = 115: (14 x 20 + 16 x 60) / 30 = 41.3; at 114 it is 40, not above).
+  const auto state = test::freshDir("live_filling");
+  ScriptedLiveConfig c = crowd(5, 10);
+  for (auto& v : traffic::scriptedCrowd("late", 15, kArea, 80, 100000)) c.vehicles.push_back(v);
+  for (auto& v : traffic::scriptedCrowd("later", 40, kArea, 300, 100000)) c.vehicles.push_back(v);
+  LiveOptions o = options(state, c, {"live.window_steps=200", "live.min_window_steps=60"});
+  o.windows = 2;
+  runLive(o);
+  const auto windows = lines(state, "windows.jsonl");
+  ASSERT_EQ(windows.size(), 2u);
+  EXPECT_EQ(windows[0]["ground_users"]["min"], 0);
+  EXPECT_EQ(windows[0]["cut"], "length");
+  EXPECT_EQ(windows[0]["steps"], 200);
+  EXPECT_EQ(windows[1]["cut"], "abrupt");
+  EXPECT_EQ(windows[1]["steps"], 115);
+}
+
 TEST(LiveLoop, TheSimulationsEndTimeEndsTheLastWindow) {
   const auto state = test::freshDir("live_end_time");
   ScriptedLiveConfig c = crowd(6);
@@ -182,7 +203,7 @@ TEST(LiveLoop, AFailingSimulationEndsTheRunAfterTheLearnerDrains) {
       o.sumocfg.clear();
       o.connect = "localhost:1";  // named in the logs; the scripted source is what runs
     }
-    const std::string cause = connect ? "server_closed" : "sumo_failed";
+    const std::string cause = "sumo_failed";  // SUMO's error, also on a joined server (a closed connection: server_closed)
     EXPECT_EQ(runLive(o).end, cause);
     const auto windows = lines(state, "windows.jsonl");
     ASSERT_EQ(windows.size(), 2u);

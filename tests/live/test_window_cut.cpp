@@ -62,10 +62,40 @@ TEST(WindowCut, AFailureWinsOverEverythingAndNamesTheServerInConnectMode) {
   EXPECT_EQ(cut->ending->cause, "sumo_failed");
   EXPECT_EQ(cut->ending->message, "peer shutdown");
   EXPECT_TRUE(cut->ending->drain);
-  s.connect = true;
+  s.connect = true;  // SUMO's error on a joined server is still SUMO's
+  EXPECT_EQ(windowCut(s, kRules, users(10, 300, 10, 0))->name, "sumo_failed");
+  s.failure_kind = Failure::Closed;
   cut = windowCut(s, kRules, users(10, 300, 10, 0));
   EXPECT_EQ(cut->name, "server_closed");
   EXPECT_EQ(cut->ending->cause, "server_closed");
+}
+
+TEST(WindowCut, AClosedConnectionIsTheServersEndOnlyInConnectMode) {
+  CutState s = afterStep(30);
+  s.failure = "the server closed the connection during step 31";
+  s.failure_kind = Failure::Closed;
+  EXPECT_EQ(windowCut(s, kRules, users(10, 30, 10, 0))->name, "sumo_failed");  // a launched server died
+  s.connect = true;
+  EXPECT_EQ(windowCut(s, kRules, users(10, 30, 10, 0))->ending->cause, "server_closed");
+}
+
+TEST(WindowCut, ABrokenProtocolAndSilenceAreFaultsInBothModes) {
+  for (const bool connect : {false, true}) {
+    CutState s = afterStep(30);
+    s.connect = connect;
+    s.failure = "its answer to simulationStep (0x02) has length prefix 0";
+    s.failure_kind = Failure::Protocol;
+    auto cut = windowCut(s, kRules, users(10, 30, 10, 0));
+    ASSERT_TRUE(cut && cut->ending);
+    EXPECT_EQ(cut->name, "peer_protocol_error");
+    EXPECT_EQ(cut->ending->cause, "peer_protocol_error");
+    EXPECT_EQ(cut->ending->message, *s.failure);
+    EXPECT_TRUE(cut->ending->drain);  // the learner still commits what is queued
+    s.failure_kind = Failure::NoAnswer;
+    cut = windowCut(s, kRules, users(10, 30, 10, 0));
+    EXPECT_EQ(cut->name, "sumo_failed");
+    EXPECT_EQ(cut->ending->cause, "sumo_failed");
+  }
 }
 
 TEST(WindowCut, AReloadComesBeforeTheEndAndTheEndBeforeAnAbruptChange) {
@@ -108,6 +138,22 @@ TEST(WindowCut, NoAbruptCutBeforeMinWindowStepsNorBeforeAStep) {
   s.stepped = false;  // the facts of a step not yet taken are not read
   s.expected_vehicles = 0;
   EXPECT_FALSE(windowCut(s, kRules, jump));
+}
+
+TEST(WindowCut, NoAbruptCutWhileAnEmptySimulationFillsUp) {
+  // Joined at t = 0: the ground users rise from none (5 -> 20 after 60 steps is a jump).
+  const WindowStats rise = users(5, 30, 20, 30);
+  CutState s = afterStep(60);
+  s.filling = true;
+  EXPECT_FALSE(windowCut(s, kRules, rise));
+  s.done = true;  // the window still ends by its length, and by every other rule
+  EXPECT_EQ(windowCut(s, kRules, rise)->name, "length");
+  s.done = false;
+  s.expected_vehicles = 0;
+  EXPECT_EQ(windowCut(s, kRules, rise)->name, "end");
+  s.expected_vehicles = 20;
+  s.filling = false;  // a later window (or one that began with users): the same jump cuts
+  EXPECT_EQ(windowCut(s, kRules, rise)->name, "abrupt");
 }
 
 }  // namespace
