@@ -112,7 +112,7 @@ Failure failureKind(const SimulationError& e) {
 class LiveLoop {
  public:
   LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l, traffic::LiveTraffic& source,
-           const traffic::LiveFacts& facts);
+           const traffic::LiveFacts& facts, std::optional<double> end_time);
   LiveResult run();
 
  private:
@@ -161,11 +161,11 @@ Vec2 startPosition(const ResumePoint& resume, const Area& area) {
 }
 
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
-                   traffic::LiveTraffic& source, const traffic::LiveFacts& facts)
+                   traffic::LiveTraffic& source, const traffic::LiveFacts& facts, std::optional<double> end_time)
     : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
       area_(operatingArea(source, s.config.live)), params_(s.config.task), version_(l.learned),
       recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
-      end_time_(source.endTime()), reloads_seen_(source.reloads()) {
+      end_time_(end_time), reloads_seen_(source.reloads()) {
   params_.area = area_;
   params_.horizon_steps = live_.window_steps;
   const int episodes = live_.episodes > 0 ? live_.episodes : s.config.experiment.episodes;
@@ -322,20 +322,39 @@ LiveResult LiveLoop::end(const Ending& ending) {
   totals.steps = &run_stats_;
   totals.learner_failure = learner_->failure();
   files_.run.write(endLine(ending, result_, totals));
+  if (ending.cause == "sumo_failed" || ending.cause == "peer_protocol_error" || ending.cause == "learner_failed")
+    spdlog::error("live: {}", ending.message);
+  else if (ending.cause == "server_closed")
+    spdlog::info("live: {}", ending.message);
   return result_;
+}
+
+/// Launch with other TraCI clients: the server goes on with them once uabs has closed its
+/// connection, and uabs exits when it ends; a stop (before or meanwhile) ends it.
+void awaitOtherClients(traffic::LiveTraffic& source, const LiveOptions& o) {
+  auto* sumo = dynamic_cast<traffic::SumoTraffic*>(&source);
+  if (sumo == nullptr || sumo->serverLeftRunning() == 0) return;
+  auto stopped = [&o] { return o.stop != nullptr && o.stop->load(); };
+  if (!stopped())
+    spdlog::info("live: the sumo server (pid {}) goes on with its other TraCI clients; uabs exits when it ends "
+                 "(SIGINT / SIGTERM: end it now)",
+                 sumo->serverLeftRunning());
+  if (!sumo->awaitServer(stopped)) spdlog::info("live: stopped: the sumo server was ended");
 }
 
 }  // namespace
 
 LiveResult runLive(const LiveOptions& o) {
+  const service::StateLock lock(o.state);  // first: live.json is read and written under it
   const LiveSettings s = resolveLiveSettings(o);
-  const service::StateLock lock(o.state);
   RunFiles files = openRunFiles(o.state, s.config.live);
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);
   Json start = startLine(s, l.learned, l.last_learned, l.resume, l.pending.size());
+  std::optional<double> end_time;
   try {
     source->reset(0);
+    end_time = source->endTime();  // asks the simulation: a failure is the start's
   } catch (const SimulationError& e) {
     const std::string cause = failureKind(e) == Failure::Protocol ? "peer_protocol_error" : "sumo_failed";
     start["error"] = e.what();
@@ -351,8 +370,10 @@ LiveResult runLive(const LiveOptions& o) {
   start["sumo"] = simulationJson(facts, source->describe(), source->simulationTime());
   start["area"] = areaJson(centredArea(source->area(), s.config.live.area_size));
   files.run.write(start);
-  LiveLoop loop(o, s, files, l, *source, facts);
-  return loop.run();
+  LiveLoop loop(o, s, files, l, *source, facts, end_time);
+  const LiveResult result = loop.run();
+  awaitOtherClients(*source, o);
+  return result;
 }
 
 }  // namespace uabs::live

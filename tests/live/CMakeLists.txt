@@ -16,9 +16,17 @@ foreach(scenario default bologna)
 endforeach()
 add_test(NAME Live.Gui COMMAND Python3::Interpreter ${live_tests_dir}/test_live_gui.py $<TARGET_FILE:uabs>)
 add_test(NAME Live.Faults COMMAND Python3::Interpreter ${live_tests_dir}/test_live_faults.py $<TARGET_FILE:uabs>)
-list(APPEND live_e2e Live.Gui Live.Faults)
+# Faults of peers and of SUMO (docs/live.md, "Faults and restarts"): hostile TraCI answers
+# (a fuzz of >= 200), closed / silent / late servers, t = 0, the lock, a server shared with
+# other clients, a net SUMO aborts on.
+add_test(NAME Live.PeerFuzz COMMAND Python3::Interpreter ${live_tests_dir}/test_live_peer_fuzz.py $<TARGET_FILE:uabs>)
+add_test(NAME Live.ConnectFaults COMMAND Python3::Interpreter ${live_tests_dir}/test_live_connect_faults.py $<TARGET_FILE:uabs>)
+add_test(NAME Live.SharedServer COMMAND Python3::Interpreter ${live_tests_dir}/test_live_shared_server.py $<TARGET_FILE:uabs>)
+add_test(NAME Live.SumoAbort COMMAND Python3::Interpreter ${live_tests_dir}/test_live_abort.py $<TARGET_FILE:uabs>)
+list(APPEND live_e2e Live.Gui Live.Faults Live.PeerFuzz Live.ConnectFaults Live.SharedServer Live.SumoAbort)
 set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+set_tests_properties(Live.PeerFuzz PROPERTIES TIMEOUT 1500)
 
 # Unit tests of the live loop's internals.
 uabs_add_test(test_window_stats SOURCES test_window_stats.cpp LIBS uabs_core)

@@ -30,6 +30,7 @@
 /// sumo_task_stream.hpp, included here.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -92,8 +93,16 @@ class SumoTraffic final : public LiveTraffic {
   LiveView* liveView() const override;
 
   /// Ends the simulation (and a launched server); frees the embedded slot. A later
-  /// reset() starts SUMO again.
+  /// reset() starts SUMO again. A launched server with other TraCI clients
+  /// (sumo.num_clients > 1) goes on with them when uabs's connection closed cleanly:
+  /// serverLeftRunning(), awaitServer(); the next reset() or the destructor stops it (5 s).
   void close() override;
+  /// The pid of a launched server close() left running for its other clients; 0 if none.
+  int serverLeftRunning() const;
+  /// Waits until that server ends by itself (its other clients step it to its end, or
+  /// leave), polling `give_up` every 50 ms; when it returns true the server is killed.
+  /// True when it ended by itself (or there was none).
+  bool awaitServer(const std::function<bool()>& give_up);
   bool running() const;
 
   /// The SUMO --seed of the current episode, and the one episode seed `seed` maps to.

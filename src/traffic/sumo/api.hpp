@@ -8,9 +8,11 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "process.hpp"
 #include "uabs/core/geometry.hpp"
 #include "uabs/traffic/sumo_config.hpp"
 #include "uabs/traffic/synthetic_demand.hpp"
@@ -40,8 +42,12 @@ class Api {
   virtual void open(const std::vector<std::string>& args) = 0;
   /// Reloads with new arguments (Simulation::load): the episode reset.
   virtual void load(const std::vector<std::string>& args) = 0;
-  /// Ends the simulation (and a launched server). Never throws.
+  /// Ends the simulation (and a launched server, unless it has other clients and the
+  /// connection closed cleanly: takeServer() then gives it). Never throws.
   virtual void close() noexcept = 0;
+  /// TraCI launch with sumo.num_clients > 1, after a clean close(): the server, still
+  /// running for its other clients (its owner stops it: ServerProcess::stop). Else none.
+  virtual std::optional<ServerProcess> takeServer() noexcept = 0;
   virtual bool isOpen() const = 0;
 
   virtual double time() = 0;

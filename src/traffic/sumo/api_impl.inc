@@ -16,6 +16,7 @@
 #include <new>
 #include <stdexcept>
 #include <unordered_set>
+#include <utility>
 
 #include "api.hpp"
 #include "internal.hpp"
@@ -152,16 +153,32 @@ class ApiImpl final : public Api {
     }
     release();
 #else
+    bool closed = false;
     if (!traci_.dead()) {
       try {
         traci_.arm(5.0, "close");
         S::Simulation::switchConnection(traci_.label());
         S::Simulation::close();
+        closed = true;
       } catch (...) {
       }
       traci_.disarm();
     }
-    traci_.stopServer();
+    // A launched server with other clients goes on with them after a clean close.
+    const bool others = c_.config.server == SumoServer::Launch && c_.config.num_clients > 1 && !c_.config.gui.enabled;
+    if (closed && others) {
+      released_ = traci_.releaseServer();
+    } else {
+      traci_.stopServer();
+    }
+#endif
+  }
+
+  std::optional<ServerProcess> takeServer() noexcept override {
+#ifdef LIBTRACI
+    return std::exchange(released_, std::nullopt);
+#else
+    return std::nullopt;
 #endif
   }
 
@@ -480,6 +497,7 @@ class ApiImpl final : public Api {
   void connect();
 
   TraciConnection traci_;
+  std::optional<ServerProcess> released_;  ///< a launched server left to its other clients by close()
   std::string context_junction_;
   double sub_time_ = -1.0;  ///< VAR_TIME of the last subscription results (-1: none)
   int sub_expected_ = -1;   ///< VAR_MIN_EXPECTED_VEHICLES of the last results (-1: none)

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <chrono>
 #include <cstdlib>
+#include <functional>
+#include <thread>
 #include <filesystem>
 #include <spdlog/spdlog.h>
 #include <unordered_map>
@@ -72,6 +75,7 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
   sumo_detail::Scenario scenario;
   sumo_detail::Connection conn;
   std::unique_ptr<Api> api;
+  std::optional<sumo_detail::ServerProcess> left_running;  // a launched server close() left to its other clients
   bool gui = false;
   bool broken = false;  // a failure mid-episode: the next reset starts SUMO afresh
   int episodes = 0;
@@ -147,7 +151,15 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
     if (gui) view = std::make_unique<GuiView>(*this, owner, cfg.sumo);  // creates the screenshot folder
   }
 
-  ~Impl() override { close(); }
+  ~Impl() override {
+    close();
+    stopLeftRunning();
+  }
+
+  void stopLeftRunning() noexcept {
+    if (left_running) left_running->stop(std::chrono::milliseconds(5000));
+    left_running.reset();
+  }
 
   std::unique_ptr<Api> makeApi() const {
     return cfg.sumo.backend == SumoBackend::Embedded ? sumo_detail::makeEmbeddedApi(conn) : sumo_detail::makeTraciApi(conn);
@@ -164,7 +176,13 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
       }
     }
     if (view) view->shotTaken();
-    if (api) api->close();
+    if (api) {
+      api->close();
+      if (auto server = api->takeServer()) {
+        stopLeftRunning();
+        left_running = std::move(server);
+      }
+    }
     api.reset();
     ready = false;
   }
@@ -177,6 +195,7 @@ struct SumoTraffic::Impl final : sumo_detail::GuiHost {
       broken = false;
     }
     ready = false;
+    stopLeftRunning();  // the server of the last episode, if its other clients kept it
     warnings = scenario.warnings;
     seed = traffic::sumoSeedFor(cfg.seed_policy, cfg.sumo_seed, episode_seed);
     args = sumo_detail::argumentsFor(scenario, seed);
@@ -388,12 +407,35 @@ int SumoTraffic::expectedVehicles() const { return impl_->expected; }
 int SumoTraffic::reloads() const { return impl_->reloads; }
 std::optional<double> SumoTraffic::endTime() {
   if (!running()) return std::nullopt;
-  const std::string e = impl_->api->option("end");
+  std::string e;
+  {
+    Armed armed(*impl_->api, impl_->cfg.sumo.step_timeout_s, "getOption end");
+    e = impl_->api->option("end");
+  }
   char* end = nullptr;
   const double v = std::strtod(e.c_str(), &end);
   if (end == e.c_str() || v < 0.0) return std::nullopt;  // no --end (SUMO reports -1)
   return v;
 }
+int SumoTraffic::serverLeftRunning() const {
+  return impl_->left_running ? static_cast<int>(impl_->left_running->pid()) : 0;
+}
+
+bool SumoTraffic::awaitServer(const std::function<bool()>& give_up) {
+  auto& server = impl_->left_running;
+  if (!server) return true;
+  while (server->alive()) {
+    if (give_up()) {
+      server->stop(std::chrono::milliseconds(0));
+      server.reset();
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  server.reset();
+  return true;
+}
+
 int SumoTraffic::port() const { return impl_->api ? impl_->api->port() : 0; }
 int SumoTraffic::serverPid() const { return impl_->api ? impl_->api->pid() : 0; }
 bool SumoTraffic::isDemandVehicle(VehicleId id) const { return impl_->from_demand.at(id); }

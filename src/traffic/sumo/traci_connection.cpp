@@ -151,6 +151,14 @@ void TraciConnection::stopServer() noexcept {
   sock_fd_ = -1;
 }
 
+std::optional<ServerProcess> TraciConnection::releaseServer() noexcept {
+  std::optional<ServerProcess> out = std::move(server_);
+  server_.reset();
+  relay_.reset();
+  sock_fd_ = -1;
+  return out;
+}
+
 int TraciConnection::pid() const { return server_ ? static_cast<int>(server_->pid()) : 0; }
 
 std::string TraciConnection::describe() const {

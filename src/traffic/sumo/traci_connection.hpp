@@ -72,6 +72,9 @@ class TraciConnection {
   /// Stops a launched server (or leaves a sumo-gui window open if configured); forgets
   /// the socket. Never throws.
   void stopServer() noexcept;
+  /// A launched server as it runs, not stopped (its other clients go on); forgets it and
+  /// the socket. None when there is none.
+  std::optional<ServerProcess> releaseServer() noexcept;
 
   int port() const noexcept { return port_; }
   int pid() const;

@@ -207,7 +207,7 @@ bool TraciRelay::acceptClient() {
 void TraciRelay::pump() {
   std::string up, down;
   const int client = client_fd_.load();
-  pollfd p[2] = {{client, POLLIN, 0}, {server_fd_, POLLIN, 0}};
+  pollfd p[2] = {{server_fd_, POLLIN, 0}, {client, POLLIN, 0}};
   for (;;) {
     p[0].revents = p[1].revents = 0;
     if (::poll(p, 2, -1) < 0) {
@@ -215,8 +215,9 @@ void TraciRelay::pump() {
       fail(std::string("the relay's poll failed: ") + std::strerror(errno));
       return;
     }
-    if (p[0].revents != 0 && !fromClient(up)) return;
-    if (p[1].revents != 0 && !fromServer(down)) return;
+    // The server's side first: its end is seen before a request that would go to it.
+    if (p[0].revents != 0 && !fromServer(down)) return;
+    if (p[1].revents != 0 && !fromClient(up)) return;
   }
 }
 
@@ -227,6 +228,10 @@ bool TraciRelay::fromClient(std::string& up) {
   if (n < 0 && errno == EINTR) return true;
   if (n <= 0) return false;  // libtraci closed (after close, or a cut)
   if (!sendAll(server_fd_, buf, static_cast<std::size_t>(n))) {
+    if (partial_have_.load() > 0) {
+      fail("the server closed the connection in the middle of an answer" + partialText());
+      return false;
+    }
     std::lock_guard lock(mutex_);
     server_closed_ = true;
     ::shutdown(client_fd_.load(), SHUT_RDWR);
