@@ -6,7 +6,8 @@
 (tests/live_tools/traci_client.py, order 2) that steps the simulation much longer than
 uabs's two windows. After its windows uabs closes its connection, writes its end line, says
 that the server goes on, and exits only when the server has ended: the other client must
-have stepped all of its steps (it was killed with the server 5 s after uabs's end before),
+have stepped all of its steps (it was killed with the server 5 s after uabs's end before;
+it paces itself so that it needs longer),
 and uabs exits 0 after it. A server started for other clients is stopped with uabs when
 uabs is stopped (SIGTERM before the end): checked too.
 """
@@ -32,7 +33,7 @@ def shared_run(uabs, tmp, name, steps, windows, stop_after=None):
                                                                               "default.sumocfg"),
                                       "--backend", "traci", "--num-clients", "2", "--port", str(port), "--windows", str(windows),
                                       *t.quick(30, 1, 0.3)), log)
-        other = procs.start([t.PY, CLIENT, "--port", str(port), "--order", "2", "--steps", str(steps),
+        other = procs.start([t.PY, CLIENT, "--port", str(port), "--order", "2", "--steps", str(steps), "--pace", "0.005",
                              "--out", os.path.join(tmp, name + ".jsonl")], os.path.join(tmp, name + "-client.log"))
         if stop_after is not None:
             if not lu.wait_for_lines(os.path.join(state, "live", "run.jsonl"), 1, 120):
@@ -52,7 +53,7 @@ def shared_run(uabs, tmp, name, steps, windows, stop_after=None):
 def main():
     uabs = sys.argv[1]
     with tempfile.TemporaryDirectory() as tmp:
-        steps = 1500  # far beyond uabs's warm-up (300 s) and two windows of 30 steps
+        steps = 2400  # far beyond uabs's warm-up (300 s) and two windows of 30 steps: >= 10 s more
         rc, log, run, rc_other, done, after = shared_run(uabs, tmp, "windows", steps, 2)
         if rc != 0 or run[-1].get("cause") != "windows":
             t.fail("uabs: exit %d, %s\n%s" % (rc, run[-1:], log[-2000:]))

@@ -2,14 +2,15 @@
 """Record every vehicle's position, step by step, as one TraCI client of a SUMO simulation.
 
     # a client of a running server (sumo ... --remote-port P --num-clients N), order K:
-    python3 tests/live_tools/traci_client.py --port P --order K --steps S --out FILE
+    python3 tests/live_tools/traci_client.py --port P --order K --steps S --out FILE [--pace SECONDS]
     # a standalone reference run (launches sumo itself):
     python3 tests/live_tools/traci_client.py --sumocfg CFG --steps S --out FILE [--seed N]
         [--sumo-arg=--opt --sumo-arg=value ...]
 
 Each of the S steps (traci.simulationStep) appends one JSON line to FILE:
 {"t": simulation time, "vehicles": {id: [x, y], ...}} (keys sorted, floats exact). The
-connection is closed with traci.close() at the end. Exit 0 when all S steps are recorded,
+connection is closed with traci.close() at the end. --pace waits that long after each
+step (a slow client, e.g. one that outlives another). Exit 0 when all S steps are recorded,
 3 (with a message on stderr) when the server goes away before (it closed the connection,
 was killed) or cannot be reached (--retries attempts, 1 s apart), 2 on bad arguments.
 """
@@ -17,6 +18,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 sys.path.insert(0, os.path.join(os.environ.get("SUMO_HOME", "/usr/share/sumo"), "tools"))
 import traci  # noqa: E402
@@ -34,6 +36,7 @@ def main():
     ap.add_argument("--sumo-arg", action="append", default=[], help="extra argument for the launched sumo")
     ap.add_argument("--steps", type=int, required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--pace", type=float, default=0.0, help="seconds to wait after each step")
     a = ap.parse_args()
     if (a.port is None) == (a.sumocfg is None):
         ap.error("give exactly one of --port (a running server) and --sumocfg (standalone)")
@@ -53,6 +56,8 @@ def main():
                 out.write(json.dumps({"t": traci.simulation.getTime(), "vehicles": veh}, sort_keys=True) + "\n")
                 out.flush()
                 done += 1
+                if a.pace > 0:
+                    time.sleep(a.pace)
         traci.close()
     except (FatalTraCIError, TraCIException, ConnectionError, OSError) as e:
         print("traci_client: %s went away after %d of %d steps (%s: %s)"
