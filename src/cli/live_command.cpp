@@ -24,7 +24,7 @@ void addLiveCommands(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--connect-timeout", o->connect_timeout_s,
                   "TraCI: keep trying a server that refuses the connection (not listening yet) for S s (default: connect: "
-                  "one attempt; launch: 30 s for the server to start)")
+                  "2 s; launch: 30 s for the server to start)")
       ->type_name("S")
       ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--step-timeout", o->step_timeout_s,

@@ -31,6 +31,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::uint64_t kLiveEpisodeStream = 0x11FE;
+constexpr double kConnectWaitS = 2.0;  ///< connect: how long a refused server is tried by default
 
 /// The live episode's seeds of window w: packets and LoS draws, and the actor's samples.
 env::EpisodeSeeds liveSeeds(std::uint64_t seed, int w, std::uint64_t sumo_seed) {
@@ -87,8 +88,9 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
 std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const LiveOptions& o, double warmup_s) {
   if (o.traffic) return o.traffic(warmup_s);
   traffic::SumoTrafficConfig t = liveTraffic(s, o, warmup_s);
-  // Joining a server: one attempt unless asked to wait (a closed port fails at once).
-  if (s.connect) t.sumo.connect_timeout_s = o.connect_timeout_s.value_or(0.0);
+  // Joining a server: a refused connection is tried again for 2 s (a server started with
+  // uabs listens within that), longer only when asked to; a closed port fails fast.
+  if (s.connect) t.sumo.connect_timeout_s = o.connect_timeout_s.value_or(kConnectWaitS);
   if (!s.connect && o.connect_timeout_s) t.sumo.connect_timeout_s = *o.connect_timeout_s;
   if (o.step_timeout_s) t.sumo.step_timeout_s = *o.step_timeout_s;
   return std::make_unique<traffic::SumoTraffic>(std::move(t));

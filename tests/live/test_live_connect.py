@@ -52,7 +52,9 @@ def main():
             listen = lu.free_port()
             proxy = procs.start([t.PY, os.path.join(t.TOOLS, "traci_proxy.py"), "--listen", str(listen), "--to",
                                  "localhost:%d" % port, "--log", j("proxy.json")], j("proxy.log"))
-            live = procs.start(t.live_cmd(uabs, j("state"), "--connect", "localhost:%d" % listen, "--client-order", "1",
+            # uabs starts with the server: it waits for it to listen (--connect-timeout)
+            live = procs.start(t.live_cmd(uabs, j("state"), "--connect", "localhost:%d" % listen, "--connect-timeout", "60",
+                                          "--client-order", "1",
                                           "--windows", "3", *t.quick(60, 3, rate)), j("live.log"))
             other = procs.start([t.PY, CLIENT, "--port", str(port), "--order", "2", "--steps", str(steps),
                                  "--out", j("other.jsonl")], j("other.log"))
@@ -79,7 +81,8 @@ def main():
 
             # SIGTERM: uabs closes its connection; the other client steps on to its end.
             srv, port = server(procs, cfg, tmp, "b")
-            live = procs.start(t.live_cmd(uabs, j("state2"), "--connect", "localhost:%d" % port, "--client-order", "1",
+            live = procs.start(t.live_cmd(uabs, j("state2"), "--connect", "localhost:%d" % port, "--connect-timeout", "60",
+                                          "--client-order", "1",
                                           *t.quick(60, 3, rate)), j("live2.log"))
             other = procs.start([t.PY, CLIENT, "--port", str(port), "--order", "2", "--steps", "400",
                                  "--out", j("other2.jsonl")], j("other2.log"))

@@ -46,7 +46,7 @@ struct LiveOptions {
   std::string connect;                  ///< "host:port": join a running server instead
   int client_order = 1;                 ///< connect: this client's order
   /// TraCI: how long a refused server is tried again (sumo.connect_timeout_s); none =
-  /// connect: one attempt; launch: the configuration's (the server's start).
+  /// connect: 2 s; launch: the configuration's (the server's start).
   std::optional<double> connect_timeout_s;
   /// TraCI: the longest wait for an answer (a step, the handshake; sumo.step_timeout_s).
   std::optional<double> step_timeout_s;
