@@ -16,7 +16,6 @@
 #include <new>
 #include <stdexcept>
 #include <unordered_set>
-#include <utility>
 
 #include "api.hpp"
 #include "internal.hpp"
@@ -153,34 +152,11 @@ class ApiImpl final : public Api {
     }
     release();
 #else
-    bool closed = false;
-    if (!traci_.dead()) {
-      try {
-        traci_.arm(5.0, "close");
-        S::Simulation::switchConnection(traci_.label());
-        S::Simulation::close();
-        closed = true;
-      } catch (...) {
-      }
-      traci_.disarm();
-    }
-    // A launched server with other clients goes on with them after a clean close.
-    const bool others = c_.config.server == SumoServer::Launch && c_.config.num_clients > 1 && !c_.config.gui.enabled;
-    if (closed && others) {
-      released_ = traci_.releaseServer();
-    } else {
-      traci_.stopServer();
-    }
+    closeTraci();
 #endif
   }
 
-  std::optional<ServerProcess> takeServer() noexcept override {
-#ifdef LIBTRACI
-    return std::exchange(released_, std::nullopt);
-#else
-    return std::nullopt;
-#endif
-  }
+  std::optional<ServerProcess> takeServer() noexcept override;  // (api_libsumo.cpp, api_libtraci.cpp)
 
   bool isOpen() const override { return open_; }
 
@@ -437,10 +413,7 @@ class ApiImpl final : public Api {
       fatal = malformed;
     } catch (const libsumo::FatalTraCIError& e) {
       message = e.what();
-    } catch (const std::invalid_argument& e) {  // tcpip::Storage read past an answer's end
-      message = e.what();
-      malformed = true;
-    } catch (const std::length_error& e) {  // a size read from an answer
+    } catch (const std::logic_error& e) {  // tcpip::Storage read past an answer's end, a size read from it
       message = e.what();
       malformed = true;
     } catch (const std::bad_alloc& e) {
@@ -488,6 +461,11 @@ class ApiImpl final : public Api {
       g_embedded_what.clear();
     }
   }
+  /// The watchdog's action, on its own thread (defined in api_libsumo.cpp).
+  void hangExit() const;
+
+  Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
+  int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
 #else
   // The TraCI-only members, defined in api_libtraci.cpp.
   void subscribeSimulation();
@@ -495,6 +473,7 @@ class ApiImpl final : public Api {
   void subscribedPositions(const std::vector<const std::string*>& vehicles, std::vector<Vec2>& out);
   void launch(const std::vector<std::string>& args);
   void connect();
+  void closeTraci() noexcept;
 
   TraciConnection traci_;
   std::optional<ServerProcess> released_;  ///< a launched server left to its other clients by close()
@@ -502,26 +481,6 @@ class ApiImpl final : public Api {
   double sub_time_ = -1.0;  ///< VAR_TIME of the last subscription results (-1: none)
   int sub_expected_ = -1;   ///< VAR_MIN_EXPECTED_VEHICLES of the last results (-1: none)
   bool sub_seen_ = false;   ///< clock values have come from the subscription before
-#endif
-
-#ifndef LIBTRACI
-  /// The watchdog's action, on its own thread: the message on the process's own stderr,
-  /// then _exit. It allocates only in that thread's own malloc arena, and takes no lock the
-  /// stuck thread could hold but the watchdog's own (free while the action runs).
-  void hangExit() const {
-    const std::string text = c_.owner + ": embedded SUMO (libsumo) did not finish " + watchdog_.what() + " within " +
-                             numberText(watchdog_.seconds()) +
-                             " s (sumo.step_timeout_s / connect_timeout_s); a libsumo call cannot be interrupted, so "
-                             "uabs exits with status " +
-                             std::to_string(kEmbeddedHangExitStatus) +
-                             "; its state is as after kill -9 and a restart resumes\n";
-    const ssize_t written = ::write(stderr_fd_ >= 0 ? stderr_fd_ : STDERR_FILENO, text.data(), text.size());
-    (void)written;
-    ::_exit(kEmbeddedHangExitStatus);  // no destructors: the stuck thread is inside libsumo
-  }
-
-  Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
-  int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
 #endif
   Connection c_;
   bool open_ = false;

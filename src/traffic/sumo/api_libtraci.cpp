@@ -1,6 +1,8 @@
 // SUMO over TraCI: the one Api implementation compiled against libtraci, and its TraCI-only members.
 #include <libsumo/libtraci.h>
 
+#include <utility>
+
 #include "api_impl.inc"
 
 namespace uabs::traffic::sumo_detail {
@@ -74,6 +76,29 @@ void ApiImpl::connect() {
   open_ = true;
   call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
 }
+
+void ApiImpl::closeTraci() noexcept {
+  bool closed = false;
+  if (!traci_.dead()) {
+    try {
+      traci_.arm(5.0, "close");
+      S::Simulation::switchConnection(traci_.label());
+      S::Simulation::close();
+      closed = true;
+    } catch (...) {
+    }
+    traci_.disarm();
+  }
+  // A launched server with other clients goes on with them after a clean close.
+  const bool others = c_.config.server == SumoServer::Launch && c_.config.num_clients > 1 && !c_.config.gui.enabled;
+  if (closed && others) {
+    released_ = traci_.releaseServer();
+  } else {
+    traci_.stopServer();
+  }
+}
+
+std::optional<ServerProcess> ApiImpl::takeServer() noexcept { return std::exchange(released_, std::nullopt); }
 
 void ApiImpl::subscribedDepartures(std::vector<std::string>& departed, std::vector<std::string>& arrived) {
   call("departed/arrived lists", [&] {

@@ -19,6 +19,7 @@
 #include "gui_view.hpp"
 #include "internal.hpp"
 #include "process.hpp"
+#include "run_dir.hpp"
 #include "scenario.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
@@ -30,39 +31,11 @@ namespace fs = std::filesystem;
 using sumo_detail::Api;
 using sumo_detail::Armed;
 using sumo_detail::GuiView;
+using sumo_detail::RunDir;
 
 namespace {
 
 std::atomic<int> g_source_counter{0};
-
-/// A private folder for SUMO's logs, removed with its owner.
-class RunDir {
- public:
-  explicit RunDir(const std::string& configured) {
-    if (configured.empty()) {
-      std::string tmpl = (fs::temp_directory_path() / "uabs-sumo-XXXXXX").string();
-      if (::mkdtemp(tmpl.data()) == nullptr) throw IoError(tmpl + ": cannot create a temporary folder for SUMO's logs");
-      path_ = tmpl;
-      owned_ = true;
-    } else {
-      makeDirectories(configured);
-      path_ = fs::absolute(configured).lexically_normal().string();
-    }
-  }
-  ~RunDir() {
-    if (owned_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  RunDir(const RunDir&) = delete;
-  RunDir& operator=(const RunDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  bool owned_ = false;
-};
 
 }  // namespace
 
