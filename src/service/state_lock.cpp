@@ -40,8 +40,15 @@ StateLock::StateLock(const fs::path& state) {
   const fs::path file = state / "lock";
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw IoError(file.string() + ": cannot open lock file: " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
+  // A holder that is ending lets go a moment later (e.g. uabs live's worker, killed with
+  // its parent by a kill -9): a busy lock is tried for 1 s before it counts as held.
+  int err = 0;
+  for (int k = 0; k < 50; ++k) {
+    err = ::flock(fd_, LOCK_EX | LOCK_NB) == 0 ? 0 : errno;
+    if (err != EWOULDBLOCK) break;
+    ::usleep(20000);
+  }
+  if (err != 0) {
     char buf[32] = {};
     const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
     ::close(fd_);

@@ -12,7 +12,8 @@ namespace uabs::service {
 
 class StateLock {
  public:
-  /// Takes the lock or throws Error ("... is in use by uabs serve (pid 123)").
+  /// Takes the lock (a busy one is tried for 1 s: a holder that is ending lets go) or
+  /// throws Error ("... is in use by another uabs live (pid 123)": the holder's command).
   explicit StateLock(const std::filesystem::path& state);
   ~StateLock();
   StateLock(const StateLock&) = delete;
