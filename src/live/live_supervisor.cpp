@@ -94,7 +94,8 @@ int afterDeath(const fs::path& state, std::uintmax_t offset, fs::file_time_type 
   const fs::path log = state / "live" / "run.jsonl";
   const bool hang = WIFEXITED(status);
   const int code = hang ? traffic::kEmbeddedHangExitStatus : 2;
-  const std::string how = hang ? "was ended by the embedded hang watchdog (exit status " + std::to_string(code) + ")"
+  const std::string how = hang ? "was ended by the embedded hang watchdog (exit status " + std::to_string(code) +
+                                     ": a libsumo call did not return within --step-timeout)"
                                : "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
                                      ::strsignal(WTERMSIG(status)) + ")";
   const ChildRun run = childRun(linesAfter(log, offset));
@@ -106,8 +107,8 @@ int afterDeath(const fs::path& state, std::uintmax_t offset, fs::file_time_type 
   const bool sumo = hang || !run.started || run.embedded;
   std::string message = worker + how + (run.started ? " during the run" : " while the simulation started");
   if (sumo && !hang)
-    message += "; embedded SUMO (libsumo) runs in that process and SUMO 1.15 aborts on some inputs (its assertions): "
-               "--backend traci runs the same SUMO as a server and reports its end";
+    message += "; embedded SUMO (libsumo) runs in that process and SUMO 1.15 aborts on some inputs (its assertions); "
+               "--backend traci runs the same SUMO as a server of its own";
   message += startStderr(state, since);
   const std::string cause = sumo ? "sumo_failed" : "crashed";
   try {

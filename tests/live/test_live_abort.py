@@ -12,6 +12,9 @@ sumo_failed, a message naming the signal and SUMO's assertion; a second start en
 way (one end line per start, nothing else changed: no crash loop, no checkpoint); the TraCI
 backend on the same net ends the same way with the server's death; and SUMO itself aborts
 on this net (so the test's input is what it claims).
+A hang of embedded SUMO (a net that takes seconds to load, --step-timeout 0.1): the watchdog
+ends the worker with status 4 (libsumo cannot be interrupted), and the command's process
+now writes the end line too (sumo_failed) and exits 4.
 """
 import gzip
 import os
@@ -40,6 +43,24 @@ def aborting_scenario(tmp):
         f.write('<configuration><input><net-file value="%s"/><route-files value="%s"/></input>'
                 '<time><begin value="0"/><end value="3600"/></time></configuration>\n' % (net, routes))
     return net, cfg
+
+
+def hang(uabs, tmp):
+    net = os.path.join(tmp, "big.net.xml")
+    subprocess.run(["netgenerate", "--grid", "--grid.number", "60", "--grid.length", "100", "-o", net],
+                   check=True, capture_output=True, timeout=300)
+    cfg = os.path.join(tmp, "big.sumocfg")
+    with open(cfg, "w") as f:
+        f.write('<configuration><input><net-file value="%s"/></input><time><end value="100"/></time></configuration>\n' % net)
+    state = os.path.join(tmp, "hang")
+    p = run(uabs, state, "--sumocfg", cfg, "--windows", "1", "--step-timeout", "0.1", "--connect-timeout", "0.1",
+            *t.quick(30, 1, 0.3))
+    lines = t.lines(os.path.join(state, "live", "run.jsonl"))
+    if p.returncode != 4 or not lines or lines[-1].get("cause") != "sumo_failed" or "hang watchdog" not in lines[-1]["message"]:
+        t.fail("hang: exit %d, run.jsonl %s\n%s" % (p.returncode, lines, p.stderr[-2000:]))
+    if "did not finish the start within 0.1 s" not in p.stderr:
+        t.fail("hang: the watchdog's message is not on stderr:\n" + p.stderr[-2000:])
+    print("hang: exit 4, %s" % lines[-1]["message"][:160])
 
 
 def run(uabs, state, *args):
@@ -80,7 +101,8 @@ def main():
         state = os.path.join(tmp, "traci")
         end = check_end(run(uabs, state, *args, "--backend", "traci"), state, 1, "killed by signal 6")
         print("traci: %s" % end["message"][:240])
-    print("PASS: SUMO's abort ends uabs live with sumo_failed and exit 2, embedded and over TraCI")
+        hang(uabs, tmp)
+    print("PASS: SUMO's abort ends uabs live with sumo_failed and exit 2, embedded and over TraCI; a hang with exit 4")
     return 0
 
 
