@@ -33,7 +33,8 @@ void ApiImpl::launch(const std::vector<std::string>& args) {
   traci_.beginHandshake(traci_.port(), cfg.connect_timeout_s, "the TraCI handshake");
   try {
     S::Simulation::init(traci_.port(), 3, "localhost", traci_.label());
-    traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");  // the rest of it (the handshake's arm replaced the start's)
+    // The rest of the start (the handshake's arm replaced the start's).
+    traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");
   } catch (...) {
     traci_.disarm();
     open_ = true;  // so that rethrow's message is complete; close() below cleans up
@@ -72,7 +73,8 @@ void ApiImpl::connect() {
       throw;
     }
   }
-  traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");  // the rest of it (the handshake's arm replaced the start's)
+  // The rest of the start (the handshake's arm replaced the start's).
+  traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");
   open_ = true;
   call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
 }

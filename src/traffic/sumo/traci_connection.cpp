@@ -115,7 +115,8 @@ std::string TraciConnection::lost(const std::string& what, const std::string& me
   } else if (watchdog_.fired()) {
     fault_ = TraciFault::NoAnswer;
     text = head + "no answer to " + watchdog_.what() + " within " + numberText(watchdog_.seconds()) +
-           " s (sumo.step_timeout_s / connect_timeout_s; uabs live --step-timeout)" + (relay_ ? relay_->partialText() : std::string()) + "; " +
+           " s (sumo.step_timeout_s / connect_timeout_s; uabs live --step-timeout)" +
+           (relay_ ? relay_->partialText() : std::string()) + "; " +
            (server_ ? std::string("the server was killed") : std::string("the connection was shut down"));
     if (watchdog_.what().find("handshake") != std::string::npos)
       text += " (a SUMO server answers once all of its --num-clients clients have connected)";
@@ -124,7 +125,7 @@ std::string TraciConnection::lost(const std::string& what, const std::string& me
     text = head + "the server's answer to " + what + " is malformed: " + message + "; uabs cut the connection";
     if (relay_) relay_->cut();
   } else if (server_ && !server_->alive()) {
-    text = head + "died during " + what + " (" + server_->exitText() + ")";
+    text = c_.owner + ": " + describe() + " died during " + what + " (" + server_->exitText() + ")";
   } else if (relay_ && relay_->serverClosed()) {
     text = head + "the server closed the connection during " + what;
   } else {
