@@ -12,6 +12,9 @@ sumo_failed, a message naming the signal and SUMO's assertion; a second start en
 way (one end line per start, nothing else changed: no crash loop, no checkpoint); the TraCI
 backend on the same net ends the same way with the server's death; and SUMO itself aborts
 on this net (so the test's input is what it claims).
+A worker that dies by a signal mid-run (SIGSEGV sent to the pid in <state>/lock): embedded,
+cause sumo_failed (libsumo runs there); over TraCI, cause crashed, and its launched server
+dies with it; both exit 2.
 A hang of embedded SUMO (a net that takes seconds to load, --step-timeout 0.1): the watchdog
 ends the worker with status 4 (libsumo cannot be interrupted), and the command's process
 now writes the end line too (sumo_failed) and exits 4.
@@ -19,9 +22,11 @@ now writes the end line too (sumo_failed) and exits 4.
 import gzip
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 import live_test_util as t
 
@@ -63,6 +68,35 @@ def hang(uabs, tmp):
     print("hang: exit 4, %s" % lines[-1]["message"][:160])
 
 
+def worker_killed(uabs, tmp, backend, cause):
+    state = os.path.join(tmp, "segv-" + backend)
+    procs = lu.Procs()
+    try:
+        live = procs.start(t.live_cmd(uabs, state, "--sumocfg", os.path.join(lu.ROOT, "sumo_scenarios", "default",
+                                                                              "default.sumocfg"),
+                                      "--backend", backend, "--realtime", "20", "--windows", "5", *t.quick(60, 1, 0.3)),
+                           os.path.join(tmp, "segv-%s.log" % backend))
+        if not lu.wait_for_lines(os.path.join(state, "live", "run.jsonl"), 1, 120):
+            t.fail("%s: no start line" % backend)
+        worker = int(open(os.path.join(state, "lock")).read().strip())
+        if worker == live.pid:
+            t.fail("the lock is held by the command's process, not by its worker")
+        os.kill(worker, signal.SIGSEGV)
+        rc = lu.wait(live, 120, "uabs live after its worker's SIGSEGV")
+    finally:
+        procs.stop()
+    run = t.lines(os.path.join(state, "live", "run.jsonl"))
+    end = run[-1]
+    if rc != 2 or end.get("event") != "end" or end.get("cause") != cause or "signal 11" not in end.get("message", ""):
+        t.fail("%s: exit %d, end %s" % (backend, rc, end))
+    server = run[0]["sumo"]["server_pid"]
+    if server:
+        time.sleep(0.5)
+        if os.path.exists("/proc/%d" % server) and "zombie" not in open("/proc/%d/status" % server).read():
+            t.fail("%s: the launched server %d outlived the worker" % (backend, server))
+    print("%s worker killed: exit 2, %s: %s" % (backend, cause, end["message"][:120]))
+
+
 def run(uabs, state, *args):
     p = subprocess.run(t.live_cmd(uabs, state, *args), capture_output=True, text=True, timeout=300)
     if p.returncode < 0:
@@ -101,6 +135,8 @@ def main():
         state = os.path.join(tmp, "traci")
         end = check_end(run(uabs, state, *args, "--backend", "traci"), state, 1, "killed by signal 6")
         print("traci: %s" % end["message"][:240])
+        worker_killed(uabs, tmp, "embedded", "sumo_failed")
+        worker_killed(uabs, tmp, "traci", "crashed")
         hang(uabs, tmp)
     print("PASS: SUMO's abort ends uabs live with sumo_failed and exit 2, embedded and over TraCI; a hang with exit 4")
     return 0
