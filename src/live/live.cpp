@@ -32,6 +32,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::uint64_t kLiveEpisodeStream = 0x11FE;
+constexpr double kConnectWaitS = 2.0;  ///< connect: how long a refused server is tried by default
 
 /// The live episode's seeds of window w: packets and LoS draws, and the actor's samples.
 env::EpisodeSeeds liveSeeds(std::uint64_t seed, int w, std::uint64_t sumo_seed) {
@@ -87,7 +88,26 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
 /// fast-forwards a restarted stream to where it stopped: `warmup_s`).
 std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const LiveOptions& o, double warmup_s) {
   if (o.traffic) return o.traffic(warmup_s);
-  return std::make_unique<traffic::SumoTraffic>(liveTraffic(s, o, warmup_s));
+  traffic::SumoTrafficConfig t = liveTraffic(s, o, warmup_s);
+  // Joining a server: a refused connection is tried again for 2 s (a server started with
+  // uabs listens within that), longer only when asked to; a closed port fails fast.
+  if (s.connect) t.sumo.connect_timeout_s = o.connect_timeout_s.value_or(kConnectWaitS);
+  if (!s.connect && o.connect_timeout_s) t.sumo.connect_timeout_s = *o.connect_timeout_s;
+  if (o.step_timeout_s) t.sumo.step_timeout_s = *o.step_timeout_s;
+  return std::make_unique<traffic::SumoTraffic>(std::move(t));
+}
+
+/// A failure's kind: SUMO's error, or a TraCI connection that ended (closed, cut for the
+/// server's silence or for its bytes).
+Failure failureKind(const SimulationError& e) {
+  const auto* traci = dynamic_cast<const traffic::TraciError*>(&e);
+  if (traci == nullptr) return Failure::Simulation;
+  switch (traci->fault()) {
+    case traffic::TraciFault::Protocol: return Failure::Protocol;
+    case traffic::TraciFault::NoAnswer: return Failure::NoAnswer;
+    case traffic::TraciFault::Lost: return Failure::Closed;
+  }
+  return Failure::Closed;
 }
 
 /// The loop over windows once the simulation runs: fly a window, log it, hand it to the
@@ -95,7 +115,7 @@ std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const Li
 class LiveLoop {
  public:
   LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l, traffic::LiveTraffic& source,
-           const traffic::LiveFacts& facts);
+           const traffic::LiveFacts& facts, std::optional<double> end_time);
   LiveResult run();
 
  private:
@@ -144,12 +164,12 @@ Vec2 startPosition(const ResumePoint& resume, const Area& area) {
 }
 
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
-                   traffic::LiveTraffic& source, const traffic::LiveFacts& facts)
+                   traffic::LiveTraffic& source, const traffic::LiveFacts& facts, std::optional<double> end_time)
     : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
       area_(operatingArea(source, s.config.live)), params_(runner::taskParams(s.config, runner::Command::Live)),
       version_(l.learned),
       recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
-      end_time_(source.endTime()), reloads_seen_(source.reloads()) {
+      end_time_(end_time), reloads_seen_(source.reloads()) {
   params_.area = area_;
   // The deployed policy at the start, then the learner thread.
   actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
@@ -205,6 +225,7 @@ Flight LiveLoop::fly(int w) {
   state.connect = s_.connect;
   state.step_s = params_.step_s;
   state.end_s = end_time_;
+  state.filling = result_.windows_flown == 0 && recorder_.vehicles().empty();
   for (;;) {
     state.done = stepper.done();
     state.stop = o_.stop != nullptr && o_.stop->load();
@@ -238,6 +259,7 @@ void LiveLoop::step(env::EpisodeStepper& stepper, CutState& state, WindowStats& 
     stepper.step();
   } catch (const SimulationError& e) {
     state.failure = e.what();
+    state.failure_kind = failureKind(e);
     return;
   }
   stats.step(since(t0), static_cast<int>(recorder_.vehicles().size()));
@@ -297,27 +319,47 @@ LiveResult LiveLoop::end(const Ending& ending) {
   totals.steps = &run_stats_;
   totals.learner_failure = learner_->failure();
   files_.run.write(endLine(ending, result_, totals));
+  if (ending.cause == "sumo_failed" || ending.cause == "peer_protocol_error" || ending.cause == "learner_failed")
+    spdlog::error("live: {}", ending.message);
+  else if (ending.cause == "server_closed")
+    spdlog::info("live: {}", ending.message);
   return result_;
+}
+
+/// Launch with other TraCI clients: the server goes on with them once uabs has closed its
+/// connection, and uabs exits when it ends; a stop (before or meanwhile) ends it.
+void awaitOtherClients(traffic::LiveTraffic& source, const LiveOptions& o) {
+  auto* sumo = dynamic_cast<traffic::SumoTraffic*>(&source);
+  if (sumo == nullptr || sumo->serverLeftRunning() == 0) return;
+  auto stopped = [&o] { return o.stop != nullptr && o.stop->load(); };
+  if (!stopped())
+    spdlog::info("live: the sumo server (pid {}) goes on with its other TraCI clients; uabs exits when it ends "
+                 "(SIGINT / SIGTERM: end it now)",
+                 sumo->serverLeftRunning());
+  if (!sumo->awaitServer(stopped)) spdlog::info("live: stopped: the sumo server was ended");
 }
 
 }  // namespace
 
 LiveResult runLive(const LiveOptions& o) {
+  const service::StateLock lock(o.state);  // first: live.json is read and written under it
   const LiveSettings s = resolveLiveSettings(o);
-  const service::StateLock lock(o.state);
   RunFiles files = openRunFiles(o.state, s.config.live);
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);
   Json start = startLine(s, l.learned, l.last_learned, l.resume, l.pending.size());
+  std::optional<double> end_time;
   try {
     source->reset(0);
+    end_time = source->endTime();  // asks the simulation: a failure is the start's
   } catch (const SimulationError& e) {
+    const std::string cause = failureKind(e) == Failure::Protocol ? "peer_protocol_error" : "sumo_failed";
     start["error"] = e.what();
     files.run.write(start);
-    files.run.write(startFailedLine(e.what()));
+    files.run.write(startFailedLine(e.what(), cause));
     spdlog::error("live: {}", e.what());
     LiveResult result;
-    result.end = "sumo_failed";
+    result.end = cause;
     result.learned_total = l.learned;
     return result;
   }
@@ -325,8 +367,10 @@ LiveResult runLive(const LiveOptions& o) {
   start["sumo"] = simulationJson(facts, source->describe(), source->simulationTime());
   start["area"] = areaJson(operatingArea(*source, s.config.live));
   files.run.write(start);
-  LiveLoop loop(o, s, files, l, *source, facts);
-  return loop.run();
+  LiveLoop loop(o, s, files, l, *source, facts, end_time);
+  const LiveResult result = loop.run();
+  awaitOtherClients(*source, o);
+  return result;
 }
 
 }  // namespace uabs::live

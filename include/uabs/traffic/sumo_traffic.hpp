@@ -30,11 +30,13 @@
 /// sumo_task_stream.hpp, included here.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "uabs/core/error.hpp"
 #include "uabs/traffic/live_traffic.hpp"
 #include "uabs/traffic/live_view.hpp"
 #include "uabs/traffic/sumo_config.hpp"
@@ -50,6 +52,23 @@ namespace uabs::traffic {
 /// sumo.step_timeout_s (the start: connect_timeout_s): libsumo cannot be interrupted, so the
 /// watchdog ends the process (docs/sumo.md, "Hangs"). TraCI sources fail the call instead.
 inline constexpr int kEmbeddedHangExitStatus = 4;
+
+/// How a TraCI connection ended badly (the fault of a TraciError).
+enum class TraciFault {
+  Lost,      ///< the server closed the connection, died, or the network failed
+  NoAnswer,  ///< no answer within the timeout: the watchdog cut the connection
+  Protocol,  ///< the server sent bytes that are no TraCI answer to the request
+};
+
+/// A SimulationError of a TraCI connection that is dead from now on, and why.
+class TraciError : public SimulationError {
+ public:
+  TraciError(TraciFault fault, const std::string& what) : SimulationError(what), fault_(fault) {}
+  TraciFault fault() const noexcept { return fault_; }
+
+ private:
+  TraciFault fault_;
+};
 
 /// Live SUMO traffic. The ground users are the scenario's own vehicles selected by the
 /// penetration rate plus the demand's vehicles; every other vehicle is background
@@ -75,8 +94,16 @@ class SumoTraffic final : public LiveTraffic {
   LiveView* liveView() const override;
 
   /// Ends the simulation (and a launched server); frees the embedded slot. A later
-  /// reset() starts SUMO again.
+  /// reset() starts SUMO again. A launched server with other TraCI clients
+  /// (sumo.num_clients > 1) goes on with them when uabs's connection closed cleanly:
+  /// serverLeftRunning(), awaitServer(); the next reset() or the destructor stops it (5 s).
   void close() override;
+  /// The pid of a launched server close() left running for its other clients; 0 if none.
+  int serverLeftRunning() const;
+  /// Waits until that server ends by itself (its other clients step it to its end, or
+  /// leave), polling `give_up` every 50 ms; when it returns true the server is killed.
+  /// True when it ended by itself (or there was none).
+  bool awaitServer(const std::function<bool()>& give_up);
   bool running() const;
 
   /// The SUMO --seed of the current episode, and the one episode seed `seed` maps to.

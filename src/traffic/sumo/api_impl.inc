@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "api.hpp"
@@ -150,18 +152,11 @@ class ApiImpl final : public Api {
     }
     release();
 #else
-    if (!traci_.dead()) {
-      try {
-        traci_.arm(5.0, "close");
-        S::Simulation::switchConnection(traci_.label());
-        S::Simulation::close();
-      } catch (...) {
-      }
-      traci_.disarm();
-    }
-    traci_.stopServer();
+    closeTraci();
 #endif
   }
+
+  std::optional<ServerProcess> takeServer() noexcept override;  // (api_libsumo.cpp, api_libtraci.cpp)
 
   bool isOpen() const override { return open_; }
 
@@ -383,7 +378,8 @@ class ApiImpl final : public Api {
  private:
   void select() {
 #ifdef LIBTRACI
-    if (traci_.dead()) throw SimulationError(traci_.deadText());
+    if (traci_.dead()) throw TraciError(traci_.fault(), traci_.deadText());
+    traci_.beginCall();
     S::Simulation::switchConnection(traci_.label());
 #endif
   }
@@ -401,34 +397,52 @@ class ApiImpl final : public Api {
     }
   }
 
-  /// Turns the exception in flight into a SimulationError that says what failed and why.
+  /// Turns the exception in flight into a SimulationError that says what failed and why
+  /// (TraCI: a TraciError once the connection is dead).
   [[noreturn]] void rethrow(const std::string& what) {
     std::string message;
-    bool fatal = false;
+    bool fatal = true;
+    bool malformed = false;  // libtraci could not read an answer
     try {
       throw;
     } catch (const libsumo::TraCIException& e) {
       message = e.what();
+#ifdef LIBTRACI
+      malformed = traci_.answeredOk();  // libtraci refused the content of an answer the server called ok
+#endif
+      fatal = malformed;
     } catch (const libsumo::FatalTraCIError& e) {
       message = e.what();
-      fatal = true;
+    } catch (const std::logic_error& e) {  // tcpip::Storage read past an answer's end, a size read from it
+      message = e.what();
+      malformed = true;
+    } catch (const std::bad_alloc& e) {
+      message = e.what();
+      malformed = true;
     } catch (const std::exception& e) {
       message = e.what();
-      fatal = true;
     } catch (...) {
       message = "unknown error";
-      fatal = true;
     }
     std::string text = c_.owner + ": " + describe() + ": " + what + " failed: " + message;
 #ifdef LIBTRACI
-    if (fatal) text = traci_.lost(what, message);
+    if (fatal) {
+      text = traci_.lost(what, message, malformed);
+      throw TraciError(traci_.fault(), withErrors(text));
+    }
 #else
     (void)fatal;
+    (void)malformed;
 #endif
+    throw SimulationError(withErrors(text));
+  }
+
+  /// `text` and SUMO's error messages (its captured stderr, else its error log).
+  std::string withErrors(std::string text) const {
     std::string errors = errorMessages(captured_);
     if (errors.empty()) errors = errorMessages(fileText(c_.error_log));
     if (!errors.empty() && text.find(errors) == std::string::npos) text += " [SUMO: " + errors + "]";
-    throw SimulationError(text);
+    return text;
   }
 
   void loadEdges() {
@@ -447,6 +461,11 @@ class ApiImpl final : public Api {
       g_embedded_what.clear();
     }
   }
+  /// The watchdog's action, on its own thread (defined in api_libsumo.cpp).
+  void hangExit() const;
+
+  Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
+  int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
 #else
   // The TraCI-only members, defined in api_libtraci.cpp.
   void subscribeSimulation();
@@ -454,32 +473,14 @@ class ApiImpl final : public Api {
   void subscribedPositions(const std::vector<const std::string*>& vehicles, std::vector<Vec2>& out);
   void launch(const std::vector<std::string>& args);
   void connect();
+  void closeTraci() noexcept;
 
   TraciConnection traci_;
+  std::optional<ServerProcess> released_;  ///< a launched server left to its other clients by close()
   std::string context_junction_;
   double sub_time_ = -1.0;  ///< VAR_TIME of the last subscription results (-1: none)
   int sub_expected_ = -1;   ///< VAR_MIN_EXPECTED_VEHICLES of the last results (-1: none)
   bool sub_seen_ = false;   ///< clock values have come from the subscription before
-#endif
-
-#ifndef LIBTRACI
-  /// The watchdog's action, on its own thread: the message on the process's own stderr,
-  /// then _exit. It allocates only in that thread's own malloc arena, and takes no lock the
-  /// stuck thread could hold but the watchdog's own (free while the action runs).
-  void hangExit() const {
-    const std::string text = c_.owner + ": embedded SUMO (libsumo) did not finish " + watchdog_.what() + " within " +
-                             numberText(watchdog_.seconds()) +
-                             " s (sumo.step_timeout_s / connect_timeout_s); a libsumo call cannot be interrupted, so "
-                             "uabs exits with status " +
-                             std::to_string(kEmbeddedHangExitStatus) +
-                             "; its state is as after kill -9 and a restart resumes\n";
-    const ssize_t written = ::write(stderr_fd_ >= 0 ? stderr_fd_ : STDERR_FILENO, text.data(), text.size());
-    (void)written;
-    ::_exit(kEmbeddedHangExitStatus);  // no destructors: the stuck thread is inside libsumo
-  }
-
-  Watchdog watchdog_;   ///< ends the process when a libsumo call hangs (arm())
-  int stderr_fd_ = -1;  ///< a copy of the process's stderr, for the watchdog's message
 #endif
   Connection c_;
   bool open_ = false;

@@ -1,6 +1,8 @@
 // SUMO over TraCI: the one Api implementation compiled against libtraci, and its TraCI-only members.
 #include <libsumo/libtraci.h>
 
+#include <utility>
+
 #include "api_impl.inc"
 
 namespace uabs::traffic::sumo_detail {
@@ -31,7 +33,8 @@ void ApiImpl::launch(const std::vector<std::string>& args) {
   traci_.beginHandshake(traci_.port(), cfg.connect_timeout_s, "the TraCI handshake");
   try {
     S::Simulation::init(traci_.port(), 3, "localhost", traci_.label());
-    traci_.disarm();
+    // The rest of the start (the handshake's arm replaced the start's).
+    traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");
   } catch (...) {
     traci_.disarm();
     open_ = true;  // so that rethrow's message is complete; close() below cleans up
@@ -52,20 +55,52 @@ void ApiImpl::launch(const std::vector<std::string>& args) {
 
 void ApiImpl::connect() {
   const SumoConfig& cfg = c_.config;
-  traci_.beginHandshake(cfg.port, cfg.connect_timeout_s + 2.0, "the connection to " + cfg.host + ":" + std::to_string(cfg.port));
-  const int retries = std::max(0, static_cast<int>(std::ceil(cfg.connect_timeout_s)) - 1);
+  // uabs connects to the server itself (a refused one is tried for connect_timeout_s) and
+  // libtraci to the relay that checks every answer before libtraci reads it.
+  const int relay_port = traci_.openRelay();
+  traci_.beginHandshake(relay_port, cfg.step_timeout_s, "the TraCI handshake (getVersion)");
   try {
-    S::Simulation::init(cfg.port, retries, cfg.host, traci_.label());
+    S::Simulation::init(relay_port, 0, "127.0.0.1", traci_.label());
     traci_.disarm();
-  } catch (const std::exception& e) {
+  } catch (...) {
     traci_.disarm();
-    throw SimulationError(c_.owner + ": cannot connect to a SUMO TraCI server at " + cfg.host + ":" + std::to_string(cfg.port) +
-                          " within " + numberText(cfg.connect_timeout_s) + " s (sumo.connect_timeout_s): " + e.what());
+    open_ = true;  // so that rethrow's message is complete; close() below cleans up
+    traci_.markDead();
+    try {
+      rethrow("the TraCI handshake (getVersion)");
+    } catch (...) {
+      close();
+      throw;
+    }
   }
-  traci_.findSocket();
+  // The rest of the start (the handshake's arm replaced the start's).
+  traci_.arm(std::max(cfg.step_timeout_s, cfg.connect_timeout_s), "the start");
   open_ = true;
   call("SetOrder", [&] { S::Simulation::setOrder(cfg.client_order); });
 }
+
+void ApiImpl::closeTraci() noexcept {
+  bool closed = false;
+  if (!traci_.dead()) {
+    try {
+      traci_.arm(5.0, "close");
+      S::Simulation::switchConnection(traci_.label());
+      S::Simulation::close();
+      closed = true;
+    } catch (...) {
+    }
+    traci_.disarm();
+  }
+  // A launched server with other clients goes on with them after a clean close.
+  const bool others = c_.config.server == SumoServer::Launch && c_.config.num_clients > 1 && !c_.config.gui.enabled;
+  if (closed && others) {
+    released_ = traci_.releaseServer();
+  } else {
+    traci_.stopServer();
+  }
+}
+
+std::optional<ServerProcess> ApiImpl::takeServer() noexcept { return std::exchange(released_, std::nullopt); }
 
 void ApiImpl::subscribedDepartures(std::vector<std::string>& departed, std::vector<std::string>& arrived) {
   call("departed/arrived lists", [&] {
