@@ -62,7 +62,8 @@ void addLiveCommands(CLI::App& app, Action& action) {
         std::cout << "live: " << r.windows_flown << " windows flown, " << r.windows_learned << " learned, "
                   << r.windows_skipped << " skipped this run; " << r.learned_total << " in the checkpoint; ended: " << r.end
                   << "\n";
-        const bool fault = r.end == "sumo_failed" || r.end == "learner_failed" || r.end == "peer_protocol_error";
+        const bool fault = r.end == "sumo_failed" || r.end == "learner_failed" || r.end == "peer_protocol_error" ||
+                           r.end == "other_scenario";
         return fault ? 2 : 0;
       });
     };

@@ -108,19 +108,35 @@ Json loadJsonFile(const std::string& path) {
   return parseJson(s.str(), path);
 }
 
-std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
-  if (a.is_object() && b.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string p = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return p;
-      const std::string d = firstDifference(it.value(), b[it.key()], p);
-      if (!d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it)
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
-    return {};
+namespace {
+
+void collectDifferences(const Json& a, const Json& b, const std::string& path, std::vector<std::string>& out) {
+  if (!(a.is_object() && b.is_object())) {
+    if (a != b) out.push_back(path.empty() ? std::string("(top)") : path);
+    return;
   }
-  return a == b ? std::string() : (path.empty() ? std::string("(top)") : path);
+  for (auto it = a.begin(); it != a.end(); ++it) {
+    const std::string p = path.empty() ? it.key() : path + "." + it.key();
+    if (!b.contains(it.key()))
+      out.push_back(p);
+    else
+      collectDifferences(it.value(), b[it.key()], p, out);
+  }
+  for (auto it = b.begin(); it != b.end(); ++it)
+    if (!a.contains(it.key())) out.push_back(path.empty() ? it.key() : path + "." + it.key());
+}
+
+}  // namespace
+
+std::vector<std::string> differences(const Json& a, const Json& b, const std::string& path) {
+  std::vector<std::string> out;
+  collectDifferences(a, b, path, out);
+  return out;
+}
+
+std::string firstDifference(const Json& a, const Json& b, const std::string& path) {
+  const auto d = differences(a, b, path);
+  return d.empty() ? std::string() : d.front();
 }
 
 }  // namespace uabs::config

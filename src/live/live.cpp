@@ -175,9 +175,12 @@ LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files,
   actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
   LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
   learner_ = std::make_unique<LiveLearner>(lc);
-  for (auto& w : l.pending) learner_->push(std::move(w));
+  for (auto& w : l.pending) {
+    w.restored = true;
+    learner_->push(std::move(w));
+  }
   l.pending.clear();
-  if (o.log_steps)
+  if (s.config.log.steps)
     steps_ = std::make_unique<runner::StepLog>(files.logs / "steps.jsonl", runner::LineContext{live_.deployed, s.seed, ""});
   run_start_ = Clock::now();
   if (o.realtime > 0 && !o.gui) {
@@ -348,24 +351,32 @@ LiveResult runLive(const LiveOptions& o) {
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);
   Json start = startLine(s, l.learned, l.last_learned, l.resume, l.pending.size());
+  auto failed = [&](const std::string& message, const std::string& cause) {
+    start["error"] = message;
+    files.run.write(start);
+    files.run.write(startFailedLine(message, cause));
+    spdlog::error("live: {}", message);
+    LiveResult result;
+    result.end = cause;
+    result.learned_total = l.learned;
+    return result;
+  };
   std::optional<double> end_time;
   try {
     source->reset(0);
     end_time = source->endTime();  // asks the simulation: a failure is the start's
   } catch (const SimulationError& e) {
-    const std::string cause = failureKind(e) == Failure::Protocol ? "peer_protocol_error" : "sumo_failed";
-    start["error"] = e.what();
-    files.run.write(start);
-    files.run.write(startFailedLine(e.what(), cause));
-    spdlog::error("live: {}", e.what());
-    LiveResult result;
-    result.end = cause;
-    result.learned_total = l.learned;
-    return result;
+    return failed(e.what(), failureKind(e) == Failure::Protocol ? "peer_protocol_error" : "sumo_failed");
   }
   const traffic::LiveFacts facts = source->facts();
   start["sumo"] = simulationJson(facts, source->describe(), source->simulationTime());
   start["area"] = areaJson(operatingArea(*source, s.config.live));
+  start["backend"] = facts.backend;
+  try {
+    recordLiveSettings(o.state, s, start["area"]);
+  } catch (const ConfigError& e) {
+    return failed(e.what(), "other_scenario");
+  }
   files.run.write(start);
   LiveLoop loop(o, s, files, l, *source, facts, end_time);
   const LiveResult result = loop.run();

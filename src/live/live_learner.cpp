@@ -1,6 +1,7 @@
 // The live mode's learner thread (live_learner.hpp).
 #include "live_learner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <spdlog/spdlog.h>
 
@@ -49,9 +50,13 @@ int LiveLearner::push(WindowTask window) {
   {
     std::lock_guard lock(mutex_);
     queue_.push_back(std::move(window));
+    // Beyond the backlog the oldest waiting window goes, but not one a restart found
+    // pending: those are learned first (docs/live.md, "Faults and restarts").
     while (static_cast<int>(queue_.size()) > c_.config->live.max_backlog + (busy_with_.load() < 0 ? 1 : 0)) {
-      dropped.push_back(std::move(queue_.front()));
-      queue_.pop_front();
+      const auto oldest = std::find_if(queue_.begin(), queue_.end(), [](const WindowTask& q) { return !q.restored; });
+      if (oldest == queue_.end()) break;
+      dropped.push_back(std::move(*oldest));
+      queue_.erase(oldest);
     }
   }
   wake_.notify_all();

@@ -1,6 +1,7 @@
 // The live loop's log lines (live_lines.hpp). Key order and values are the log format.
 #include "live_lines.hpp"
 
+#include <algorithm>
 #include <ostream>
 
 #include "uabs/core/build_info.hpp"
@@ -10,6 +11,24 @@ namespace uabs::live {
 
 using config::Json;
 
+namespace {
+
+/// The keys a restart's --set changed, with this run's values ({"config.live.windows": 4}).
+Json changedJson(const LiveSettings& s) {
+  Json out = Json::object();
+  if (s.changed.empty()) return out;
+  const Json now{{"config", runner::resolvedJson(s.config)}};
+  for (const auto& key : s.changed) {
+    std::string pointer = "/" + key;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    const Json::json_pointer p(pointer);
+    out[key] = now.contains(p) ? now.at(p) : Json(nullptr);
+  }
+  return out;
+}
+
+}  // namespace
+
 Json startLine(const LiveSettings& s, int learned, int last_learned, const ResumePoint& resume, std::size_t pending) {
   return Json{{"event", "start"},
               {"time", nowIso8601()},
@@ -17,6 +36,8 @@ Json startLine(const LiveSettings& s, int learned, int last_learned, const Resum
               {"sumocfg", s.sumocfg},
               {"connect", s.connect ? Json(s.host + ":" + std::to_string(s.port)) : Json(nullptr)},
               {"seed", s.seed},
+              {"scenario", s.scenario},
+              {"changed", changedJson(s)},
               {"resumed", {{"learned", learned}, {"last_learned_window", last_learned}, {"next_window", resume.next_window},
                            {"elapsed_s", resume.elapsed_s}, {"pending_windows", pending}}}};
 }

@@ -1,12 +1,14 @@
 // The settings of a live state folder and the SUMO source of a run.
 #include "live_settings.hpp"
 
+#include <algorithm>
 #include <fstream>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/runner/presets.hpp"
+#include "uabs/traffic/sumo_traffic.hpp"
 #include "learner_set.hpp"
 #include "window_task.hpp"
 
@@ -24,11 +26,108 @@ std::string scenarioOf(const runner::ExperimentConfig& c) {
   return c.scenario.sumo ? c.scenario.sumo->traffic.sumo.sumocfg : std::string();
 }
 
+/// A preset as live's defaults: its errors say so (a user who runs --sumocfg mine.sumocfg
+/// did not ask for Bologna, though the settings are urban-bologna's).
+runner::ExperimentConfig livePreset(const std::string& name, const LiveOptions& o) {
+  try {
+    return runner::loadExperimentConfig(name, o.overrides);
+  } catch (const ConfigError& e) {
+    const std::string ours = "preset:" + name;
+    if (e.file().rfind(ours, 0) != 0) throw;
+    // what() is "<file>: <key>: <message>" (the key part only when there is one)
+    std::string message = std::string(e.what()).substr(e.file().size() + 2);
+    if (!e.key().empty() && message.rfind(e.key() + ": ", 0) == 0) message = message.substr(e.key().size() + 2);
+    throw ConfigError("uabs live's default settings (preset " + name + ")" + e.file().substr(ours.size()), e.key(),
+                      message);
+  }
+}
+
 runner::ExperimentConfig defaultConfig(const LiveOptions& o) {
   if (!o.config_source.empty()) return runner::loadExperimentConfig(o.config_source, o.overrides);
-  runner::ExperimentConfig bologna = runner::loadExperimentConfig("urban-bologna", o.overrides);
+  runner::ExperimentConfig bologna = livePreset("urban-bologna", o);
   if (fs::exists(scenarioOf(bologna))) return bologna;
-  return runner::loadExperimentConfig("urban", o.overrides);
+  return livePreset("urban", o);
+}
+
+/// The keys a restart may change: how a run proceeds and what it logs, not what flies over
+/// which traffic (docs/live.md, "Restarts").
+bool mayChangeOnRestart(const std::string& key) {
+  static const std::vector<std::string> keys{"config.live.windows",       "config.live.max_backlog",
+                                             "config.live.keep_traces",   "config.live.synchronous",
+                                             "config.live.learner_delay_s"};
+  return key.rfind("config.log.", 0) == 0 || std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& k : v) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+/// A restart's configuration: the stored one with this run's --set on top (a new preset or
+/// file is compared whole). Keys that may not change name themselves in the error.
+runner::ExperimentConfig restartConfig(const LiveOptions& o, const Json& stored, const std::string& file,
+                                       std::vector<std::string>& changed) {
+  runner::ExperimentConfig c = o.config_source.empty()
+                                   ? runner::storedConfigWith(stored.at("config"), o.overrides, file, "config")
+                                   : defaultConfig(o);
+  if (o.windows >= 0) c.live.windows = o.windows;
+  c.log.steps = c.log.steps || o.log_steps;
+  const Json before{{"config", runner::storedConfigJson(stored.at("config"), file, "config")}};
+  const Json now{{"config", runner::resolvedJson(c)}};
+  std::vector<std::string> fixed;
+  for (const auto& k : config::differences(before, now)) (mayChangeOnRestart(k) ? changed : fixed).push_back(k);
+  if (!fixed.empty())
+    throw ConfigError(file, fixed.front(),
+                      "this state folder's live run has other settings at " + joined(fixed) +
+                          "; a restart may change only live.windows, live.max_backlog, live.keep_traces, "
+                          "live.synchronous, live.learner_delay_s and log.* (--set), or use another --state");
+  return c;
+}
+
+void parseConnect(const std::string& connect, LiveSettings& s) {
+  const auto colon = connect.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == connect.size())
+    throw ConfigError("--connect", "", "expected HOST:PORT (got \"" + connect + "\")");
+  s.host = connect.substr(0, colon);
+  try {
+    std::size_t used = 0;
+    s.port = std::stoi(connect.substr(colon + 1), &used);
+    if (used != connect.size() - colon - 1 || s.port <= 0 || s.port > 65535) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw ConfigError("--connect", "", "the port must be a number in 1..65535 (got \"" + connect + "\")");
+  }
+}
+
+/// live.json's "scenario": what the stream flies over. Launch: the .sumocfg and every file it
+/// reads with its digest; connect: the server (the traffic is whatever it runs).
+Json scenarioJson(const LiveSettings& s) {
+  if (s.connect) return Json{{"mode", "connect"}, {"server", s.host + ":" + std::to_string(s.port)}};
+  traffic::SumoConfig sumo;
+  sumo.sumocfg = s.sumocfg;
+  Json inputs = Json::array();
+  for (const auto& d : traffic::scenarioDigests(sumo)) inputs.push_back(Json{{"file", d.file}, {"fnv1a64", d.hex()}});
+  return Json{{"mode", "launch"}, {"sumocfg", s.sumocfg}, {"inputs", inputs}};
+}
+
+/// A restart flies over the stream's scenario: same mode, same .sumocfg, same file contents.
+void checkScenario(const Json& stored, const Json& now, const std::string& file) {
+  const std::string mode = stored.value("mode", "");
+  if (mode != now.value("mode", ""))
+    throw ConfigError(file, "scenario.mode", "this stream ran in " + mode + " mode; this start asks for " +
+                                                 now.value("mode", "") + " (use another --state for a new stream)");
+  if (mode != "launch") return;
+  const std::string before = stored.value("sumocfg", ""), after = now.value("sumocfg", "");
+  if (before != after)
+    throw ConfigError(file, "scenario.sumocfg", "this stream runs " + before + "; this start asks for " + after +
+                                                    " (use another --state for a new stream)");
+  if (stored.value("inputs", Json()) == now.value("inputs", Json())) return;
+  for (const auto& f : now.at("inputs"))
+    if (std::find(stored.at("inputs").begin(), stored.at("inputs").end(), f) == stored.at("inputs").end())
+      throw ConfigError(file, "scenario.inputs", f.at("file").get<std::string>() +
+                                                     " changed since the stream began (its digest is not the stored "
+                                                     "one): the same .sumocfg no longer makes the same traffic");
+  throw ConfigError(file, "scenario.inputs", before + " reads other files than when the stream began");
 }
 
 }  // namespace
@@ -39,53 +138,52 @@ LiveSettings resolveLiveSettings(const LiveOptions& o) {
   if (fs::exists(file)) {
     stored = config::loadJsonFile(file.string());
     if (stored->value("format", "") != kFormat) throw ConfigError(file.string(), "format", "not a uabs live settings file");
+    if (!stored->contains("config")) throw ConfigError(file.string(), "config", "missing");
   }
   LiveSettings s;
-  if (stored && o.config_source.empty() && o.overrides.empty())
-    config::readConfig((*stored)["config"], s.config, file.string(), "config");
-  else
+  if (stored) {
+    s.config = restartConfig(o, *stored, file.string(), s.changed);
+  } else {
     s.config = defaultConfig(o);
-  if (o.windows >= 0) s.config.live.windows = o.windows;
+    if (o.windows >= 0) s.config.live.windows = o.windows;
+    s.config.log.steps = s.config.log.steps || o.log_steps;
+  }
   (void)liveMethods(s.config.live);
   s.seed = o.seed;
+  if (stored && stored->value("seed", s.seed) != s.seed)
+    throw ConfigError(file.string(), "seed", "this stream's seed is " + std::to_string(stored->value("seed", 0ULL)) +
+                                                 "; restart with the same --seed, or use another --state");
+  const Json* stored_scenario = stored && stored->contains("scenario") ? &(*stored)["scenario"] : nullptr;
   s.connect = !o.connect.empty();
   if (s.connect) {
-    const auto colon = o.connect.rfind(':');
-    if (colon == std::string::npos || colon == 0 || colon + 1 == o.connect.size())
-      throw ConfigError("--connect", "", "expected HOST:PORT (got \"" + o.connect + "\")");
-    s.host = o.connect.substr(0, colon);
-    try {
-      std::size_t used = 0;
-      s.port = std::stoi(o.connect.substr(colon + 1), &used);
-      if (used != o.connect.size() - colon - 1 || s.port <= 0 || s.port > 65535) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-      throw ConfigError("--connect", "", "the port must be a number in 1..65535 (got \"" + o.connect + "\")");
-    }
+    parseConnect(o.connect, s);
   } else {
-    const std::string cfg = !o.sumocfg.empty() ? o.sumocfg : scenarioOf(s.config);
+    std::string cfg = o.sumocfg;
+    if (cfg.empty() && stored_scenario != nullptr) cfg = stored_scenario->value("sumocfg", "");
+    if (cfg.empty()) cfg = scenarioOf(s.config);
     if (cfg.empty())
       throw ConfigError("--sumocfg", "", "give a .sumocfg to run (the configuration's scenario is not a SUMO one)");
     s.sumocfg = fs::absolute(cfg).lexically_normal().string();
     if (!fs::exists(s.sumocfg)) throw ConfigError("--sumocfg", "", s.sumocfg + ": no such file");
   }
-  // What must not change across restarts: the configuration (but the per-run stop) and the seed.
-  Json now{{"format", kFormat}, {"config", runner::resolvedJson(s.config)}, {"seed", s.seed}};
-  if (stored) {
-    Json before = *stored;
-    if (before.contains("config")) before["config"] = runner::storedConfigJson(before["config"], file.string(), "config");
-    for (Json* j : {&now, &before})
-      if ((*j).contains("config") && (*j)["config"].contains("live")) (*j)["config"]["live"].erase("windows");
-    before.erase("run");
-    const std::string diff = config::firstDifference(before, now);
-    if (!diff.empty())
-      throw ConfigError(file.string(), diff,
-                        "this state folder belongs to a live run with other settings (differs at this key); restart "
-                        "with the same settings (or none: they are read from live.json), or use another --state");
-  } else {
-    makeDirectories(o.state);
-    writeFileAtomic(file, now.dump(2) + "\n");
-  }
+  s.scenario = scenarioJson(s);
+  if (stored_scenario != nullptr) checkScenario(*stored_scenario, s.scenario, file.string());
+  if (stored && stored->contains("area")) s.stored_area = (*stored)["area"];
+  s.first_start = !stored;
   return s;
+}
+
+void recordLiveSettings(const fs::path& state, const LiveSettings& s, const Json& area) {
+  if (!s.first_start) {
+    if (s.stored_area && *s.stored_area != area)
+      throw ConfigError((state / "live.json").string(), "area",
+                        "this stream's operating area was " + s.stored_area->dump() + "; the simulation now gives " +
+                            area.dump() + " (another net): use another --state for a new stream");
+    return;
+  }
+  const Json now{{"format", kFormat}, {"config", runner::resolvedJson(s.config)}, {"seed", s.seed},
+                 {"scenario", s.scenario}, {"area", area}};
+  writeFileAtomic(state / "live.json", now.dump(2) + "\n");
 }
 
 traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions& o, double warmup_s) {
@@ -133,6 +231,7 @@ ResumePoint resumePoint(const fs::path& state, int last_learned_window, const st
   r.next_window = last_learned_window + 1;
   auto consider = [&r](int w, double elapsed, std::optional<Vec2> pos) {
     if (w + 1 < r.next_window) return;
+    if (w + 1 == r.next_window && !pos) return;  // a pending window already in windows.jsonl: keep its end position
     r.next_window = w + 1;
     r.elapsed_s = elapsed;
     r.position = pos;

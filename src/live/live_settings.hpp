@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "uabs/live/live.hpp"
 #include "uabs/runner/experiment_config.hpp"
@@ -20,12 +21,22 @@ struct LiveSettings {
   std::string sumocfg;  ///< launch: absolute path
   std::string host;     ///< connect
   int port = 0;
+  config::Json scenario;                    ///< live.json "scenario": the mode, the .sumocfg and its files' digests
+  bool first_start = false;                 ///< no live.json yet: recordLiveSettings() writes it
+  std::optional<config::Json> stored_area;  ///< live.json "area" of the stream's first start
+  std::vector<std::string> changed;         ///< the keys this restart's --set changed (those that may change)
 };
 
-/// The options, else <state>/live.json, else the default preset (urban-bologna when its
-/// scenario is present, else urban); written to live.json on the first start and checked
-/// against it on every restart (ConfigError naming the first differing key).
+/// A first start: the options, else the default preset (urban-bologna when its scenario is
+/// present, else urban). A restart: <state>/live.json's configuration with this run's --set
+/// on top, where only the keys that may change differ (ConfigError naming every other one);
+/// the same scenario (mode, .sumocfg and its files' digests; no --sumocfg = the stored one)
+/// and seed.
 LiveSettings resolveLiveSettings(const LiveOptions& o);
+
+/// Once the simulation runs: a first start writes live.json (configuration, seed, scenario
+/// and the operating area that ran); a restart checks the area is the stream's.
+void recordLiveSettings(const std::filesystem::path& state, const LiveSettings& s, const config::Json& area);
 
 /// The SUMO source of the run: the scenario's own vehicles at live.penetration_rate,
 /// never reloaded; launch mode warms up `warmup_s`.

@@ -30,6 +30,7 @@ struct WindowTask {
   double elapsed_end_s = 0.0;      ///< simulated seconds since window 0 of the stream began, at its end
   std::string cut;                 ///< why it ended: length, abrupt, reloaded, end, stopped, sumo_failed
   std::uint64_t sumo_seed = 0;
+  bool restored = false;           ///< pending when the last run ended: learned first, never skipped for the backlog
   std::chrono::steady_clock::time_point queued_at{};
 
   config::Json facts() const;      ///< everything but the trace (the .json of the file pair)

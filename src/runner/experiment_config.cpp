@@ -25,27 +25,9 @@ void mergeInto(config::Json& base, const config::Json& patch) {
   }
 }
 
-}  // namespace
-
-ExperimentConfig loadExperimentConfig(const std::string& source, const std::vector<std::string>& overrides) {
-  config::Json j;
-  std::string file = source;
-  if (isPreset(source) && !std::filesystem::exists(source)) {
-    j = presetJson(source);
-    file = "preset:" + source;
-  } else {
-    j = config::loadJsonFile(source);
-    if (!j.is_object()) throw ConfigError(source, "", "expected a JSON object at the top level");
-    if (j.contains("preset")) {
-      if (!j["preset"].is_string()) throw ConfigError(source, "preset", "expected a preset name");
-      const std::string name = j["preset"].get<std::string>();
-      if (!isPreset(name)) throw ConfigError(source, "preset", "unknown preset \"" + name + "\"");
-      config::Json base = presetJson(name);
-      j.erase("preset");
-      mergeInto(base, j);
-      j = std::move(base);
-    }
-  }
+/// Sets each "dotted.key=value" of `overrides` in `j` (value parsed as JSON, else taken as
+/// a string) and appends " --set key=value" to `origin`, the name errors give the result.
+void applyOverrides(config::Json& j, const std::vector<std::string>& overrides, std::string& origin) {
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("--set", o, "expected key=value");
@@ -71,8 +53,32 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
       node = &(*node)[part];
       from = dot + 1;
     }
-    file += " --set " + o;
+    origin += " --set " + o;
   }
+}
+
+}  // namespace
+
+ExperimentConfig loadExperimentConfig(const std::string& source, const std::vector<std::string>& overrides) {
+  config::Json j;
+  std::string file = source;
+  if (isPreset(source) && !std::filesystem::exists(source)) {
+    j = presetJson(source);
+    file = "preset:" + source;
+  } else {
+    j = config::loadJsonFile(source);
+    if (!j.is_object()) throw ConfigError(source, "", "expected a JSON object at the top level");
+    if (j.contains("preset")) {
+      if (!j["preset"].is_string()) throw ConfigError(source, "preset", "expected a preset name");
+      const std::string name = j["preset"].get<std::string>();
+      if (!isPreset(name)) throw ConfigError(source, "preset", "unknown preset \"" + name + "\"");
+      config::Json base = presetJson(name);
+      j.erase("preset");
+      mergeInto(base, j);
+      j = std::move(base);
+    }
+  }
+  applyOverrides(j, overrides, file);
   ExperimentConfig c;
   config::readConfig(j, c, file);
   // Relative scenario paths: relative to the configuration file, or for a preset to the
@@ -99,6 +105,16 @@ ExperimentConfig withRunFolder(ExperimentConfig c, const std::string& out) {
     if (s.traffic.trace_dir.empty() && s.traffic.mode == traffic::TrafficMode::Replay)
       s.traffic.trace_dir = (folder / "traces").string();
   }
+  return c;
+}
+
+ExperimentConfig storedConfigWith(const config::Json& stored, const std::vector<std::string>& overrides,
+                                  const std::string& file, const std::string& path) {
+  config::Json j = storedConfigJson(stored, file, path);
+  std::string origin = file + " (" + path + ")";
+  applyOverrides(j, overrides, origin);
+  ExperimentConfig c;
+  config::readConfig(j, c, origin);
   return c;
 }
 

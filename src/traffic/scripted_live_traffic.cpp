@@ -54,6 +54,7 @@ LiveFacts ScriptedLiveTraffic::facts() const {
   f.trace_key = "live: scripted";
   f.seed = c_.seed;
   f.warmup_s = c_.warmup_s;
+  f.backend = "scripted";
   return f;
 }
 

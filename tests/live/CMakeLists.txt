@@ -23,7 +23,10 @@ add_test(NAME Live.PeerFuzz COMMAND Python3::Interpreter ${live_tests_dir}/test_
 add_test(NAME Live.ConnectFaults COMMAND Python3::Interpreter ${live_tests_dir}/test_live_connect_faults.py $<TARGET_FILE:uabs>)
 add_test(NAME Live.SharedServer COMMAND Python3::Interpreter ${live_tests_dir}/test_live_shared_server.py $<TARGET_FILE:uabs>)
 add_test(NAME Live.SumoAbort COMMAND Python3::Interpreter ${live_tests_dir}/test_live_abort.py $<TARGET_FILE:uabs>)
-list(APPEND live_e2e Live.Gui Live.Faults Live.PeerFuzz Live.ConnectFaults Live.SharedServer Live.SumoAbort)
+add_test(NAME Live.ResumePending COMMAND Python3::Interpreter ${live_tests_dir}/test_live_resume_pending.py $<TARGET_FILE:uabs>)
+add_test(NAME Live.Restart COMMAND Python3::Interpreter ${live_tests_dir}/test_live_restart.py $<TARGET_FILE:uabs>)
+list(APPEND live_e2e Live.Gui Live.Faults Live.PeerFuzz Live.ConnectFaults Live.SharedServer Live.SumoAbort
+  Live.ResumePending Live.Restart)
 set_tests_properties(${live_e2e} PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 set_tests_properties(Live.PeerFuzz PROPERTIES TIMEOUT 1500)

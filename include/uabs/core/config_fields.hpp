@@ -325,5 +325,7 @@ Json loadJsonFile(const std::string& path);
 
 /// The first key where two JSON values differ ("config.reinforce.learning_rate"), "" if equal.
 std::string firstDifference(const Json& a, const Json& b, const std::string& path = "");
+/// Every key where they differ, in firstDifference's order (a's keys, then b's extra ones).
+std::vector<std::string> differences(const Json& a, const Json& b, const std::string& path = "");
 
 }  // namespace uabs::config

@@ -178,6 +178,11 @@ config::Json resolvedJson(const ExperimentConfig& config);
 /// For comparing a restart's settings with the stored ones.
 config::Json storedConfigJson(const config::Json& stored, const std::string& file, const std::string& path);
 
+/// A stored configuration (as storedConfigJson reads it) with `overrides` ("dotted.key=value",
+/// as loadExperimentConfig's) applied on top: what a restart with --set runs.
+ExperimentConfig storedConfigWith(const config::Json& stored, const std::vector<std::string>& overrides,
+                                  const std::string& file, const std::string& path);
+
 /// Fills what a run folder decides: the SUMO task file and trace folder inside `out`
 /// (unless set), k = experiment.tasks.
 ExperimentConfig withRunFolder(ExperimentConfig config, const std::string& out);

@@ -29,6 +29,7 @@ struct LiveFacts {
   std::vector<std::string> arguments;  ///< the simulator's arguments (empty when none or joined)
   int port = 0;                        ///< TraCI port; 0 = none
   int server_pid = 0;                  ///< a launched server's process id; 0 = none
+  std::string backend;                 ///< how positions are read: embedded, traci or scripted
 };
 
 class LiveTraffic : public TrafficSource {

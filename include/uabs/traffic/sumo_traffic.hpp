@@ -185,6 +185,16 @@ SumoTrafficConfig effectiveConfig(const SumoTrafficConfig& config);
 /// the backend, timeouts, GUI or output folder): the key of its traces.
 std::string trafficKey(const SumoTrafficConfig& config);
 
+/// One input file of a scenario and the FNV-1a 64 digest of its bytes (of none if unreadable).
+struct InputDigest {
+  std::string file;  ///< absolute path
+  std::uint64_t fnv1a64 = 0;
+  std::string hex() const;  ///< 16 hex digits
+};
+/// The files a SUMO configuration reads, with digests: its .sumocfg and the net, route and
+/// additional files that names, then the configuration's own net, route and additional files.
+std::vector<InputDigest> scenarioDigests(const SumoConfig& config);
+
 /// Makes a SUMO net from an OpenStreetMap extract with netconvert (argument vector, no
 /// shell): passenger roads, ramps and traffic lights guessed, junctions joined, isolated
 /// edges removed (docs/sumo.md). Writes `net_file` (.net.xml or .net.xml.gz); its log goes

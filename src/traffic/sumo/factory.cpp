@@ -22,20 +22,30 @@ SumoTrafficConfig effectiveConfig(const SumoTrafficConfig& config) {
   return c;
 }
 
-std::string trafficKey(const SumoTrafficConfig& config) {
-  config::Json j;
-  j["format"] = "uabs-traffic-key-1";
-  config::Json files = config::Json::array();
-  for (const auto& f : sumo_detail::scenarioInputs(config.sumo)) {
+std::string InputDigest::hex() const {
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(fnv1a64));
+  return out;
+}
+
+std::vector<InputDigest> scenarioDigests(const SumoConfig& config) {
+  std::vector<InputDigest> out;
+  for (const auto& f : sumo_detail::scenarioInputs(config)) {
     std::string bytes;
     try {
       bytes = readFile(f);
     } catch (const IoError&) {
     }
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
-    files.push_back(fs::path(f).filename().string() + ":" + hex);
+    out.push_back({f, fnv1a64(bytes)});
   }
+  return out;
+}
+
+std::string trafficKey(const SumoTrafficConfig& config) {
+  config::Json j;
+  j["format"] = "uabs-traffic-key-1";
+  config::Json files = config::Json::array();
+  for (const auto& d : scenarioDigests(config.sumo)) files.push_back(fs::path(d.file).filename().string() + ":" + d.hex());
   j["files"] = files;
   j["output_additionals"] = config::Writer::write(config.sumo.output_additionals);
   j["step_length_s"] = config.sumo.step_length_s;

@@ -426,6 +426,7 @@ LiveFacts SumoTraffic::facts() const {
   f.arguments = impl_->args;
   f.port = port();
   f.server_pid = serverPid();
+  f.backend = impl_->cfg.sumo.backend == SumoBackend::Embedded ? "embedded" : "traci";
   return f;
 }
 
