@@ -213,6 +213,46 @@ def winners(rows):
     return best
 
 
+def read_rows(study):
+    path = os.path.join(study, "trials.jsonl")
+    if not os.path.exists(path):
+        fail(f"{path}: no scored trials (run --collect first)")
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def tuned_keys(space, learner, keys):
+    """The keys of a trial that the learner's space draws or its fixed set names."""
+    spec = space["learners"][learner]
+    names = list(spec.get("set", {})) + list(spec.get("space", {}))
+    return {k: keys[k] for k in names if k in keys}
+
+
+def table(space, rows):
+    """Markdown: per learner the trials scored and the best, median and worst scores, the
+    best trial and its settings."""
+    out = ["| learner | trials scored | best | median | worst | best trial: its settings |",
+           "| --- | ---: | ---: | ---: | ---: | --- |"]
+    for learner in space["learners"]:
+        scores = sorted(r["score"] for r in rows if r["learner"] == learner and r["score"] is not None)
+        if not scores:
+            out.append(f"| {learner} | 0 | | | | |")
+            continue
+        best = max((r for r in rows if r["learner"] == learner and r["score"] is not None), key=lambda r: r["score"])
+        med = scores[len(scores) // 2] if len(scores) % 2 else (scores[len(scores) // 2 - 1] + scores[len(scores) // 2]) / 2
+        keys = ", ".join(f"`{k}={json.dumps(v)}`" for k, v in tuned_keys(space, learner, best["keys"]).items())
+        out.append(f"| {learner} | {len(scores)} | {scores[-1]:.1f} | {med:.1f} | {scores[0]:.1f} | {best['trial']}: {keys} |")
+    return "\n".join(out)
+
+
+def winner_set(space, rows, learner):
+    """The --set options of a learner's best trial (its space's keys and fixed set)."""
+    best = winners(rows).get(learner)
+    if best is None:
+        fail(f"no scored trial of {learner}")
+    return [f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in tuned_keys(space, learner, best["keys"]).items()]
+
+
 def trial_seconds(folder):
     """Wall seconds of a finished trial (its timing.json), or None."""
     try:
@@ -267,6 +307,8 @@ def main():
     mode.add_argument("--local", action="store_true", help="run the unfinished trials here, one after another")
     mode.add_argument("--collect", action="store_true", help="score the finished trials, write trials.jsonl, winners.json")
     mode.add_argument("--status", action="store_true")
+    mode.add_argument("--table", action="store_true", help="print the scored trials (trials.jsonl) as a Markdown table")
+    mode.add_argument("--winner-set", metavar="LEARNER", help="print the --set options of LEARNER's best trial, one a line")
     ap.add_argument("--limit", type=int, help="run or submit at most this many unfinished trials")
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "uabs"))
     argv = sys.argv[1:]
@@ -274,6 +316,10 @@ def main():
     a = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
     a.sbatch = extra
     space = load_space(a.space)
+    if a.table or a.winner_set:  # read-only: the study folder may be a copy (docs/results/tune/<space>)
+        rows = read_rows(a.study)
+        print(table(space, rows) if a.table else "\n".join(winner_set(space, rows, a.winner_set)))
+        return
     trials_k = a.trials if a.trials is not None else space.get("trials", 24)
     if trials_k < 1:
         fail("--trials must be at least 1")

@@ -119,6 +119,19 @@ PY
 "$UABS" experiment "$first/config.json" --out "$work/local" >"$work/local.out" 2>&1 || fail "local run"
 /usr/bin/python3 "$ROOT/tools/compare_summaries.py" "$work/local" "$first/run" || fail "the Slurm trial differs from a local run"
 
+# 4b. The table and the winner's --set options read trials.jsonl: one row per learner, and
+#     the winner's options are its drawn keys.
+"${TUNE[@]}" "$work/space.json" --study "$work/study" --table >"$work/table.md" || fail "--table"
+[ "$(grep -c '^| \(transfer\|comps\) |' "$work/table.md")" = 2 ] || fail "table: $(cat "$work/table.md")"
+"${TUNE[@]}" "$work/space.json" --study "$work/study" --winner-set comps >"$work/winner.txt" || fail "--winner-set"
+/usr/bin/python3 - "$work/study" "$work/winner.txt" <<'PY' || fail "--winner-set is not the winner's keys"
+import json, os, sys
+w = json.load(open(os.path.join(sys.argv[1], "winners.json")))["comps"]["keys"]
+for line in open(sys.argv[2]):
+    k, v = line.rstrip("\n").split("=", 1)
+    assert k in w and (v == w[k] if isinstance(w[k], str) else json.loads(v) == w[k]), (k, v, w.get(k))
+PY
+
 # 5. A changed space is refused on the same study.
 sed 's/"seed": 5/"seed": 6/' "$work/space.json" >"$work/space2.json"
 if "${TUNE[@]}" "$work/space2.json" --study "$work/study" --seeds 100 --status >"$work/changed.out" 2>&1; then

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Issue 19's evaluation with the tuned settings: seeds 0-9 of each cell, every learner with
+# the settings of its best trial (tools/tune.py --winner-set over docs/results/tune/<space>),
+# the references beside them, held-out evaluation on (heldout.tasks = 5):
+#   bash tools/tune/tuned_runs.sh OUT [CELL...]     (default: toy urban urban-bologna urban-conflicting)
+# The toy cell takes the toy study's winners, the three urban cells the urban study's (the
+# settings are tuned on seeds 100-102 of the synthetic urban preset only; no cell's seeds 0-9
+# are seen by the tuning). OUT/<cell>/<learner>/ is a `uabs experiment` run folder per
+# learner, OUT/<cell>/references/ the hover, greedy, random and centroid runs. Resumable: a
+# finished folder (summary.json) is kept, an unfinished one resumes (uabs experiment resumes
+# pairs). UABS_BIN: the binary (default build/uabs). Each run prints its own progress and ETA.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+out="${1:?usage: tuned_runs.sh OUT [CELL...]}"
+shift
+cells=("$@")
+[ ${#cells[@]} -gt 0 ] || cells=(toy urban urban-bologna urban-conflicting)
+UABS_BIN="${UABS_BIN:-$ROOT/build/uabs}"
+LEARNERS=(conventional-reinforce transfer-reinforce comps-reinforce conventional-ppo transfer-ppo comps-ppo)
+common=(--seeds 10 --set heldout.tasks=5)
+
+run() {  # run FOLDER ARGS...: one experiment unless it finished
+  local folder="$1"; shift
+  [ -f "$folder/summary.json" ] && { echo "tuned_runs: $folder done"; return 0; }
+  mkdir -p "$(dirname "$folder")"
+  echo "tuned_runs: $folder"
+  "$UABS_BIN" experiment "$@" --out "$folder"
+}
+
+for cell in "${cells[@]}"; do
+  space=urban
+  [ "$cell" = toy ] && space=toy
+  spec="$ROOT/tools/tune/$space.json"
+  for learner in "${LEARNERS[@]}"; do
+    method="${learner%%-*}"
+    sets=()
+    while IFS= read -r kv; do sets+=(--set "$kv"); done \
+      < <(/usr/bin/python3 "$ROOT/tools/tune.py" "$spec" --study "$ROOT/docs/results/tune/$space" --winner-set "$learner")
+    run "$out/$cell/$learner" "$cell" --methods "$method" "${common[@]}" "${sets[@]}"
+  done
+  run "$out/$cell/references" "$cell" --methods hover greedy random centroid "${common[@]}"
+done
+echo "tuned_runs: every cell done"
