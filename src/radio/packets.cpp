@@ -23,7 +23,7 @@ void PacketScheduler::draw(std::size_t n, Rng& rng, std::vector<std::uint8_t>& m
   for (std::size_t g = 0; g < n; ++g) made[g] = (p_msg_ >= 1.0 || rng.bernoulli(p_msg_)) ? 1 : 0;
 }
 
-void PacketScheduler::receive(const std::vector<std::uint8_t>& eligible, Rng& rng, PacketStep& out) {
+void PacketScheduler::receive(const std::vector<std::uint8_t>& eligible, int c_max, Rng& rng, PacketStep& out) {
   const std::size_t n = eligible.size();
   if (out.made.size() != n) throw Error("packet scheduler: packets and eligibility flags differ in size");
   out.received.assign(n, 0);
@@ -31,7 +31,7 @@ void PacketScheduler::receive(const std::vector<std::uint8_t>& eligible, Rng& rn
   for (std::size_t g = 0; g < n; ++g)
     if (out.made[g] && eligible[g]) candidates_.push_back(static_cast<int>(g));  // r_g = 1
   out.deliverable = static_cast<int>(candidates_.size());
-  const int k = std::min(c_max_, out.deliverable);  // eq. (3)
+  const int k = std::min(c_max, out.deliverable);  // eq. (3)
   // A uniformly random subset of size k: partial Fisher-Yates over the candidates.
   if (k < out.deliverable) {
     for (int j = 0; j < k; ++j) {

@@ -216,6 +216,12 @@ class Reader {
   std::set<std::string> known_;
 };
 
+/// True in a struct's fields() when it is being read: a field declared only under
+/// `if constexpr (kReading<V>)` is accepted on input but never written or described (a key
+/// kept readable for configurations stored by earlier versions).
+template <class V>
+inline constexpr bool kReading = std::is_same_v<V, Reader>;
+
 /// Writes a struct's fields (defaults included) as a JSON object, in declaration order.
 class Writer {
  public:

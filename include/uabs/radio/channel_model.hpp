@@ -29,6 +29,7 @@ struct LinkSample {
   bool los = false;  ///< the LoS draw (in Mean mode: p_los >= 0.5, for information only)
   double path_loss_db = 0.0;
   double snr_db = 0.0;
+  double sinr_db = 0.0;  ///< with the other UABS of a co-channel fleet as interferers; = snr_db otherwise (set by the env)
   bool covered = false;  ///< eq. (1)
 };
 

@@ -36,7 +36,9 @@ class PacketScheduler {
   /// Given out.made, picks which packets of the GUEs with eligible[g] = 1 the UABS
   /// receives (eq. (3)): at most C_max, a uniformly random subset (uniformInt draws only
   /// when more are deliverable). Fills received, deliverable and received_count.
-  void receive(const std::vector<std::uint8_t>& eligible, Rng& rng, PacketStep& out);
+  void receive(const std::vector<std::uint8_t>& eligible, Rng& rng, PacketStep& out) { receive(eligible, c_max_, rng, out); }
+  /// The same for a receiver whose C_max is `c_max` (a UABS of a fleet).
+  void receive(const std::vector<std::uint8_t>& eligible, int c_max, Rng& rng, PacketStep& out);
 
   double pMsg() const noexcept { return p_msg_; }
   int cMax() const noexcept { return c_max_; }
