@@ -12,14 +12,27 @@ FleetEnv::FleetEnv(const TaskParams& params, traffic::TrafficSource& traffic)
       channel_(radio::makeChannelModel(params.radio)),
       scheduler_(params.p_msg, params.c_max) {
   if (!params_.area.valid()) throw Error("task: the operating area is empty");
-  const UabsConfig& u = params_.uabs;
-  if (u.count < 1) throw Error("task: the fleet needs at least one UABS");
-  if (!u.other_starts.empty() && u.other_starts.size() + 1 != static_cast<std::size_t>(u.count))
-    throw Error("task: uabs.other_starts needs U - 1 = " + std::to_string(u.count - 1) + " entries or none");
-  starts_ = u.startPositions();
+  const FleetConfig& f = params_.fleet;
+  if (f.size < 1) throw Error("fleet.size: the fleet needs at least one UABS");
+  if (f.starts.size() + 1 != static_cast<std::size_t>(f.size))
+    throw Error("fleet.starts: U = " + std::to_string(f.size) + " needs the starts of UABS 1..U-1 (" +
+                std::to_string(f.size - 1) + ", drawn per task by tasks::placeFleet or given), not " +
+                std::to_string(f.starts.size()));
+  if (!f.c_max.empty() && f.c_max.size() != static_cast<std::size_t>(f.size))
+    throw Error("fleet.c_max: needs U = " + std::to_string(f.size) + " entries or none");
+  const AssociationRule* rule = findAssociation(f.association);
+  if (rule == nullptr)
+    throw Error("fleet.association: unknown rule \"" + f.association + "\" (one of: " + associationNames() + ")");
+  associate_ = rule->associate;
+  starts_.push_back(params_.uabs.startPosition());
+  for (const auto& s : f.starts) starts_.emplace_back(s[0], s[1]);
+  for (int u = 0; u < f.size; ++u) c_max_.push_back(f.cMaxOf(u, params_.c_max));
   if (!params_.area.contains(starts_[0])) throw Error("task: the UABS start lies outside the area");
   for (std::size_t k = 1; k < starts_.size(); ++k)
-    if (!params_.area.contains(starts_[k])) throw Error("task: the start of UABS " + std::to_string(k) + " lies outside the area");
+    if (!params_.area.contains(starts_[k]))
+      throw Error("fleet.starts: the start of UABS " + std::to_string(k) + " lies outside the area");
+  if (const std::string problem = separationProblem(starts_, f.min_separation); !problem.empty())
+    throw Error("fleet.starts: " + problem);
   params_.radio.resolve();
   obs_.resize(starts_.size());
   for (std::size_t k = 0; k < obs_.size(); ++k) {
@@ -28,18 +41,18 @@ FleetEnv::FleetEnv(const TaskParams& params, traffic::TrafficSource& traffic)
     obs_[k].agent = static_cast<int>(k);
     obs_[k].others.resize(obs_.size() - 1);
   }
-  resetWorld(world_, starts_, 0);
+  resetWorld(world_, starts_, c_max_, 0);
 }
 
 void FleetEnv::reset(std::uint64_t env_seed, std::uint64_t traffic_seed) {
-  resetWorld(world_, starts_, env_seed);
+  resetWorld(world_, starts_, c_max_, env_seed);
   traffic_.reset(traffic_seed);
   refreshObservations();
 }
 
 void FleetEnv::step(std::span<const int> actions) {
   if (done()) throw Error("UABS environment: step() after the episode ended");
-  stepWorld(world_, actions, WorldModel{params_, *channel_, scheduler_}, traffic_);
+  stepWorld(world_, actions, WorldModel{params_, *channel_, scheduler_, associate_}, traffic_);
   refreshObservations();
 }
 

@@ -5,6 +5,8 @@
 #include <tuple>
 #include <vector>
 
+#include "uabs/core/error.hpp"
+
 namespace uabs::env {
 
 namespace {
@@ -17,8 +19,9 @@ double scaled(double v, double lo, double extent) {  // [lo, lo + extent] -> [-1
 }
 }  // namespace
 
-PositionsEncoder::PositionsEncoder(EncoderConfig config) : config_(config) {
-  dim_ = 3 * config_.max_users + (config_.uabs_position ? 2 : 0) + (config_.time_fraction ? 1 : 0);
+PositionsEncoder::PositionsEncoder(EncoderConfig config, int fleet_size)
+    : config_(config), others_(config.other_uabs && fleet_size > 1 ? fleet_size - 1 : 0) {
+  dim_ = 3 * config_.max_users + (config_.uabs_position ? 2 : 0) + (config_.time_fraction ? 1 : 0) + 2 * others_;
 }
 
 void PositionsEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -56,18 +59,44 @@ void PositionsEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> 
     out[k++] = scaled(s.uabs.y(), a.y_min, a.height());
   }
   if (config_.time_fraction) out[k++] = s.horizon > 0 ? static_cast<double>(s.t) / s.horizon : 0.0;
+  if (others_ > 0 && static_cast<int>(s.others.size()) != others_)
+    throw Error("positions encoder: made for " + std::to_string(others_) + " other UABS, the state has " +
+                std::to_string(s.others.size()));
+  for (int j = 0; j < others_; ++j) {
+    const Vec2& o = s.others[static_cast<std::size_t>(j)];
+    out[k++] = scaled(o.x(), a.x_min, a.width());
+    out[k++] = scaled(o.y(), a.y_min, a.height());
+  }
 }
 
 std::string PositionsEncoder::describe() const {
   std::string s = "positions " + std::to_string(config_.max_users) + " nearest";
   if (config_.uabs_position) s += " +uabs_xy";
   if (config_.time_fraction) s += " +t/T";
+  if (others_ > 0) s += " +" + std::to_string(others_) + " other uabs_xy";
   return s + " (" + std::to_string(dim_) + " features)";
 }
 
-GridEncoder::GridEncoder(EncoderConfig config) : config_(config) {
+GridEncoder::GridEncoder(EncoderConfig config, int fleet_size)
+    : config_(config), others_(config.other_uabs && fleet_size > 1) {
   const int cells = config_.cells_x * config_.cells_y;
-  dim_ = cells + (config_.uabs_position ? 2 : 0) + (config_.uabs_cell ? cells : 0) + (config_.time_fraction ? 1 : 0);
+  dim_ = cells + (config_.uabs_position ? 2 : 0) + (config_.uabs_cell ? cells : 0) + (config_.time_fraction ? 1 : 0) +
+         (others_ ? cells : 0);
+}
+
+// The cell of a point: absolute cells of the area, or (relative) [-W, W] x [-H, H] around the UABS.
+int GridEncoder::cellOf(const Vec2& p, const Observation& s) const {
+  const Area& a = *s.area;
+  double ux = 0.0;
+  double uy = 0.0;
+  if (config_.kind == EncoderKind::OccupancyGrid) {
+    ux = (p.x() - a.x_min) / a.width();
+    uy = (p.y() - a.y_min) / a.height();
+  } else {
+    ux = 0.5 + 0.5 * (p.x() - s.uabs.x()) / a.width();
+    uy = 0.5 + 0.5 * (p.y() - s.uabs.y()) / a.height();
+  }
+  return cellIndex(uy, config_.cells_y) * config_.cells_x + cellIndex(ux, config_.cells_x);
 }
 
 void GridEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) const {
@@ -77,20 +106,8 @@ void GridEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) 
   const int cells = nx * ny;
   out.setZero();
   auto grid = out.head(cells);
-  if (s.vehicles != nullptr) {
-    for (const auto& v : *s.vehicles) {
-      double ux = 0.0;
-      double uy = 0.0;
-      if (config_.kind == EncoderKind::OccupancyGrid) {
-        ux = (v.position.x() - a.x_min) / a.width();
-        uy = (v.position.y() - a.y_min) / a.height();
-      } else {  // relative: [-W, W] x [-H, H] around the UABS
-        ux = 0.5 + 0.5 * (v.position.x() - s.uabs.x()) / a.width();
-        uy = 0.5 + 0.5 * (v.position.y() - s.uabs.y()) / a.height();
-      }
-      grid[cellIndex(uy, ny) * nx + cellIndex(ux, nx)] += 1.0;
-    }
-  }
+  if (s.vehicles != nullptr)
+    for (const auto& v : *s.vehicles) grid[cellOf(v.position, s)] += 1.0;
   grid = grid.array().log1p();
   Eigen::Index k = cells;
   const double px = (s.uabs.x() - a.x_min) / a.width();
@@ -104,6 +121,11 @@ void GridEncoder::encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) 
     k += cells;
   }
   if (config_.time_fraction) out[k++] = s.horizon > 0 ? static_cast<double>(s.t) / s.horizon : 0.0;
+  if (others_) {
+    auto others = out.segment(k, cells);
+    for (const Vec2& o : s.others) others[cellOf(o, s)] += 1.0;
+    others = others.array().log1p();
+  }
 }
 
 std::string GridEncoder::describe() const {
@@ -112,12 +134,13 @@ std::string GridEncoder::describe() const {
   if (config_.uabs_position) s += " +uabs_xy";
   if (config_.uabs_cell) s += " +uabs_cell";
   if (config_.time_fraction) s += " +t/T";
+  if (others_) s += " +other uabs grid";
   return s + " (" + std::to_string(dim_) + " features)";
 }
 
-std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config) {
-  if (config.kind == EncoderKind::Positions) return std::make_unique<PositionsEncoder>(config);
-  return std::make_unique<GridEncoder>(config);
+std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config, int fleet_size) {
+  if (config.kind == EncoderKind::Positions) return std::make_unique<PositionsEncoder>(config, fleet_size);
+  return std::make_unique<GridEncoder>(config, fleet_size);
 }
 
 }  // namespace uabs::env

@@ -8,8 +8,8 @@ namespace uabs::env {
 
 namespace {
 const TaskParams& oneUabs(const TaskParams& params) {
-  if (params.uabs.count != 1)
-    throw Error("task: uabs.count = " + std::to_string(params.uabs.count) +
+  if (params.fleet.size != 1)
+    throw Error("fleet.size = " + std::to_string(params.fleet.size) +
                 " but this environment flies one UABS (a fleet needs env::FleetEnv)");
   return params;
 }

@@ -18,14 +18,15 @@ using namespace uabs::env;
 TaskParams twoUabs(int horizon) {
   TaskParams p = fleet_test::fleetParams(horizon);
   p.c_max = 2;
-  p.uabs.count = 2;
-  p.uabs.other_starts = {{100.0, 100.0}};
+  p.fleet.size = 2;
+  p.fleet.starts = {{100.0, 100.0}};
   return p;
 }
 
 TEST(FleetEnv, TwoUabsShareOneTrafficStepAndNeverServeAUserTwice) {
   const int T = 800;
-  const TaskParams p = twoUabs(T);
+  TaskParams p = twoUabs(T);
+  p.fleet.min_separation = 0.0;  // every move as eq. (2) says (the separation rule: test_fleet_model.cpp)
   traffic::ScriptedTraffic scripted(fleet_test::randomGues(11, 30, p.area, T / 2));
   fleet_test::CountingTraffic traffic(scripted);
   FleetEnv env(p, traffic);
@@ -71,7 +72,7 @@ TEST(FleetEnv, TwoUabsShareOneTrafficStepAndNeverServeAUserTwice) {
   EXPECT_GT(fleet, 0);
 }
 
-// The draws of a fleet come from the env seed alone (docs/model.md, "Several UABS"): the
+// The draws of a fleet come from the env seed alone (docs/model.md, "Fleet"): the
 // same seeds give the same world step for step, another env seed other LoS and packets.
 TEST(FleetEnv, SameSeedsSameFleetEpisode) {
   const int T = 300;
@@ -158,9 +159,9 @@ TEST(Association, NearerUabsServesUnderMeanLos) {
   p.radio.los_mode = radio::LosMode::Mean;
   p.c_max = 10;
   p.p_msg = 1.0;
-  p.uabs.count = 2;
+  p.fleet.size = 2;
   p.uabs.start = {200.0, 200.0};
-  p.uabs.other_starts = {{300.0, 200.0}};
+  p.fleet.starts = {{300.0, 200.0}};
   StillTraffic traffic({{0, {220.0, 200.0}}, {1, {250.0, 200.0}}, {2, {270.0, 210.0}}});
   FleetEnv env(p, traffic);
   env.reset(0, 0);
@@ -233,8 +234,8 @@ TEST(FleetEpisode, OneExperiencePerUabsWithTheFleetsCounts) {
 
 TEST(FleetEnv, ObservationsCarryTheAgentAndTheOthers) {
   TaskParams p = twoUabs(10);
-  p.uabs.count = 3;
-  p.uabs.other_starts = {{100.0, 100.0}, {500.0, 300.0}};
+  p.fleet.size = 3;
+  p.fleet.starts = {{100.0, 100.0}, {500.0, 300.0}};
   StillTraffic traffic(traffic::VehicleFrame{});
   FleetEnv env(p, traffic);
   env.reset(0, 0);
@@ -250,36 +251,77 @@ TEST(FleetEnv, StartsAndCountAreChecked) {
   StillTraffic traffic(traffic::VehicleFrame{});
   TaskParams p = twoUabs(10);
   EXPECT_THROW(UabsEnv(p, traffic), Error);  // the one-UABS env refuses a fleet
-  p.uabs.other_starts = {{700.0, 100.0}};
+  p.fleet.starts = {{700.0, 100.0}};
   EXPECT_THROW(FleetEnv(p, traffic), Error);  // outside the area
-  p.uabs.other_starts = {{1.0, 1.0}, {2.0, 2.0}};
+  p.fleet.starts = {{1.0, 1.0}, {2.0, 2.0}};
   EXPECT_THROW(FleetEnv(p, traffic), Error);  // U - 1 = 1 entries needed
-  p.uabs.other_starts.clear();
-  FleetEnv together(p, traffic);  // no other starts: everyone at start
-  together.reset(0, 0);
-  EXPECT_EQ(together.agent(1).position, Vec2(300.0, 200.0));
+  p.fleet.starts.clear();
+  EXPECT_THROW(FleetEnv(p, traffic), Error);  // none: the tasks layer draws them, the env does not guess
+  p.fleet.starts = {{305.0, 200.0}};
+  EXPECT_THROW(FleetEnv(p, traffic), Error);  // 5 m from UABS 0, closer than min_separation = 10 m
+  p.fleet.min_separation = 5.0;
+  FleetEnv close(p, traffic);  // exactly min_separation apart is allowed
+  close.reset(0, 0);
+  EXPECT_EQ(close.agent(1).position, Vec2(305.0, 200.0));
+  p.fleet.c_max = {1, 2, 3};
+  EXPECT_THROW(FleetEnv(p, traffic), Error);  // one C_max per UABS
+  p.fleet.c_max = {1, 4};
+  FleetEnv own(p, traffic);
+  own.reset(0, 0);
+  EXPECT_EQ(own.agent(0).c_max, 1);
+  EXPECT_EQ(own.agent(1).c_max, 4);
+  p.fleet.c_max.clear();
+  p.fleet.association = "loudest";
+  EXPECT_THROW(FleetEnv(p, traffic), Error);
 }
 
-TEST(FleetConfig, CountAndOtherStartsAreReadAndValidated) {
+TEST(FleetConfig, FleetKeysAreReadAndValidated) {
   auto err = [](const char* text) -> std::string {
-    TaskParams p = fleet_test::fleetParams(10);
+    FleetConfig f;
     try {
-      config::readConfig(config::Json::parse(text), p, "task.json", "task");
+      config::readConfig(config::Json::parse(text), f, "run.json", "fleet");
     } catch (const ConfigError& e) {
       return e.what();
     }
     return "";
   };
-  EXPECT_EQ(err(R"({"uabs": {"count": 2, "other_starts": [[10, 20]]}})"), "");
-  EXPECT_NE(err(R"({"uabs": {"count": 3, "other_starts": [[10, 20]]}})").find("task.uabs.other_starts"),
-            std::string::npos);
-  EXPECT_NE(err(R"({"uabs": {"count": 2, "other_starts": [[10, 900]]}})").find("other_starts[0] lies outside"),
-            std::string::npos);
-  EXPECT_NE(err(R"({"uabs": {"count": 0}})").find("task.uabs.count"), std::string::npos);
-  // The defaults are the one UABS at `start`.
-  const TaskParams d;
-  EXPECT_EQ(d.uabs.count, 1);
-  EXPECT_EQ(d.uabs.startPositions(), (std::vector<Vec2>{d.uabs.startPosition()}));
+  EXPECT_EQ(err(R"({"size": 2, "starts": [[10, 20]], "c_max": [3, 4], "association": "nearest",
+                    "channel": "co_channel", "min_separation": 50})"),
+            "");
+  EXPECT_NE(err(R"({"size": 3, "starts": [[10, 20]]})").find("fleet.starts"), std::string::npos);
+  EXPECT_NE(err(R"({"size": 2, "c_max": [3]})").find("fleet.c_max"), std::string::npos);
+  EXPECT_NE(err(R"({"association": "loudest"})").find("best_snr, nearest"), std::string::npos);
+  EXPECT_NE(err(R"({"channel": "shared"})").find("orthogonal, co_channel"), std::string::npos);
+  EXPECT_NE(err(R"({"size": 0})").find("fleet.size"), std::string::npos);
+  EXPECT_NE(err(R"({"min_separation": -1})").find("fleet.min_separation"), std::string::npos);
+  const FleetConfig d;  // the defaults: the paper's one UABS
+  EXPECT_EQ(d.size, 1);
+  EXPECT_EQ(d.association, "best_snr");
+  EXPECT_EQ(d.channel, FleetChannel::Orthogonal);
+  EXPECT_EQ(d.cMaxOf(0, 7), 7);
+}
+
+// task.uabs.count and other_starts were the fleet's keys before the fleet section: a stored
+// configuration has them at 1 and [], which is read (and never written again); any other
+// value names the new key.
+TEST(FleetConfig, TheOldTaskKeysAreReadAtTheirOneUabsValuesOnly) {
+  auto err = [](const char* text) -> std::string {
+    TaskParams p = fleet_test::fleetParams(10);
+    try {
+      config::readConfig(config::Json::parse(text), p, "service.json", "config.task");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(err(R"({"uabs": {"count": 1, "other_starts": []}})"), "");
+  EXPECT_NE(err(R"({"uabs": {"count": 2}})").find("config.task.uabs.count: is now fleet.size"), std::string::npos);
+  EXPECT_NE(err(R"({"uabs": {"other_starts": [[1, 2]]}})").find("is now fleet.starts"), std::string::npos);
+  const config::Json written = config::toJson(TaskParams{});
+  EXPECT_FALSE(written["uabs"].contains("count"));
+  EXPECT_FALSE(written["uabs"].contains("other_starts"));
+  EXPECT_FALSE(written.contains("fleet"));  // the fleet is the configuration's own section
+  for (const auto& row : config::describe<TaskParams>()) EXPECT_EQ(row.key.find("count"), std::string::npos) << row.key;
 }
 
 }  // namespace

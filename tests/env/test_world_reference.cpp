@@ -155,3 +155,30 @@ TEST(WorldStep, FleetOfOneEqualsTheSingleUabsStep) {
 }
 
 }  // namespace
+
+namespace {
+
+// With one UABS every fleet choice collapses to the paper: either association rule serves
+// every covered user, co-channel has no interferer, the separation nobody to keep from.
+TEST(WorldStep, OneUabsEqualsTheSingleUabsStepUnderEveryFleetChoice) {
+  const int T = 1000;
+  for (const char* rule : {"best_snr", "nearest"})
+    for (const auto channel : {FleetChannel::Orthogonal, FleetChannel::CoChannel}) {
+      SCOPED_TRACE(std::string(rule) + " " + config::enumName(channel));
+      TaskParams p = fleet_test::fleetParams(T);
+      p.fleet.association = rule;
+      p.fleet.channel = channel;
+      p.fleet.min_separation = 1000.0;
+      p.fleet.c_max = {p.c_max};
+      const auto gues = fleet_test::randomGues(23, 30, p.area, T / 2);
+      traffic::ScriptedTraffic ref_traffic(gues), env_traffic(gues);
+      ReferenceEnv ref(p, ref_traffic);
+      UabsEnv env(p, env_traffic);
+      ref.reset(8, 0);
+      env.reset(8, 0);
+      EXPECT_GT(compareEpisode(ref, env.fleet(), [&](int a) { return env.step(a); }, randomActions(31, T)), 100);
+      EXPECT_EQ(env.fleet().separationHovers(), 0);
+    }
+}
+
+}  // namespace

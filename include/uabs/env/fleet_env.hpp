@@ -1,6 +1,6 @@
 #pragma once
 /// \file fleet_env.hpp
-/// The UABS task for a fleet of U = task.uabs.count UABS over one traffic source: the
+/// The UABS task for a fleet of U = fleet.size UABS over one traffic source: the
 /// world step of world.hpp behind an environment's interface, one Observation per UABS.
 /// UabsEnv (uabs_env.hpp) is this for U = 1.
 ///
@@ -24,7 +24,9 @@ namespace uabs::env {
 
 class FleetEnv {
  public:
-  /// `traffic` must outlive the environment. The channel model is task.radio.model's.
+  /// `traffic` must outlive the environment. The channel model is task.radio.model's; the
+  /// fleet is params.fleet, whose `starts` must hold UABS 1..U-1's (tasks::placeFleet draws
+  /// them per task), at least fleet.min_separation apart and from task.uabs.start.
   FleetEnv(const TaskParams& params, traffic::TrafficSource& traffic);
   FleetEnv(const FleetEnv&) = delete;  // the observations point into the env
   FleetEnv& operator=(const FleetEnv&) = delete;
@@ -46,6 +48,10 @@ class FleetEnv {
   const AgentState& agent(int u) const { return world_.agents[static_cast<std::size_t>(u)]; }
   /// r_u[t-1]: what UABS u received at the last step.
   int reward(int u) const { return agent(u).packets.received_count; }
+  /// sum_u r_u[t-1]: the fleet's packets at the last step.
+  int fleetReward() const noexcept { return fleetPackets(world_); }
+  /// Moves of the last step that became hover to keep fleet.min_separation.
+  int separationHovers() const noexcept { return world_.separation_hovers; }
   const WorldState& state() const noexcept { return world_; }
 
   const TaskParams& params() const noexcept { return params_; }
@@ -60,7 +66,9 @@ class FleetEnv {
   traffic::TrafficSource& traffic_;
   std::unique_ptr<const radio::ChannelModel> channel_;
   radio::PacketScheduler scheduler_;
+  AssociateFn associate_ = associateBestSnr;
   std::vector<Vec2> starts_;
+  std::vector<int> c_max_;
   WorldState world_;
   std::vector<Observation> obs_;
 };

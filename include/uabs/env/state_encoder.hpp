@@ -14,8 +14,11 @@
 ///    max_users entries (x, y, present), nearest to the UABS first (ties by position,
 ///    then by id), absent entries all zeros, GUEs beyond max_users dropped.
 /// Optional extra features: the UABS position scaled to [-1, 1]^2; a one-hot grid of the
-/// UABS cell (occupancy_grid only); the elapsed fraction t / T.
-/// Layout: [cells or 3 * max_users entries][uabs x, y][uabs cell][t / T].
+/// UABS cell (occupancy_grid only); the elapsed fraction t / T; in a fleet (U > 1) the
+/// other UABS (other_uabs): grids, a second grid of log(1 + other UABS in the cell) in the
+/// same cells; positions, the U - 1 others' positions scaled to [-1, 1]^2 in index order.
+/// Layout: [cells or 3 * max_users entries][uabs x, y][uabs cell][t / T][other UABS].
+/// For U = 1 every encoder is what it was before the fleet.
 
 #include <Eigen/Core>
 #include <memory>
@@ -36,6 +39,7 @@ struct EncoderConfig {
   bool uabs_position = true;
   bool uabs_cell = false;
   bool time_fraction = false;
+  bool other_uabs = true;
 
   template <class V>
   void fields(V& v) {
@@ -51,6 +55,9 @@ struct EncoderConfig {
     v("uabs_position", uabs_position, any(), "append the UABS position scaled to [-1, 1]^2");
     v("uabs_cell", uabs_cell, any(), "append a one-hot grid of the UABS cell (occupancy_grid only)");
     v("time_fraction", time_fraction, any(), "append t / T (not part of the paper's state)");
+    v("other_uabs", other_uabs, any(),
+      "fleet.size > 1: append the other UABS (grids: a grid of their counts; positions: their positions); U = 1: "
+      "nothing");
   }
   template <class R>
   void validate(const R& r) const {
@@ -71,31 +78,38 @@ class StateEncoder {
 /// The positions encoder described above.
 class PositionsEncoder final : public StateEncoder {
  public:
-  explicit PositionsEncoder(EncoderConfig config);
+  /// `fleet_size` = U: the others' 2 (U - 1) features when config.other_uabs.
+  explicit PositionsEncoder(EncoderConfig config, int fleet_size = 1);
   int dim() const override { return dim_; }
   void encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::string describe() const override;
 
  private:
   EncoderConfig config_;
+  int others_;  ///< U - 1 other UABS encoded (0: none)
   int dim_;
 };
 
 /// The grid encoders described above.
 class GridEncoder final : public StateEncoder {
  public:
-  explicit GridEncoder(EncoderConfig config);
+  /// `fleet_size` = U: a grid of the others when U > 1 and config.other_uabs.
+  explicit GridEncoder(EncoderConfig config, int fleet_size = 1);
   int dim() const override { return dim_; }
   void encode(const Observation& s, Eigen::Ref<Eigen::VectorXd> out) const override;
   std::string describe() const override;
   const EncoderConfig& config() const noexcept { return config_; }
 
  private:
+  int cellOf(const Vec2& p, const Observation& s) const;
+
   EncoderConfig config_;
+  bool others_;  ///< a grid of the other UABS
   int dim_;
 };
 
-std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config);
+/// The encoder of `config` for a fleet of `fleet_size` UABS (1: the paper's one).
+std::unique_ptr<StateEncoder> makeEncoder(const EncoderConfig& config, int fleet_size = 1);
 
 }  // namespace uabs::env
 

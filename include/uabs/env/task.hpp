@@ -12,44 +12,47 @@
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/geometry.hpp"
 #include "uabs/env/action.hpp"
+#include "uabs/env/fleet.hpp"
 #include "uabs/radio/channel.hpp"
 
 namespace uabs::env {
 
-/// The UABS: start position, altitude and speed; for a fleet (env::FleetEnv) the number
-/// U of UABS and the starts of UABS 1..U-1, all sharing altitude, speed and moves.
+/// The UABS: start position, altitude and speed (of every UABS of a fleet: altitude,
+/// speed and moves are shared; the fleet's own settings are env::FleetConfig, fleet.hpp).
 struct UabsConfig {
   std::array<double, 2> start{0.0, 0.0};  ///< p_u[0] [m] (of UABS 0 in a fleet)
   double altitude_m = 100.0;              ///< constant flight height above the GUE antennas
   double speed_mps = 20.0;                ///< v_u (Table I)
   DiagonalStep diagonal = DiagonalStep::UnitSpeed;
-  int count = 1;                                       ///< U (1: the paper)
-  std::vector<std::array<double, 2>> other_starts;     ///< p_u[0] of UABS 1..U-1; empty: all at `start`
+  /// Read, never written: `count` and `other_starts` were the fleet's keys before the
+  /// `fleet` section (fleet.size, fleet.starts). The stored configuration of a state
+  /// folder written then (service.json, live.json) has them at their one-UABS values, 1 and
+  /// []; those values are accepted so that such a folder restarts unchanged, any other
+  /// is an error that names the new key.
+  int legacy_count = 1;
+  std::vector<std::array<double, 2>> legacy_other_starts;
 
   Vec2 startPosition() const { return {start[0], start[1]}; }
-  /// p_u[0] of UABS 0..U-1.
-  std::vector<Vec2> startPositions() const {
-    std::vector<Vec2> out(static_cast<std::size_t>(count), startPosition());
-    for (std::size_t k = 0; k < other_starts.size() && k + 1 < out.size(); ++k)
-      out[k + 1] = Vec2(other_starts[k][0], other_starts[k][1]);
-    return out;
-  }
 
   template <class V>
   void fields(V& v) {
     using namespace uabs::config;
-    v("start", start, any(), "UABS start position p_u[0] = [x, y] [m], inside the area");
+    v("start", start, any(), "UABS start position p_u[0] = [x, y] [m], inside the area (of UABS 0 in a fleet)");
     v("altitude_m", altitude_m, between(1.0, 10000.0), "UABS altitude above the GUE antennas [m]");
     v("speed_mps", speed_mps, between(0.0, 1000.0), "UABS speed v_u [m/s] (Table I)");
     v("diagonal", diagonal, any(), "unit_speed: every move covers v_u dt; per_axis: diagonals cover sqrt(2) v_u dt");
-    v("count", count, between(1, 1000), "U: number of UABS (1: the paper; U > 1 only through env::FleetEnv so far)");
-    v("other_starts", other_starts, any(), "start positions [[x, y], ...] of UABS 1..U-1 [m]; [] = all at start");
+    if constexpr (config::kReading<V>) {
+      v("count", legacy_count, any(), "");
+      v("other_starts", legacy_other_starts, any(), "");
+    }
   }
   template <class R>
   void validate(const R& r) const {
-    if (!other_starts.empty() && other_starts.size() + 1 != static_cast<std::size_t>(count))
-      r.failField("other_starts", "has " + std::to_string(other_starts.size()) + " entries; U = " +
-                                      std::to_string(count) + " needs U - 1 (or none: every UABS starts at start)");
+    if (legacy_count != 1)
+      r.failField("count", "is now fleet.size (task.uabs.count is read only at 1, as stored state folders have it)");
+    if (!legacy_other_starts.empty())
+      r.failField("other_starts", "is now fleet.starts (task.uabs.other_starts is read only as [], as stored state "
+                                  "folders have it)");
   }
 };
 
@@ -62,6 +65,10 @@ struct TaskParams {
   double p_msg = 1.0;                  ///< probability that an active GUE makes a packet in a step
   UabsConfig uabs;
   radio::ChannelConfig radio;
+  /// The fleet (U, separation, starts of UABS 1..U-1, C_max per UABS, association,
+  /// channel): not a field of `task` but the configuration's `fleet` section, which
+  /// runner::taskParams copies in; the tasks layer fills `fleet.starts` per task.
+  FleetConfig fleet;
 
   template <class V>
   void fields(V& v) {
@@ -78,9 +85,6 @@ struct TaskParams {
   template <class R>
   void validate(const R& r) const {
     if (!area.contains(uabs.startPosition())) r.failField("uabs", "start position lies outside the area");
-    for (std::size_t k = 0; k < uabs.other_starts.size(); ++k)
-      if (!area.contains(Vec2(uabs.other_starts[k][0], uabs.other_starts[k][1])))
-        r.failField("uabs", "other_starts[" + std::to_string(k) + "] lies outside the area");
   }
 };
 

@@ -30,11 +30,11 @@ struct EpisodeSeeds {
   std::uint64_t actor = 0;
 };
 
-/// The one-UABS environment (task.uabs.count = 1): a FleetEnv of one UABS. Its steps,
+/// The one-UABS environment (fleet.size = 1): a FleetEnv of one UABS. Its steps,
 /// draws and numbers are those of the paper's MDP as this class always computed them.
 class UabsEnv {
  public:
-  /// `traffic` must outlive the environment. Throws unless task.uabs.count is 1.
+  /// `traffic` must outlive the environment. Throws unless fleet.size is 1.
   UabsEnv(const TaskParams& params, traffic::TrafficSource& traffic);
 
   /// Starts an episode. `env_seed` drives packets and LoS draws; `traffic_seed` is given
