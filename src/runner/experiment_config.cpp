@@ -115,6 +115,7 @@ int episodesPerTask(const ExperimentConfig& c, Command command) {
 
 env::TaskParams taskParams(const ExperimentConfig& c, Command command) {
   env::TaskParams p = c.task;
+  p.fleet = c.fleet;
   if (command == Command::Live) p.horizon_steps = c.live.window_steps;
   return p;
 }

@@ -103,6 +103,7 @@ void StepLog::onStep(const env::UabsEnv& env, int t, int action, int reward) {
   j["action"] = env::actionName(action);
   j["uabs"] = pointJson(env.uabsPosition());
   j["reward"] = reward;
+  if (env.fleet().agents() > 1) j["separation_hovers"] = env.fleet().separationHovers();  // one UABS: as before
   config::Json vehicles = config::Json::array();
   const auto& frame = env.traffic().vehicles();
   const auto& links = env.links();

@@ -41,7 +41,7 @@ TaskRunnerOptions taskRunnerOptions(const ExperimentConfig& config, Command comm
 }
 
 std::unique_ptr<env::StateEncoder> makeConfiguredEncoder(const ExperimentConfig& config) {
-  return env::makeEncoder(config.encoder);
+  return env::makeEncoder(config.encoder, config.fleet.size);
 }
 
 std::unique_ptr<tasks::TaskStream> makeTaskStream(const ExperimentConfig& config, const std::filesystem::path& work) {

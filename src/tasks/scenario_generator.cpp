@@ -64,8 +64,9 @@ std::unique_ptr<TaskStream> makeScenarioGenerator(const env::TaskParams& task, c
                                                   const std::string& scenario, long long tasks, std::uint64_t seed,
                                                   const fs::path& work, bool gui, double realtime) {
   if (!fs::exists(scenario)) throw ConfigError("--scenario", "", "no such file: " + scenario);
-  return std::make_unique<ScenarioGenerator>(task, service, fs::absolute(scenario).string(), tasks, seed, work, gui,
-                                             realtime);
+  std::unique_ptr<TaskStream> g = std::make_unique<ScenarioGenerator>(task, service, fs::absolute(scenario).string(),
+                                                                      tasks, seed, work, gui, realtime);
+  return task.fleet.size > 1 ? withFleet(std::move(g)) : std::move(g);
 }
 
 }  // namespace uabs::tasks

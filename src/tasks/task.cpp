@@ -21,6 +21,7 @@ nlohmann::ordered_json TaskInstance::description() const {
   if (ground_users) j["G"] = *ground_users;
   if (penetration_rate) j["penetration_rate"] = *penetration_rate;
   j["uabs_start"] = params.uabs.start;
+  if (params.fleet.size > 1) j["fleet_starts"] = params.fleet.starts;  // UABS 1..U-1 (one UABS: as before)
   j["p_msg"] = params.p_msg;
   return j;
 }

@@ -94,6 +94,7 @@ TaskInstance TaskKinds::load(const TaskFileContext& c) const {
     const TaskKind* k = find(*kind);
     TaskInstance t = k->load(c, nullptr);
     t.kind = k->name;
+    placeFleet(t);
     return t;
   }
   std::string text;
@@ -112,6 +113,7 @@ TaskInstance TaskKinds::load(const TaskFileContext& c) const {
     throw ConfigError(c.name, "kind", "unknown task kind \"" + name + "\" (this build has: " + names(false) + ")");
   TaskInstance t = k->load(c, &body);
   t.kind = k->name;
+  placeFleet(t);
   return t;
 }
 
@@ -119,7 +121,9 @@ std::unique_ptr<TaskStream> TaskKinds::stream(const StreamContext& c) const {
   const TaskKind* k = find(c.scenario->kind);
   if (k == nullptr || !k->stream)
     throw ConfigError("", "scenario.kind", "\"" + c.scenario->kind + "\" makes no task stream (one of: " + names(true) + ")");
-  return k->stream(c);
+  auto stream = k->stream(c);
+  // A fleet's UABS 1..U-1 start where placeFleet draws them; one UABS: the kind's stream as it is.
+  return c.task->fleet.size > 1 ? withFleet(std::move(stream)) : std::move(stream);
 }
 
 std::string scenarioKindProblem(const std::string& kind) {

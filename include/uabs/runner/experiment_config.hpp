@@ -118,6 +118,7 @@ struct ExperimentConfig {
   std::string name = "toy";
   tasks::ScenarioConfig scenario;
   env::TaskParams task;
+  env::FleetConfig fleet;
   env::EncoderConfig encoder;
   policy::MlpConfig policy;
   learn::ReinforceConfig reinforce;
@@ -133,6 +134,7 @@ struct ExperimentConfig {
     v("name", name, any(), "name of the run");
     v("scenario", scenario, any(), "where the tasks come from");
     v("task", task, any(), "task parameters shared by every task (Table I)");
+    v("fleet", fleet, any(), "the fleet of U UABS over the one traffic (docs/model.md, \"Fleet\"; size 1: the paper)");
     v("encoder", encoder, any(), "state encoder (docs/model.md)");
     v("policy", policy, any(), "policy network");
     v("reinforce", reinforce, any(), "conventional RL, eqs. (8)-(9)");
@@ -156,7 +158,7 @@ int episodesPerTask(const ExperimentConfig& config, Command command);
 /// The task parameters every task of a command starts from (a task kind may override
 /// some: a task file's "task" object, a stream's area and p_u[0]): task.*, with T, the
 /// steps per episode, task.horizon_steps; `uabs live`: live.window_steps, the longest
-/// window (a window cut early is a task of its trace's steps).
+/// window (a window cut early is a task of its trace's steps); and the fleet, fleet.*.
 env::TaskParams taskParams(const ExperimentConfig& config, Command command);
 
 /// The penetration rate of the scenario's own vehicles (the fraction that are ground users):

@@ -54,6 +54,21 @@ class TaskStream {
   virtual void prepare(int /*i*/, int /*episodes*/) const {}
 };
 
+/// The fleet of a task (docs/model.md, "Fleet"): with fleet.size = U > 1 and no
+/// fleet.starts given, draws p_u[0] of UABS 1..U-1 into params.fleet.starts, uniformly in
+/// the task's area and at least fleet.min_separation from every other start
+/// (env::drawOtherStarts), from the task's own seed fleetStartSeed(); UABS 0 keeps the
+/// start its kind drew (the paper's). Given starts are checked (inside the area, apart).
+/// U = 1: nothing. Idempotent. ConfigError naming fleet.* on an impossible layout.
+void placeFleet(TaskInstance& task);
+
+/// The seed of a task's fleet starts: derived from its id, its SUMO seed and (SUMO kinds)
+/// its generator seed, in a stream of its own, so no other draw of the task moves.
+std::uint64_t fleetStartSeed(const TaskInstance& task);
+
+/// `inner` with placeFleet applied to every task it returns.
+std::unique_ptr<TaskStream> withFleet(std::unique_ptr<TaskStream> inner);
+
 /// What a run folder's tasks.json says about a stream (the experiment's, the held-out
 /// tasks'): per task its description with its index, id, whether its traffic is the same
 /// in every episode and the SUMO seed of episode 0.
