@@ -11,6 +11,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
+#include "uabs/env/fleet.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/runner/run_logs.hpp"
@@ -86,6 +87,17 @@ config::Json comparable(config::Json j) {
   if (!j.contains("heldout") || j["heldout"].value("tasks", 0) == 0) j.erase("heldout");
   if (j["experiment"].value("baseline", "comps") == "comps") j["experiment"].erase("baseline");
   j.erase("live");  // uabs live only
+  // The fleet at one UABS changes nothing: the fleet section, encoder.other_uabs, and the
+  // keys U had before it (task.uabs.count = 1, other_starts = []).
+  if (!j.contains("fleet") || j["fleet"] == config::toJson(env::FleetConfig{})) {
+    j.erase("fleet");
+    if (j.contains("encoder")) j["encoder"].erase("other_uabs");
+  }
+  if (j.contains("task") && j["task"].contains("uabs")) {
+    config::Json& u = j["task"]["uabs"];
+    if (u.value("count", 1) == 1) u.erase("count");
+    if (u.contains("other_starts") && u["other_starts"].empty()) u.erase("other_starts");
+  }
   return j;
 }
 

@@ -8,6 +8,7 @@
 
 #include "process.hpp"
 #include "uabs/core/config_fields.hpp"
+#include "uabs/core/files.hpp"
 #include "uabs/runner/experiment_config.hpp"
 
 namespace {
@@ -85,6 +86,28 @@ TEST(Cli, RerunningAFinishedExperimentRedoesNothing) {
                               out.string()});
   EXPECT_NE(other.exit_code, 0);
   EXPECT_NE(other.output.find("config.json"), std::string::npos) << other.output;
+}
+
+// A run folder written before the fleet section (task.uabs.count = 1 and other_starts = [],
+// no fleet section, no encoder.other_uabs) resumes: at one UABS they change nothing. A
+// fleet in its place does not.
+TEST(Cli, AFolderWrittenBeforeTheFleetSectionResumes) {
+  const fs::path out = scratch("resume-fleet");
+  const std::vector<std::string> args{"experiment", "toy", "--methods", "hover", "--seeds", "1", "-K", "2", "-N", "2",
+                                      "--out", out.string()};
+  ASSERT_EQ(runUabs(args).exit_code, 0);
+  auto config = uabs::config::loadJsonFile((out / "config.json").string());
+  config.erase("fleet");
+  config["encoder"].erase("other_uabs");
+  config["task"]["uabs"]["count"] = 1;
+  config["task"]["uabs"]["other_starts"] = uabs::config::Json::array();
+  uabs::writeFileAtomic(out / "config.json", config.dump(2) + "\n");
+  const auto r = runUabs(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 (seed, method) pairs to run, 1 already done"), std::string::npos) << r.output;
+  std::vector<std::string> fleet = args;
+  fleet.insert(fleet.end(), {"--set", "fleet.size=2"});
+  EXPECT_NE(runUabs(fleet).exit_code, 0);
 }
 
 // A registered method shows in the summary, in methods.json with its label and colour,
