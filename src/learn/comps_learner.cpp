@@ -2,6 +2,7 @@
 // task's full and skilled experience sets, then meta-update theta^0 (eq. (15)) from the
 // store alone - no old task is ever simulated again.
 
+#include "comps_task_end.hpp"
 #include "policy_learner.hpp"
 #include "uabs/learn/comps.hpp"
 #include "uabs/learn/experience_store.hpp"
@@ -9,9 +10,6 @@
 namespace uabs::learn {
 
 namespace {
-
-constexpr std::uint64_t kMetaStream = 0xC0475;
-constexpr std::uint64_t kReservoirStream = 0x5E5E;
 
 class CompsLearner final : public PolicyLearner {
  public:
@@ -33,27 +31,11 @@ class CompsLearner final : public PolicyLearner {
 
   void finishTask(int task, const Eigen::VectorXd&, const Eigen::VectorXd&, std::vector<env::Experience>&& experiences,
                   int best, TaskOutcome& outcome) override {
-    const CompsConfig& c = comps_;
-    const ReinforceConfig& r = reinforce_config_;
-    // E_i and E*_i (eq. (11)-(12)); with a bounded store, keep a uniform reservoir.
-    bool keep = true;
-    if (c.max_stored_tasks > 0 && static_cast<int>(store_.size()) >= c.max_stored_tasks) {
-      Rng r(deriveSeed(deriveSeed(setup_.seed, kReservoirStream), static_cast<std::uint64_t>(task)));
-      const auto slot = r.uniformInt(static_cast<std::uint64_t>(task) + 1);
-      keep = slot < static_cast<std::uint64_t>(c.max_stored_tasks);
-      if (keep) store_.remove(store_.keys()[static_cast<std::size_t>(slot)]);
-    }
-    if (keep) store_.add(task, experiences, best);
+    keepTaskExperience(store_, task, experiences, best, comps_, setup_.seed);  // E_i and E*_i (eq. (11)-(12))
     experiences.clear();
-    // eq. (15), I_meta times.
-    Rng rng(deriveSeed(deriveSeed(setup_.seed, kMetaStream), static_cast<std::uint64_t>(task)));
-    const double eta = c.inner_learning_rate.value_or(r.learning_rate);
-    meta_optimizer_.reset();
-    const InnerRule rule{c.inner_step, r.optimizer};
-    const MetaUpdateStats m =
-        metaUpdate(policy_, carried_, store_, c, r.discount, eta, meta_optimizer_, rng, r.returns, rule, &skilled_);
-    outcome.extras["meta_update"] = config::Json{
-        {"iterations", m.iterations}, {"first_loss", m.first_loss}, {"last_loss", m.last_loss}, {"seconds", m.seconds}};
+    outcome.extras["meta_update"] =  // eq. (15), I_meta times
+        metaUpdateAfterTask(policy_, carried_, store_, comps_, reinforce_config_, meta_optimizer_, skilled_, setup_.seed,
+                            task);
   }
 
  private:
