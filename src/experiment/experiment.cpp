@@ -11,7 +11,6 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
-#include "uabs/env/fleet.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/runner/run_logs.hpp"
@@ -89,7 +88,7 @@ config::Json comparable(config::Json j) {
   j.erase("live");  // uabs live only
   // The fleet at one UABS changes nothing: the fleet section, encoder.other_uabs, and the
   // keys U had before it (task.uabs.count = 1, other_starts = []).
-  if (!j.contains("fleet") || j["fleet"] == config::toJson(env::FleetConfig{})) {
+  if (!j.contains("fleet") || j["fleet"] == config::toJson(FleetSettings{})) {
     j.erase("fleet");
     if (j.contains("encoder")) j["encoder"].erase("other_uabs");
   }

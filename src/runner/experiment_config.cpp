@@ -115,7 +115,7 @@ int episodesPerTask(const ExperimentConfig& c, Command command) {
 
 env::TaskParams taskParams(const ExperimentConfig& c, Command command) {
   env::TaskParams p = c.task;
-  p.fleet = c.fleet;
+  p.fleet = static_cast<const env::FleetConfig&>(c.fleet);  // the model; fleet.learning is the learners'
   if (command == Command::Live) p.horizon_steps = c.live.window_steps;
   return p;
 }

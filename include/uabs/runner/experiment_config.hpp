@@ -14,6 +14,7 @@
 #include "uabs/env/state_encoder.hpp"
 #include "uabs/env/task.hpp"
 #include "uabs/learn/comps.hpp"
+#include "uabs/learn/fleet_learner.hpp"
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/policy/mlp.hpp"
@@ -114,11 +115,30 @@ struct LogConfig {
   }
 };
 
+/// The `fleet` section: the fleet model (env::FleetConfig: size, separation, starts, C_max,
+/// association, channel) and how its UABS learn (learn::FleetLearning), in one section.
+struct FleetSettings : env::FleetConfig {
+  learn::FleetLearning learning = learn::FleetLearning::Independent;
+
+  template <class V>
+  void fields(V& v) {
+    env::FleetConfig::fields(v);
+    v("learning", learning, config::any(),
+      "how the UABS learn (fleet.size > 1): independent (a learner and initialisation each), pooled (one learner, "
+      "one experience store, one initialisation for all), federated (a store each, initialisations averaged at "
+      "task boundaries)");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    env::FleetConfig::validate(r);
+  }
+};
+
 struct ExperimentConfig {
   std::string name = "toy";
   tasks::ScenarioConfig scenario;
   env::TaskParams task;
-  env::FleetConfig fleet;
+  FleetSettings fleet;
   env::EncoderConfig encoder;
   policy::MlpConfig policy;
   learn::ReinforceConfig reinforce;
