@@ -131,6 +131,7 @@ int episodesPerTask(const ExperimentConfig& c, Command command) {
 
 env::TaskParams taskParams(const ExperimentConfig& c, Command command) {
   env::TaskParams p = c.task;
+  p.fleet = static_cast<const env::FleetConfig&>(c.fleet);  // the model; fleet.learning is the learners'
   if (command == Command::Live) p.horizon_steps = c.live.window_steps;
   return p;
 }

@@ -14,6 +14,7 @@
 #include "uabs/env/state_encoder.hpp"
 #include "uabs/env/task.hpp"
 #include "uabs/learn/comps.hpp"
+#include "uabs/learn/fleet_learner.hpp"
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/policy/mlp.hpp"
@@ -114,10 +115,30 @@ struct LogConfig {
   }
 };
 
+/// The `fleet` section: the fleet model (env::FleetConfig: size, separation, starts, C_max,
+/// association, channel) and how its UABS learn (learn::FleetLearning), in one section.
+struct FleetSettings : env::FleetConfig {
+  learn::FleetLearning learning = learn::FleetLearning::Independent;
+
+  template <class V>
+  void fields(V& v) {
+    env::FleetConfig::fields(v);
+    v("learning", learning, config::any(),
+      "how the UABS learn (fleet.size > 1): independent (a learner and initialisation each), pooled (one learner, "
+      "one experience store, one initialisation for all), federated (a store each, initialisations averaged at "
+      "task boundaries)");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    env::FleetConfig::validate(r);
+  }
+};
+
 struct ExperimentConfig {
   std::string name = "toy";
   tasks::ScenarioConfig scenario;
   env::TaskParams task;
+  FleetSettings fleet;
   env::EncoderConfig encoder;
   policy::MlpConfig policy;
   learn::ReinforceConfig reinforce;
@@ -133,6 +154,7 @@ struct ExperimentConfig {
     v("name", name, any(), "name of the run");
     v("scenario", scenario, any(), "where the tasks come from");
     v("task", task, any(), "task parameters shared by every task (Table I)");
+    v("fleet", fleet, any(), "the fleet of U UABS over the one traffic (docs/model.md, \"Fleet\"; size 1: the paper)");
     v("encoder", encoder, any(), "state encoder (docs/model.md)");
     v("policy", policy, any(), "policy network");
     v("reinforce", reinforce, any(), "conventional RL, eqs. (8)-(9)");
@@ -156,7 +178,7 @@ int episodesPerTask(const ExperimentConfig& config, Command command);
 /// The task parameters every task of a command starts from (a task kind may override
 /// some: a task file's "task" object, a stream's area and p_u[0]): task.*, with T, the
 /// steps per episode, task.horizon_steps; `uabs live`: live.window_steps, the longest
-/// window (a window cut early is a task of its trace's steps).
+/// window (a window cut early is a task of its trace's steps); and the fleet, fleet.*.
 env::TaskParams taskParams(const ExperimentConfig& config, Command command);
 
 /// The penetration rate of the scenario's own vehicles (the fraction that are ground users):
