@@ -23,7 +23,8 @@
 #   UABS_DOCKER_IMAGE    image tag (default uabs:smoke)
 #   UABS_DOCKER_BUILD_TIMEOUT  seconds for one image build (default 14400: 45 min measured
 #                        on 2 shared cores, and the dependency layer needs the network)
-#   UABS_DOCKER_RUN_TIMEOUT    seconds for the live smoke and for the co-simulation (900)
+#   UABS_DOCKER_RUN_TIMEOUT    seconds for the live smoke and for the co-simulation (1800:
+#                        with vfs, every container start copies the 2.8 GB image, 3 min here)
 #   UABS_DEBIAN_MIRROR   debootstrap's mirror (default http://deb.debian.org/debian)
 #   UABS_DOCKER_PHASES   the phases to run (default all: "engine base clone context build
 #                        stale live cosim"); live and cosim need the image, cosim the clone
@@ -34,7 +35,7 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && git rev-parse --show-toplevel)
 WORK=${UABS_DOCKER_WORK:-/var/tmp/uabs-docker-smoke}
 IMAGE=${UABS_DOCKER_IMAGE:-uabs:smoke}
 T_BUILD=${UABS_DOCKER_BUILD_TIMEOUT:-14400}
-T_RUN=${UABS_DOCKER_RUN_TIMEOUT:-900}
+T_RUN=${UABS_DOCKER_RUN_TIMEOUT:-1800}
 T_SETUP=1800                       # apt-get, debootstrap, import
 MIRROR=${UABS_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 DOCKER=${DOCKER:-docker}
@@ -74,10 +75,10 @@ cleanup() {
   local rc=$?
   set +e
   if [ ${#COMPOSE[@]} -gt 0 ] && [ -n "$SRC" ] && [ -d "$SRC/clean" ]; then
-    (cd "$SRC/clean" && timeout 120 "${COMPOSE[@]}" -p "$PROJECT" -f docker/compose.yaml \
+    (cd "$SRC/clean" && timeout 600 "${COMPOSE[@]}" -p "$PROJECT" -f docker/compose.yaml \
       --profile cosim down -v >/dev/null 2>&1)
   fi
-  for c in "${NAMED[@]}"; do timeout 60 "$DOCKER" rm -f -v "$c" >/dev/null 2>&1; done
+  for c in "${NAMED[@]}"; do timeout 600 "$DOCKER" rm -f -v "$c" >/dev/null 2>&1; done
   if [ -n "$PLAIN" ]; then
     timeout 30 "$DOCKER" network rm "${PROJECT}_default" >/dev/null 2>&1
     timeout 30 "$DOCKER" volume rm "${PROJECT}_uabs-live-state" >/dev/null 2>&1
