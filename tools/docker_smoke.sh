@@ -28,6 +28,8 @@
 #   UABS_DEBIAN_MIRROR   debootstrap's mirror (default http://deb.debian.org/debian)
 #   UABS_DOCKER_PHASES   the phases to run (default all: "engine base clone context build
 #                        stale live cosim"); live and cosim need the image, cosim the clone
+#   UABS_DOCKER_COMPOSE  auto (default: docker compose, else docker-compose, else docker run)
+#                        or none (the co-simulation with plain docker run)
 #   DOCKER               the docker client (default docker); DOCKER_HOST an engine to use
 set -euo pipefail
 
@@ -44,6 +46,7 @@ SCENARIO=/opt/uabs/sumo_scenarios/default/default.sumocfg   # bundled, inside th
 PROJECT=uabssmoke$$                # compose project / network prefix of this run
 LOGS=$WORK/logs
 PHASES=${UABS_DOCKER_PHASES:-engine base clone context build stale live cosim}
+COMPOSE_MODE=${UABS_DOCKER_COMPOSE:-auto}
 export DOCKER_BUILDKIT=${DOCKER_BUILDKIT:-0}   # the legacy builder (Debian's docker.io default)
 
 OWN_DOCKERD=""                     # pid of the dockerd this run started
@@ -236,11 +239,16 @@ check_windows() {                  # check_windows FILE LOG
   say "$WINDOWS windows in windows.jsonl: $(tail -n 1 "$2")"
 }
 
+need_image() {
+  dk image inspect "$IMAGE" >/dev/null 2>&1 || fail "no image $IMAGE in the engine: run the build phase first"
+}
+
 live() {
   local state=$WORK/run/live-state name=${PROJECT}_live
+  need_image
   rm -rf "$state" && mkdir -p "$state"
   NAMED+=("$name")
-  timeout "$T_RUN" "$DOCKER" run --rm --name "$name" --network none -v "$state:/state" "$IMAGE" \
+  timeout "$T_RUN" "$DOCKER" run --pull never --rm --name "$name" --network none -v "$state:/state" "$IMAGE" \
     live --state /state --sumocfg "$SCENARIO" --windows "$WINDOWS" >"$LOGS/live.log" 2>&1 ||
     { tail_log "$LOGS/live.log"; fail "uabs live in the container (log $LOGS/live.log)"; }
   check_windows "$state/live/windows.jsonl" "$LOGS/live.log"
@@ -248,6 +256,11 @@ live() {
 
 # --- 8. cosim ----------------------------------------------------------------------------
 find_compose() {
+  case $COMPOSE_MODE in
+    none) return ;;
+    auto) ;;
+    *) fail "UABS_DOCKER_COMPOSE=$COMPOSE_MODE: give auto or none" ;;
+  esac
   if timeout 30 "$DOCKER" compose version >/dev/null 2>&1; then COMPOSE=("$DOCKER" compose)
   elif command -v docker-compose >/dev/null 2>&1 && timeout 30 docker-compose version >/dev/null 2>&1; then
     COMPOSE=(docker-compose)
@@ -272,16 +285,17 @@ cosim_up_plain() {                 # the compose file's three services with dock
   dk volume create "$vol" >/dev/null || fail "docker volume create $vol"
   NAMED+=("${PROJECT}_sumo" "${PROJECT}_cosim-client" "${PROJECT}_uabs-live")
   local out=$LOGS/cosim-up.log
-  IDS="$(dk run -d --name "${PROJECT}_sumo" --network "$net" --network-alias sumo --entrypoint sumo \
+  IDS="$(dk run --pull never -d --name "${PROJECT}_sumo" --network "$net" --network-alias sumo --entrypoint sumo \
     "$IMAGE" -c "$SCENARIO" --remote-port 8813 --num-clients 2 2>>"$out")" || fail "docker run sumo ($out)"
-  IDS="$IDS $(dk run -d --name "${PROJECT}_cosim-client" --network "$net" --entrypoint python3 "$IMAGE" \
+  IDS="$IDS $(dk run --pull never -d --name "${PROJECT}_cosim-client" --network "$net" --entrypoint python3 "$IMAGE" \
     /opt/uabs/tools/cosim_client.py --host sumo --port 8813 --order 1 2>>"$out")" || fail "docker run cosim-client"
-  IDS="$IDS $(dk run -d --name "${PROJECT}_uabs-live" --network "$net" -v "$vol:/state" "$IMAGE" \
+  IDS="$IDS $(dk run --pull never -d --name "${PROJECT}_uabs-live" --network "$net" -v "$vol:/state" "$IMAGE" \
     live --state /state --connect sumo:8813 --client-order 2 --windows "$WINDOWS" 2>>"$out")" ||
     fail "docker run uabs-live ($out)"
 }
 
 cosim() {
+  need_image
   find_compose
   if [ ${#COMPOSE[@]} -gt 0 ]; then
     say "with ${COMPOSE[*]} ($("${COMPOSE[@]}" version --short 2>/dev/null || echo '?'))"
@@ -296,7 +310,7 @@ cosim() {
   for id in $IDS; do
     rc=$(timeout $((deadline > SECONDS ? deadline - SECONDS : 1)) "$DOCKER" wait "$id") || rc=timeout
     dk logs "$id" >"$LOGS/cosim-${names[$i]}.log" 2>&1
-    say "${names[$i]}: exit $rc, $(tail -n 1 "$LOGS/cosim-${names[$i]}.log")"
+    say "${names[$i]}: exit $rc, $(tail -n 1 "$LOGS/cosim-${names[$i]}.log" | grep . || echo '(no output)')"
     [ "$rc" = 0 ] || bad="$bad ${names[$i]}"
     i=$((i + 1))
   done
