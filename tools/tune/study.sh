@@ -33,7 +33,9 @@ while :; do
     mkdir -p "$ROOT/docs/results/tune/$s"
     cp "$dir/$s/trials.jsonl" "$dir/$s/winners.json" "$ROOT/docs/results/tune/$s/"
   done
-  squeue -h | grep -q . || break
+  # Not `squeue | grep -q .`: under pipefail grep's early exit fails the pipeline (SIGPIPE
+  # to squeue) and ended the study with trials queued; a failing squeue just waits.
+  if q="$(squeue -h 2>/dev/null)"; then [ -n "$q" ] || break; fi
   sleep 60
 done
 echo "study: every trial finished"
