@@ -50,9 +50,10 @@ COMPOSE_MODE=${UABS_DOCKER_COMPOSE:-auto}
 export DOCKER_BUILDKIT=${DOCKER_BUILDKIT:-0}   # the legacy builder (Debian's docker.io default)
 
 OWN_DOCKERD=""                     # pid of the dockerd this run started
+OWN_CONTAINERD=""                  # and of the containerd that dockerd started
 SRC=""                             # this run's clones
 NAMED=()                           # containers this run named
-PLAIN=""                           # set when the co-simulation ran without compose
+STARTED_RUNS=""                    # set once live or cosim may have made containers
 IDS=""                             # the co-simulation's containers: sumo, cosim-client, uabs-live
 COMPOSE=()                         # the compose command, when there is one
 PHASE=setup PHASE_T0=$SECONDS
@@ -74,23 +75,37 @@ phase() {                          # phase NAME FUNCTION: run it, print its time
 tail_log() { [ -f "$1" ] && tail -n "${2:-20}" "$1" | sed 's/^/    | /' >&2; true; }
 dk() { "$DOCKER" "$@"; }
 
+remove_ours() {                    # the co-simulation's and the named containers, its network, volumes
+  local log=$LOGS/cleanup.log left
+  if [ ${#COMPOSE[@]} -gt 0 ] && [ -n "$SRC" ] && [ -d "$SRC/clean" ]; then
+    (cd "$SRC/clean" && timeout 1200 "${COMPOSE[@]}" -p "$PROJECT" -f docker/compose.yaml \
+      --profile cosim down -v) >>"$log" 2>&1
+  fi
+  # What compose left (a vfs delete is slow: a timeout leaves "Dead" containers) and ours:
+  left=$(timeout 60 "$DOCKER" ps -aq --filter "label=com.docker.compose.project=$PROJECT")
+  for c in $left "${NAMED[@]}"; do timeout 1200 "$DOCKER" rm -f -v "$c" >>"$log" 2>&1; done
+  timeout 60 "$DOCKER" network rm "${PROJECT}_default" >>"$log" 2>&1
+  timeout 60 "$DOCKER" volume rm "${PROJECT}_uabs-live-state" "${PROJECT}_uabs-state" >>"$log" 2>&1
+  left="$(timeout 60 "$DOCKER" ps -aq --filter "name=$PROJECT")$(timeout 60 "$DOCKER" volume ls -q \
+    --filter "name=$PROJECT")$(timeout 60 "$DOCKER" network ls -q --filter "name=$PROJECT")"
+  [ -z "$left" ] || say "warning: containers, volumes or networks named $PROJECT* left in the engine ($log)"
+}
+
 cleanup() {
   local rc=$?
   set +e
-  if [ ${#COMPOSE[@]} -gt 0 ] && [ -n "$SRC" ] && [ -d "$SRC/clean" ]; then
-    (cd "$SRC/clean" && timeout 600 "${COMPOSE[@]}" -p "$PROJECT" -f docker/compose.yaml \
-      --profile cosim down -v >/dev/null 2>&1)
-  fi
-  for c in "${NAMED[@]}"; do timeout 600 "$DOCKER" rm -f -v "$c" >/dev/null 2>&1; done
-  if [ -n "$PLAIN" ]; then
-    timeout 30 "$DOCKER" network rm "${PROJECT}_default" >/dev/null 2>&1
-    timeout 30 "$DOCKER" volume rm "${PROJECT}_uabs-live-state" >/dev/null 2>&1
+  if [ -n "$STARTED_RUNS" ]; then
+    : >"$LOGS/cleanup.log"
+    remove_ours
   fi
   [ -n "$SRC" ] && rm -rf "$SRC"
   if [ -n "$OWN_DOCKERD" ]; then
-    kill -TERM "$OWN_DOCKERD" 2>/dev/null
-    for _ in $(seq 60); do kill -0 "$OWN_DOCKERD" 2>/dev/null || break; sleep 0.5; done
+    kill -TERM "$OWN_DOCKERD" 2>/dev/null   # it stops its containers and its containerd
+    for _ in $(seq 240); do kill -0 "$OWN_DOCKERD" 2>/dev/null || break; sleep 0.5; done
     kill -0 "$OWN_DOCKERD" 2>/dev/null && kill -KILL "$OWN_DOCKERD"
+    if [ -n "$OWN_CONTAINERD" ] && kill -0 "$OWN_CONTAINERD" 2>/dev/null; then
+      sleep 5; kill -TERM "$OWN_CONTAINERD" 2>/dev/null   # left behind by a killed dockerd
+    fi
     say "stopped our dockerd (pid $OWN_DOCKERD)"
   fi
   exit $rc
@@ -141,7 +156,8 @@ engine() {
     sleep 0.5
   done
   timeout 10 "$DOCKER" info >/dev/null 2>&1 || { tail_log "$LOGS/dockerd.log"; fail "dockerd does not answer on $sock"; }
-  say "started dockerd (pid $OWN_DOCKERD, $(dk version --format '{{.Server.Version}}'), vfs, data in $e/data)"
+  OWN_CONTAINERD=$(cat "$e/exec/containerd/containerd.pid" 2>/dev/null || true)
+  say "started dockerd (pid $OWN_DOCKERD, containerd ${OWN_CONTAINERD:-?}, $(dk version --format '{{.Server.Version}}'), vfs, data in $e/data)"
 }
 
 # --- 2. base -----------------------------------------------------------------------------
@@ -241,6 +257,7 @@ check_windows() {                  # check_windows FILE LOG
 
 need_image() {
   dk image inspect "$IMAGE" >/dev/null 2>&1 || fail "no image $IMAGE in the engine: run the build phase first"
+  STARTED_RUNS=1
 }
 
 live() {
@@ -280,7 +297,6 @@ cosim_up_compose() {
 
 cosim_up_plain() {                 # the compose file's three services with docker run
   local net=${PROJECT}_default vol=${PROJECT}_uabs-live-state
-  PLAIN=1
   dk network create "$net" >/dev/null || fail "docker network create $net"
   dk volume create "$vol" >/dev/null || fail "docker volume create $vol"
   NAMED+=("${PROJECT}_sumo" "${PROJECT}_cosim-client" "${PROJECT}_uabs-live")
