@@ -30,21 +30,13 @@ void resetWorld(WorldState& w, const std::vector<Vec2>& starts, const std::vecto
   w.made.clear();
 }
 
-// eq. (2): p_u[t+1] = f(p_u[t], a[t])
-void moveAgent(AgentState& a, int action, const TaskParams& p) {
-  a.position = moveUabs(a.position, action, p.uabs.speed_mps, p.step_s, p.uabs.diagonal, p.area);
-}
-
+// eq. (2): p_u[t+1] = f(p_u[t], a[t]) per UABS (moveUabs), with the separation rule
 int moveAgents(std::vector<AgentState>& agents, std::span<const int> actions, const TaskParams& p,
                double min_separation) {
   int hovers = 0;
   for (std::size_t u = 0; u < agents.size(); ++u) {
     AgentState& a = agents[u];
     a.held = false;
-    if (agents.size() == 1) {  // nobody to keep away from: eq. (2) as for the one UABS
-      moveAgent(a, actions[u], p);
-      continue;
-    }
     const Vec2 to = moveUabs(a.position, actions[u], p.uabs.speed_mps, p.step_s, p.uabs.diagonal, p.area);
     bool too_close = false;
     for (std::size_t v = 0; v < agents.size() && !too_close; ++v)

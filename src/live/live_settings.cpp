@@ -51,11 +51,18 @@ runner::ExperimentConfig defaultConfig(const LiveOptions& o) {
 
 /// The keys a restart may change: how a run proceeds and what it logs, not what flies over
 /// which traffic (docs/live.md, "Restarts").
-bool mayChangeOnRestart(const std::string& key) {
-  static const std::vector<std::string> keys{"config.live.windows",       "config.live.max_backlog",
-                                             "config.live.keep_traces",   "config.live.synchronous",
-                                             "config.live.learner_delay_s"};
-  return key.rfind("config.log.", 0) == 0 || std::find(keys.begin(), keys.end(), key) != keys.end();
+const std::vector<std::string>& restartKeys() {
+  static const std::vector<std::string> keys{"live.windows", "live.max_backlog", "live.keep_traces",
+                                             "live.synchronous", "live.learner_delay_s", "log.*"};
+  return keys;
+}
+
+bool mayChangeOnRestart(const std::string& key) {  // key: "config.live.windows", ...
+  for (const auto& k : restartKeys()) {
+    const std::string full = "config." + k;
+    if (full.back() == '*' ? key.rfind(full.substr(0, full.size() - 1), 0) == 0 : key == full) return true;
+  }
+  return false;
 }
 
 std::string joined(const std::vector<std::string>& v) {
@@ -80,8 +87,7 @@ runner::ExperimentConfig restartConfig(const LiveOptions& o, const Json& stored,
   if (!fixed.empty())
     throw ConfigError(file, fixed.front(),
                       "this state folder's live run has other settings at " + joined(fixed) +
-                          "; a restart may change only live.windows, live.max_backlog, live.keep_traces, "
-                          "live.synchronous, live.learner_delay_s and log.* (--set), or use another --state");
+                          "; a restart may change only " + joined(restartKeys()) + " (--set), or use another --state");
   return c;
 }
 

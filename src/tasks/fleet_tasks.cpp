@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/tasks/task.hpp"
@@ -12,12 +13,6 @@ namespace uabs::tasks {
 namespace {
 
 constexpr std::uint64_t kFleetStartStream = 0xF1EE75A27ULL;
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
 
 class FleetStream final : public TaskStream {
  public:
@@ -37,7 +32,7 @@ class FleetStream final : public TaskStream {
 }  // namespace
 
 std::uint64_t fleetStartSeed(const TaskInstance& t) {
-  std::uint64_t s = deriveSeed(fnv1a(t.id), t.traffic_seed);
+  std::uint64_t s = deriveSeed(fnv1a64(t.id), t.traffic_seed);
   if (t.details.contains("seed") && t.details["seed"].is_number_unsigned())
     s = deriveSeed(s, t.details["seed"].get<std::uint64_t>());
   return deriveSeed(s, kFleetStartStream);

@@ -1,8 +1,9 @@
 #pragma once
-// Traffic for the fleet tests: a wrapper that counts step() calls, and seeded scripted
-// traffic with many GUEs that enter and leave over a long episode.
+// Traffic for the fleet tests: a wrapper that counts step() calls, users that stand
+// still, and seeded scripted traffic with many GUEs that enter and leave over a long episode.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uabs/core/rng.hpp"
@@ -31,6 +32,22 @@ class CountingTraffic final : public traffic::TrafficSource {
 
  private:
   traffic::TrafficSource& inner_;
+};
+
+/// Users that stand still: the same frame at every step.
+class StillTraffic final : public traffic::TrafficSource {
+ public:
+  explicit StillTraffic(traffic::VehicleFrame frame) : frame_(std::move(frame)) {}
+  void reset(std::uint64_t) override {}
+  void step() override {}
+  int time() const override { return 0; }
+  const traffic::VehicleFrame& vehicles() const override { return frame_; }
+  const std::string& name(traffic::VehicleId) const override { return name_; }
+  std::string describe() const override { return "still"; }
+
+ private:
+  traffic::VehicleFrame frame_;
+  std::string name_ = "still";
 };
 
 /// A 600 m x 400 m area, urban radio at 100 m (soft coverage, LoS draws matter), small

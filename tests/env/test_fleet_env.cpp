@@ -139,20 +139,7 @@ TEST(Association, BestSnrByHandOnTwoUabsAndThreeUsers) {
 
 // Two UABS hovering 100 m apart over three still users, mean LoS (SNR falls with the
 // distance): the nearer UABS serves, the one half-way goes to UABS 0.
-class StillTraffic final : public traffic::TrafficSource {
- public:
-  explicit StillTraffic(traffic::VehicleFrame frame) : frame_(std::move(frame)) {}
-  void reset(std::uint64_t) override {}
-  void step() override {}
-  int time() const override { return 0; }
-  const traffic::VehicleFrame& vehicles() const override { return frame_; }
-  const std::string& name(traffic::VehicleId) const override { return name_; }
-  std::string describe() const override { return "still"; }
-
- private:
-  traffic::VehicleFrame frame_;
-  std::string name_ = "still";
-};
+using fleet_test::StillTraffic;
 
 TEST(Association, NearerUabsServesUnderMeanLos) {
   TaskParams p = fleet_test::fleetParams(5);

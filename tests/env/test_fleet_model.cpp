@@ -139,20 +139,7 @@ TEST(FleetModel, CoChannelSinrIsBelowTheOrthogonalSnrForEveryUser) {
   EXPECT_GT(covered_co, 0);
 }
 
-class StillTraffic final : public traffic::TrafficSource {
- public:
-  explicit StillTraffic(traffic::VehicleFrame frame) : frame_(std::move(frame)) {}
-  void reset(std::uint64_t) override {}
-  void step() override {}
-  int time() const override { return 0; }
-  const traffic::VehicleFrame& vehicles() const override { return frame_; }
-  const std::string& name(traffic::VehicleId) const override { return name_; }
-  std::string describe() const override { return "still"; }
-
- private:
-  traffic::VehicleFrame frame_;
-  std::string name_ = "still";
-};
+using fleet_test::StillTraffic;
 
 // UABS 0 at (200, 200), UABS 1 at (400, 200), 100 m up; one user at (250, 200): 50 m and
 // 150 m on the ground. Urban constants, mean LoS, 30 GHz, P_tx 20 dBm, noise -100 dBm.

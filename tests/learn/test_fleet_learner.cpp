@@ -44,8 +44,10 @@ struct Fixture {
     s.settings["comps"] = {{"meta_iterations", 4}, {"meta_batch_tasks", 2}};
     return s;
   }
-  learn::TaskRun run(int i, env::UabsEnv& e, int episodes) const {
-    learn::TaskRun r;
+  /// Task i of N episodes on `e`, for the one-UABS learner (TaskRun) or the fleet's.
+  template <class Run, class Env>
+  Run taskRun(int i, Env& e, int episodes) const {
+    Run r;
     r.index = i;
     r.env = &e;
     r.encoder = encoder.get();
@@ -54,15 +56,9 @@ struct Fixture {
     r.traffic_seed = [](int) { return 0; };
     return r;
   }
+  learn::TaskRun run(int i, env::UabsEnv& e, int episodes) const { return taskRun<learn::TaskRun>(i, e, episodes); }
   learn::FleetTaskRun fleetRun(int i, env::FleetEnv& e, int episodes) const {
-    learn::FleetTaskRun r;
-    r.index = i;
-    r.env = &e;
-    r.encoder = encoder.get();
-    r.episodes = episodes;
-    r.seed = 7;
-    r.traffic_seed = [](int) { return 0; };
-    return r;
+    return taskRun<learn::FleetTaskRun>(i, e, episodes);
   }
   std::vector<traffic::ScriptedVehicle> gues(int task) const {
     return env::toyVehicles(env::ToyConfig{}, params.area, task % 2 == 0);

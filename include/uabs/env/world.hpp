@@ -72,9 +72,6 @@ struct WorldModel {
 /// channel_rng = deriveSeed(env_seed, 1), packet_rng = deriveSeed(env_seed, 2).
 void resetWorld(WorldState& w, const std::vector<Vec2>& starts, const std::vector<int>& c_max, std::uint64_t env_seed);
 
-/// eq. (2), the UABS part: p_u[t+1] = f(p_u[t], a[t]), kept inside the area.
-void moveAgent(AgentState& a, int action, const TaskParams& params);
-
 /// eq. (2) for every UABS in index order, with the separation rule: UABS u's move becomes
 /// hover when it would end closer than `min_separation` to another UABS (UABS 0..u-1 where
 /// they have moved to, u+1..U-1 where they are). If the UABS were at least that far apart

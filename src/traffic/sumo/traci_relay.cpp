@@ -221,22 +221,26 @@ void TraciRelay::pump() {
   }
 }
 
+/// The server went away: in the middle of an answer a protocol failure, else a close
+/// (libtraci then sees its connection end). Returns false: the relay stops.
+bool TraciRelay::serverGone(bool mid_answer) {
+  if (mid_answer) {
+    fail("the server closed the connection in the middle of an answer" + partialText());
+    return false;
+  }
+  std::lock_guard lock(mutex_);
+  server_closed_ = true;
+  ::shutdown(client_fd_.load(), SHUT_RDWR);
+  return false;
+}
+
 /// Requests go on at once; the relay notes the command each one must be answered for.
 bool TraciRelay::fromClient(std::string& up) {
   char buf[65536];
   const ssize_t n = ::recv(client_fd_.load(), buf, sizeof buf, 0);
   if (n < 0 && errno == EINTR) return true;
   if (n <= 0) return false;  // libtraci closed (after close, or a cut)
-  if (!sendAll(server_fd_, buf, static_cast<std::size_t>(n))) {
-    if (partial_have_.load() > 0) {
-      fail("the server closed the connection in the middle of an answer" + partialText());
-      return false;
-    }
-    std::lock_guard lock(mutex_);
-    server_closed_ = true;
-    ::shutdown(client_fd_.load(), SHUT_RDWR);
-    return false;
-  }
+  if (!sendAll(server_fd_, buf, static_cast<std::size_t>(n))) return serverGone(partial_have_.load() > 0);
   up.append(buf, static_cast<std::size_t>(n));
   while (up.size() >= 4) {
     const auto* bytes = reinterpret_cast<const unsigned char*>(up.data());
@@ -259,14 +263,7 @@ bool TraciRelay::fromServer(std::string& down) {
   if (n < 0 && errno == EINTR) return true;
   if (n <= 0) {
     if (stopping_.load()) return false;
-    if (!down.empty()) {
-      fail("the server closed the connection in the middle of an answer" + partialText());
-      return false;
-    }
-    std::lock_guard lock(mutex_);
-    server_closed_ = true;
-    ::shutdown(client_fd_.load(), SHUT_RDWR);
-    return false;
+    return serverGone(!down.empty());
   }
   down.append(buf, static_cast<std::size_t>(n));
   return forward(down);

@@ -54,6 +54,7 @@ class TraciRelay {
   void pump();
   bool fromClient(std::string& up);
   bool fromServer(std::string& down);
+  bool serverGone(bool mid_answer);
   bool forward(std::string& down);
   void fail(const std::string& text);
 
