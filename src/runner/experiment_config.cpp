@@ -57,6 +57,25 @@ void applyOverrides(config::Json& j, const std::vector<std::string>& overrides, 
   }
 }
 
+/// A configuration file that names a preset (`{"preset": "urban", ...}`) keeps the preset's
+/// own relative scenario paths relative to the uabs source tree, where they were written;
+/// only the paths the file itself sets are relative to the file.
+void anchorPresetPaths(config::Json& preset) {
+  if (!preset.contains("scenario") || !preset["scenario"].contains("sumo")) return;
+  auto& sumo = preset["scenario"]["sumo"];
+  if (!sumo.contains("traffic") || !sumo["traffic"].contains("sumo")) return;
+  auto& t = sumo["traffic"]["sumo"];
+  const auto anchor = [](config::Json& v) {
+    if (v.is_string() && !v.get<std::string>().empty() && fs::path(v.get<std::string>()).is_relative())
+      v = (fs::path(UABS_SOURCE_DIR) / v.get<std::string>()).lexically_normal().string();
+  };
+  for (const char* key : {"sumocfg", "net_file", "osm_file"})
+    if (t.contains(key)) anchor(t[key]);
+  for (const char* key : {"route_files", "additional_files"})
+    if (t.contains(key) && t[key].is_array())
+      for (auto& f : t[key]) anchor(f);
+}
+
 }  // namespace
 
 ExperimentConfig loadExperimentConfig(const std::string& source, const std::vector<std::string>& overrides) {
@@ -73,6 +92,7 @@ ExperimentConfig loadExperimentConfig(const std::string& source, const std::vect
       const std::string name = j["preset"].get<std::string>();
       if (!isPreset(name)) throw ConfigError(source, "preset", "unknown preset \"" + name + "\"");
       config::Json base = presetJson(name);
+      anchorPresetPaths(base);
       j.erase("preset");
       mergeInto(base, j);
       j = std::move(base);

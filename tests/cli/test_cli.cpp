@@ -208,6 +208,23 @@ TEST(Cli, PresetCopyWithAnotherEnvironmentGetsThatEnvironmentsConstants) {
             uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig("urban")));
 }
 
+// A file that names a preset ({"preset": "urban", ...}, as tools/tune.py writes one per
+// trial) keeps the preset's scenario, wherever the file is; a path the file sets itself is
+// relative to the file.
+TEST(Cli, AFileNamingAPresetKeepsThePresetsScenarioPaths) {
+  const fs::path dir = scratch("preset_ref");
+  fs::create_directories(dir);
+  { std::ofstream(dir / "trial.json") << R"({"preset": "urban", "experiment": {"tasks": 3}})"; }
+  const auto named = uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig("urban"));
+  const auto trial = uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig((dir / "trial.json").string()));
+  const auto sumocfg = [](const nlohmann::json& j) { return j["scenario"]["sumo"]["traffic"]["sumo"]["sumocfg"]; };
+  EXPECT_EQ(sumocfg(trial), sumocfg(named));
+  EXPECT_TRUE(fs::exists(sumocfg(trial).get<std::string>())) << sumocfg(trial);
+  { std::ofstream(dir / "own.json") << R"({"preset": "urban", "scenario": {"sumo": {"traffic": {"sumo": {"sumocfg": "mine/x.sumocfg"}}}}})"; }
+  const auto own = uabs::runner::resolvedJson(uabs::runner::loadExperimentConfig((dir / "own.json").string()));
+  EXPECT_EQ(sumocfg(own).get<std::string>(), (dir / "mine/x.sumocfg").lexically_normal().string());
+}
+
 TEST(Cli, DescribeListsTableOneParameters) {
   const auto r = runUabs({"config", "--describe"});
   ASSERT_EQ(r.exit_code, 0);
