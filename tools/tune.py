@@ -265,7 +265,7 @@ def trial_seconds(folder):
 
 def status(trials):
     """done / running / todo and an ETA from each learner's finished trials."""
-    done = running = 0
+    done = running = failed = 0
     remaining = 0.0
     unknown = 0
     per = {}
@@ -280,7 +280,9 @@ def status(trials):
             continue
         try:
             with open(os.path.join(folder, "timing.json")) as f:
-                running += 0 if "end" in json.load(f) else 1
+                timing = json.load(f)
+            running += 0 if "end" in timing else 1
+            failed += 1 if timing.get("exit", 0) != 0 else 0
         except (OSError, ValueError):
             pass
         if name in per:
@@ -293,7 +295,9 @@ def status(trials):
     else:
         eta = f"ETA {remaining / at_once / 60:.0f} min at {at_once} at once" + (
             f", more: {unknown} trials of learners with none finished yet (a lower bound)" if unknown else "")
-    return f"tune: {done} finished, {running} running, {len(trials) - done - running} waiting; {eta}"
+    waiting = len(trials) - done - running - failed
+    failures = f", {failed} failed (their uabs.out or slurm/*.out say why; a rerun retries them)" if failed else ""
+    return f"tune: {done} finished, {running} running, {waiting} waiting{failures}; {eta}"
 
 
 def main():

@@ -14,6 +14,17 @@ export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
 folder="$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" -- "$jobs")"
 [ -n "$folder" ] && [ -f "$folder/config.json" ] || { echo "tune_job.sh: no trial $SLURM_ARRAY_TASK_ID in $jobs" >&2; exit 2; }
 echo "job ${SLURM_JOB_ID:-?} on $(hostname): trial $folder" >&2
+# A run folder left unfinished by another build of uabs starts over (moved aside, never
+# deleted): that build may resolve the same config.json differently, and uabs refuses to
+# resume an experiment whose resolved configuration changed.
+fingerprint="$(sha256sum -- "$bin" | cut -d' ' -f1)"
+if [ -d "$folder/run" ] && [ ! -f "$folder/run/summary.json" ] &&
+   [ "$(cat -- "$folder/run.bin" 2>/dev/null || true)" != "$fingerprint" ]; then
+  stale="$folder/run.stale-$(date +%s)"
+  mv -- "$folder/run" "$stale"
+  echo "tune_job.sh: $folder/run was left by another build: moved to $stale" >&2
+fi
+printf '%s\n' "$fingerprint" >"$folder/run.bin"
 start="$(date +%s.%N)"
 printf '{"start": %s}\n' "$start" >"$folder/timing.json"
 rc=0

@@ -38,4 +38,10 @@ while :; do
   if q="$(squeue -h 2>/dev/null)"; then [ -n "$q" ] || break; fi
   sleep 60
 done
+unfinished=0
+for s in "${spaces[@]}"; do
+  line="$(/usr/bin/python3 "$ROOT/tools/tune.py" "$ROOT/tools/tune/$s.json" --study "$dir/$s" --status)"
+  case "$line" in *" failed "*) unfinished=1; echo "study: [$s] $line" ;; esac
+done
+[ "$unfinished" = 0 ] || { echo "study: the queue is empty but some trials failed (above); run study.sh again to retry them"; exit 1; }
 echo "study: every trial finished"
