@@ -186,6 +186,8 @@ def submit_slurm(uabs, study, todo, sbatch_args):
     with open(jobs, "w") as f:
         for _, _, folder in todo:
             f.write(os.path.abspath(folder) + "\n")
+            if os.path.exists(os.path.join(folder, "timing.json")):  # queued again: waiting, not failed
+                os.replace(os.path.join(folder, "timing.json"), os.path.join(folder, "timing.previous.json"))
     sbatch = os.environ.get("SBATCH", "sbatch")
     cmd = [sbatch, "--parsable", "--job-name=uabs-tune", "--ntasks=1", "--cpus-per-task=1",
            f"--array=0-{len(todo) - 1}", f"--output={os.path.abspath(study)}/slurm/trial-%A_%a.out", *sbatch_args,
