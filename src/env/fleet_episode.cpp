@@ -11,6 +11,8 @@ void recordStep(Experience& e, const AgentState& a, int t) {
   e.packets_deliverable += a.packets.deliverable;
   e.vehicle_steps += static_cast<std::int64_t>(a.links.size());
   for (const auto& l : a.links) e.covered_steps += l.covered ? 1 : 0;
+  for (const auto s : a.served) e.served_steps += s != 0 ? 1 : 0;
+  e.held_steps += a.held ? 1 : 0;
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
+#include "uabs/learn/fleet_references.hpp"
+#include "uabs/runner/fleet_task_runner.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/task_runner.hpp"
 #include "uabs/runner/run_logs.hpp"
@@ -77,6 +79,53 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
   if (heldout != nullptr) done["heldout_cpu_seconds"] = round3(heldout_cpu);
   writeFileAtomic(folder / "done.json", done.dump(2));
   return true;
+}
+
+/// runPair for a fleet (fleet.size > 1): every method through learn::FleetLearner (the
+/// learners as fleet.learning says, the references in their fleet forms) on the same tasks.
+bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const Pair& pair,
+                  const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = threadCpuSeconds();
+  std::error_code ec;
+  fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
+  makeDirectories(folder);
+  const auto encoder = makeConfiguredEncoder(config);
+  const learn::MethodSetup setup = methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store");
+  learn::FleetLearner method(setup, config.fleet.learning, config.fleet.size);
+  TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{pair.method, pair.seed, {}});
+  o.progress = progress;
+  o.stop = stop;
+  FleetTaskRunner runner(o, setup.discount);
+  JsonlWriter tasks(folder / "tasks.jsonl");
+  const std::string label = pair.method + " s" + std::to_string(pair.seed);
+  for (int i = 0; i < stream.size(); ++i) {
+    const tasks::TaskInstance task = stream.task(i);
+    const std::string task_label = label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size());
+    const FleetTaskResult result = runner.run(method, task, *encoder, pair.seed, task_label);
+    if (result.outcome.aborted) return false;
+    saveFleetInitialisations(config.log, folder, i, result.outcome);
+    tasks.write(fleetTaskLine(o.context, task, result));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
+  config::Json done{{"method", pair.method}, {"seed", pair.seed}, {"seconds", round3(seconds)},
+                    {"cpu_seconds", round3(threadCpuSeconds() - cpu_start)}, {"fleet_size", config.fleet.size}};
+  writeFileAtomic(folder / "done.json", done.dump(2));
+  return true;
+}
+
+/// What a fleet experiment cannot do yet, refused before anything runs.
+void checkFleetSupport(const ExperimentConfig& config) {
+  if (config.fleet.size <= 1) return;
+  const std::string origin = "experiment (fleet.size = " + std::to_string(config.fleet.size) + ")";
+  if (config.heldout.tasks > 0) throw ConfigError(origin, "heldout.tasks", "held-out curves are for one UABS; set 0");
+  if (config.log.steps) throw ConfigError(origin, "log.steps", "the step log is for one UABS; set false");
+  if (config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled)
+    throw ConfigError(origin, "traffic.sumo.gui", "the sumo-gui view flies one UABS");
+  for (const auto& m : config.experiment.methods)
+    if (!learn::isLearner(m) && !learn::isFleetReference(m))
+      throw ConfigError(origin, "experiment.methods", "\"" + m + "\" has no fleet form");
 }
 
 config::Json comparable(config::Json j) {
@@ -216,7 +265,9 @@ bool runPairs(const ExperimentConfig& config, const tasks::TaskStream& stream, c
         pair = todo[next++];
       }
       try {
-        const bool done = runPair(config, stream, heldout, pair, pairFolder(out, pair.method, pair.seed), progress, stop);
+        const fs::path folder = pairFolder(out, pair.method, pair.seed);
+        const bool done = config.fleet.size > 1 ? runFleetPair(config, stream, pair, folder, progress, stop)
+                                                : runPair(config, stream, heldout, pair, folder, progress, stop);
         std::lock_guard<std::mutex> lock(mutex);
         if (done)
           ++result.pairs_run;
@@ -240,6 +291,7 @@ bool runPairs(const ExperimentConfig& config, const tasks::TaskStream& stream, c
 
 ExperimentResult runExperiment(const ExperimentConfig& given, const fs::path& out, const ExperimentOptions& options) {
   const ExperimentConfig config = withRunFolder(given, out.string());
+  checkFleetSupport(config);
   const auto start = std::chrono::steady_clock::now();
   const std::string started = nowIso8601();
   makeDirectories(out);

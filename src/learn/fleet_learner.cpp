@@ -11,6 +11,7 @@
 #include "uabs/core/rng.hpp"
 #include "uabs/learn/adaptation.hpp"
 #include "uabs/learn/comps.hpp"
+#include "uabs/learn/fleet_references.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/learn/task_phase.hpp"
 
@@ -20,7 +21,7 @@ namespace {
 
 constexpr std::uint64_t kMemberStream = 0xF1EE7000;
 
-enum class Keeps { Nothing, Adapted, Meta };  // conventional, transfer, comps
+enum class Keeps { Nothing, Adapted, Meta };  // conventional and the references, transfer, comps
 
 /// The seed of UABS u's own learner: the experiment seed for UABS 0 (so U = 1 is the
 /// one-UABS learner), a derived one for the others.
@@ -67,6 +68,7 @@ struct FleetLearner::Impl {
   std::vector<std::unique_ptr<ExperienceStore>> stores;  ///< CoMPS: U, or 1 pooled
   std::vector<std::unique_ptr<Optimizer>> meta_optimizers;  ///< one per initialisation meta-updated
   std::vector<std::unique_ptr<SkilledChooser>> skilled;     ///< one per store
+  std::unique_ptr<env::FleetActor> reference;  ///< a reference method's fleet form (nothing learned)
 
   Impl(const MethodSetup& s, FleetLearning m, int u)
       : setup(s), mode(m), U(u), policy(s.input_dim, env::kNumActions, s.policy),
@@ -74,9 +76,13 @@ struct FleetLearner::Impl {
     if (U < 1) throw Error("fleet learner: fleet.size must be at least 1");
     if (s.method == "comps") keeps = Keeps::Meta;
     else if (s.method == "transfer") keeps = Keeps::Adapted;
+    else if (isFleetReference(s.method))
+      reference = makeFleetReference(s.method);
     else if (s.method != "conventional")
-      throw ConfigError("", "fleet.learning", "learns with comps, transfer or conventional, not \"" + s.method + "\"");
-    for (int k = 0; k < U; ++k) phases.push_back(makeTaskPhase(policy, reinforce));
+      throw ConfigError("", "experiment.methods", "a fleet flies comps, transfer, conventional or a reference "
+                        "with a fleet form, not \"" + s.method + "\"");
+    if (!reference)
+      for (int k = 0; k < U; ++k) phases.push_back(makeTaskPhase(policy, reinforce));
     carried.resize(shared() ? 1 : static_cast<std::size_t>(U));
     if (keeps == Keeps::Meta) makeStores();
   }
@@ -177,12 +183,14 @@ FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
   FleetTaskOutcome out;
   out.packets.resize(U);
   out.best_episode.assign(U, 0);
-  for (int u = 0; u < m.U; ++u) out.theta0.push_back(m.initialisation(u, run.index));
+  if (!m.reference)
+    for (int u = 0; u < m.U; ++u) out.theta0.push_back(m.initialisation(u, run.index));
   std::vector<Eigen::VectorXd> thetas = out.theta0;  // theta_{u,i,n}
   for (auto& p : m.phases) p->beginTask();
   std::vector<std::vector<env::Experience>> kept(U);
   std::vector<double> best(U, -1.0);
-  FleetPolicyActor actor(m.policy, thetas);
+  FleetPolicyActor policy_actor(m.policy, thetas);
+  env::FleetActor& actor = m.reference ? *m.reference : static_cast<env::FleetActor&>(policy_actor);
   for (int n = 0; n < run.episodes; ++n) {
     const auto seeds = episodeSeeds(run.seed, run.index, n, run.traffic_seed(n));
     std::vector<env::Experience> e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds);
@@ -197,7 +205,7 @@ FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
     }
     out.fleet_packets.push_back(fleet);
     if (run.on_episode) run.on_episode(n, e);
-    for (std::size_t u = 0; u < U; ++u) {
+    for (std::size_t u = 0; u < U && !m.reference; ++u) {
       m.phases[u]->update(thetas[u], e[u]);  // eqs. (8)-(9), or PPO, on UABS u's own episode
       if (m.keeps == Keeps::Meta) kept[u].push_back(std::move(e[u]));
     }
@@ -207,7 +215,7 @@ FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
     }
   }
   out.theta_star = thetas;
-  if (!out.aborted) m.endTask(run.index, kept, out);
+  if (!out.aborted && !m.reference) m.endTask(run.index, kept, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -27,24 +27,28 @@ config::Json trajectoryJson(const std::vector<Vec2>& trajectory) {
   return a;
 }
 
-namespace {
 void putContext(config::Json& j, const LineContext& c) {
   j["method"] = c.method;
   j["seed"] = c.seed;
   if (!c.attempt.empty()) j["attempt"] = c.attempt;
 }
-}  // namespace
 
 EpisodeLog::EpisodeLog(const std::filesystem::path& file, LineContext context, TrajectoryLog trajectories, int episodes)
     : out_(file), context_(std::move(context)), trajectories_(trajectories), episodes_(episodes) {}
 
+config::Json sumoReplayDetails(const tasks::TaskInstance& task) {
+  if (!task.details.contains("warmup_s")) return config::Json();
+  return {{"scenario", task.details.value("scenario", "")}, {"warmup_s", task.details["warmup_s"]}};
+}
+
+bool logsTrajectory(TrajectoryLog rule, int episode, int episodes) {
+  return rule == TrajectoryLog::All || (rule == TrajectoryLog::FirstLast && (episode == 0 || episode == episodes - 1));
+}
+
 void EpisodeLog::beginTask(const tasks::TaskInstance& task) {
   task_ = task.index;
   task_id_ = task.id;
-  // SUMO tasks: what `sumo` needs to re-make the episode's traffic (docs/logs.md).
-  sumo_ = config::Json();
-  if (task.details.contains("warmup_s"))
-    sumo_ = {{"scenario", task.details.value("scenario", "")}, {"warmup_s", task.details["warmup_s"]}};
+  sumo_ = sumoReplayDetails(task);
 }
 
 void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
@@ -64,25 +68,26 @@ void EpisodeLog::onEpisode(const learn::EpisodeRecord& r) {
     j["sumo"] = sumo_;
     j["sumo"]["seed"] = r.seeds.traffic;
   }
-  const bool with_trajectory = trajectories_ == TrajectoryLog::All ||
-                               (trajectories_ == TrajectoryLog::FirstLast && (r.episode == 0 || r.episode == episodes_ - 1));
-  if (with_trajectory) j["trajectory"] = trajectoryJson(e.trajectory);
+  if (logsTrajectory(trajectories_, r.episode, episodes_)) j["trajectory"] = trajectoryJson(e.trajectory);
   out_.write(j);
 }
 
 void ProgressSink::onEpisode(const learn::EpisodeRecord& r) {
   inner_.onEpisode(r);
+  report(r.episode, r.experience->packets());
+}
+
+void ProgressSink::report(int episode, double packets) {
   if (progress_ == nullptr) return;
   char detail[200];
-  std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), r.episode + 1, episodes_,
-                r.experience->packets());
+  std::snprintf(detail, sizeof detail, "%s episode %d/%d packets %.0f", label_.c_str(), episode + 1, episodes_, packets);
   // The time since this worker's previous episode: an episode, or (episode 0) a task end
   // with its meta-update, for the ETA.
   const auto now = std::chrono::steady_clock::now();
   const double gap = timed_ ? std::chrono::duration<double>(now - last_).count() : -1.0;
   last_ = now;
   timed_ = true;
-  progress_->advance(detail, key_, gap, r.episode == 0);
+  progress_->advance(detail, key_, gap, episode == 0);
 }
 
 StepLog::StepLog(const std::filesystem::path& file, LineContext context) : out_(file), context_(std::move(context)) {}

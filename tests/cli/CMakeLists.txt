@@ -2,3 +2,5 @@ uabs_add_test(test_cli SOURCES test_cli.cpp LIBS uabs_service uabs_experiment LA
 add_dependencies(test_cli uabs)
 uabs_add_test(test_experiment_phases SOURCES test_experiment_phases.cpp LIBS uabs_service LABELS cli)
 add_dependencies(test_experiment_phases uabs)
+uabs_add_test(test_fleet_experiment SOURCES test_fleet_experiment.cpp LIBS uabs_service LABELS cli)
+add_dependencies(test_fleet_experiment uabs)

@@ -186,7 +186,7 @@ TEST(FleetLearner, IndependentKeepsOneLearnerPerUabs) {
   EXPECT_FALSE(fleet.nextInitialisation(0) == fleet.nextInitialisation(1));
   for (std::size_t n = 0; n < outs[0].fleet_packets.size(); ++n)
     EXPECT_EQ(outs[0].fleet_packets[n], outs[0].packets[0][n] + outs[0].packets[1][n]);  // the fleet's packets: the sum
-  EXPECT_THROW(learn::FleetLearner(f.setup("greedy", scratch("greedy")), learn::FleetLearning::Pooled, 2), ConfigError);
+  EXPECT_THROW(learn::FleetLearner(f.setup("no-such-method", scratch("none")), learn::FleetLearning::Pooled, 2), ConfigError);
 }
 
 }  // namespace

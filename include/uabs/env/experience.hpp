@@ -24,6 +24,11 @@ struct Experience {
   std::int64_t packets_deliverable = 0;  ///< made and covered (before the C_max cap)
   std::int64_t vehicle_steps = 0;        ///< sum over t of the active GUEs
   std::int64_t covered_steps = 0;        ///< sum over t of the covered GUEs
+  /// Fleets (fleet_episode.hpp): sum over t of the GUEs this UABS serves (association;
+  /// each GUE has at most one server, so the fleet's is the sum over its UABS), and the
+  /// steps whose move became hover to keep fleet.min_separation. runEpisode leaves both 0.
+  std::int64_t served_steps = 0;
+  std::int64_t held_steps = 0;
 
   int steps() const noexcept { return static_cast<int>(actions.size()); }
   /// sum_t r[t]: the packets collected (the quantity of the paper's figures).

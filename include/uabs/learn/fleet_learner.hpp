@@ -22,6 +22,10 @@
 ///
 /// With U = 1 all three are the one-UABS learner of the same method exactly (tested): the
 /// same seeds, draws, store keys and initialisations.
+///
+/// The reference methods with a fleet form (fleet_references.hpp: hover, random, greedy,
+/// centroid) run through the same class and episode loop, learning nothing, so that every
+/// method of an experiment flies the same fleet tasks, seeds and traffic.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -67,9 +71,9 @@ struct FleetTaskOutcome {
 
 class FleetLearner {
  public:
-  /// `setup.method` is comps, transfer or conventional (ConfigError otherwise); a store
-  /// folder per store under setup.store_folder ("uabs_<u>" independent and federated,
-  /// "fleet" pooled).
+  /// `setup.method` is comps, transfer, conventional or a fleet reference (ConfigError
+  /// otherwise); a store folder per store under setup.store_folder ("uabs_<u>"
+  /// independent and federated, "fleet" pooled).
   FleetLearner(const MethodSetup& setup, FleetLearning mode, int fleet_size);
   ~FleetLearner();
   FleetLearner(const FleetLearner&) = delete;

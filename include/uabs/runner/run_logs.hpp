@@ -28,12 +28,20 @@ config::Json pointJson(const Vec2& p);
 config::Json roundedJson(const config::Json& j);
 config::Json trajectoryJson(const std::vector<Vec2>& trajectory);
 
+/// SUMO tasks: what `sumo` needs to re-make an episode's traffic (scenario, warm-up;
+/// docs/logs.md), null for other tasks.
+config::Json sumoReplayDetails(const tasks::TaskInstance& task);
+/// Whether episode n of N carries its trajectory under log.trajectories.
+bool logsTrajectory(TrajectoryLog rule, int episode, int episodes);
 /// Fields that identify a line: method, seed, task index and id, plus `extra`.
 struct LineContext {
   std::string method;
   std::uint64_t seed = 0;
   std::string attempt;  ///< service: the attempt id of a task run (empty in experiments)
 };
+
+/// Writes method, seed and attempt (when set) of `context` into a line.
+void putContext(config::Json& line, const LineContext& context);
 
 /// episodes.jsonl.
 class EpisodeLog final : public learn::EpisodeSink {
@@ -62,6 +70,8 @@ class ProgressSink final : public learn::EpisodeSink {
       : inner_(inner), progress_(progress), episodes_(episodes), key_(std::move(key)) {}
   void setLabel(std::string label) { label_ = std::move(label); }
   void onEpisode(const learn::EpisodeRecord& record) override;
+  /// The progress part of onEpisode alone (fleets, whose episodes are no one Experience).
+  void report(int episode, double packets);
 
  private:
   learn::EpisodeSink& inner_;

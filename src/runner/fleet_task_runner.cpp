@@ -1,0 +1,170 @@
+// The task runner of a fleet: the fleet environment of the task, the learner's episode
+// loop (learn::FleetLearner), the fleet's episode lines and progress.
+
+#include "uabs/runner/fleet_task_runner.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "uabs/core/binary_io.hpp"
+#include "uabs/env/fleet_env.hpp"
+
+namespace uabs::runner {
+
+namespace {
+
+double ratio(std::int64_t part, std::int64_t whole) {
+  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+}
+
+config::Json rounded(const std::vector<double>& v) {
+  config::Json a = config::Json::array();
+  for (double x : v) a.push_back(round3(x));
+  return a;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+/// argmax_n, the first on ties (as the learners' n*).
+int bestOf(const std::vector<double>& v) {
+  return v.empty() ? 0 : static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace
+
+FleetTaskRunner::FleetTaskRunner(TaskRunnerOptions options, double discount)
+    : o_(std::move(options)),
+      discount_(discount),
+      episodes_(o_.episodes_file),
+      progress_(no_sink_, o_.progress, o_.context.method, o_.episodes) {}
+
+FleetTaskResult FleetTaskRunner::run(learn::FleetLearner& method, const tasks::TaskInstance& task,
+                                     const env::StateEncoder& encoder, std::uint64_t seed, const std::string& label) {
+  FleetTaskResult result;
+  if (o_.stop != nullptr && o_.stop->load()) {
+    result.outcome.aborted = true;
+    return result;
+  }
+  const auto traffic = task.traffic->make();
+  env::FleetEnv env(task.params, *traffic);
+  task_ = task.index;
+  task_id_ = task.id;
+  sumo_ = sumoReplayDetails(task);
+  progress_.setLabel(label);
+  result.coverage.resize(static_cast<std::size_t>(env.agents()));
+  result.served_by.resize(static_cast<std::size_t>(env.agents()));
+
+  learn::FleetTaskRun run;
+  run.index = task.index;
+  run.env = &env;
+  run.encoder = &encoder;
+  run.episodes = o_.episodes;
+  run.seed = seed;
+  run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
+  run.stop = o_.stop;
+  run.on_episode = [&](int n, const std::vector<env::Experience>& e) {
+    logEpisode(n, e, learn::episodeSeeds(seed, task.index, n, task.trafficSeed(n)), result);
+  };
+  result.outcome = method.runTask(run);
+  return result;
+}
+
+void FleetTaskRunner::logEpisode(int n, const std::vector<env::Experience>& e, const env::EpisodeSeeds& seeds,
+                                 FleetTaskResult& result) {
+  config::Json j;
+  putContext(j, o_.context);
+  j["task"] = task_;
+  j["task_id"] = task_id_;
+  j["episode"] = n;
+  double packets = 0.0, ret = 0.0;
+  std::int64_t deliverable = 0, served = 0, held = 0;
+  config::Json uabs = config::Json::array();
+  for (std::size_t u = 0; u < e.size(); ++u) {
+    const env::Experience& x = e[u];
+    const double r = env::discountedReturn(x.rewards, discount_);
+    packets += x.packets();
+    ret += r;
+    deliverable += x.packets_deliverable;
+    served += x.served_steps;
+    held += x.held_steps;
+    result.coverage[u].push_back(x.coverageRatio());
+    result.served_by[u].push_back(ratio(x.served_steps, x.vehicle_steps));
+    config::Json line{{"packets", x.packets()},
+                      {"return", round3(r)},
+                      {"coverage", round3(x.coverageRatio())},
+                      {"served", round3(ratio(x.served_steps, x.vehicle_steps))},
+                      {"packets_deliverable", x.packets_deliverable},
+                      {"separation_hovers", x.held_steps}};
+    if (logsTrajectory(o_.trajectories, n, o_.episodes)) line["trajectory"] = trajectoryJson(x.trajectory);
+    uabs.push_back(std::move(line));
+  }
+  const std::int64_t active = e.empty() ? 0 : e.front().vehicle_steps;  // every UABS links to every GUE
+  result.returns.push_back(ret);
+  result.served.push_back(ratio(served, active));
+  result.held.push_back(held);
+  j["packets"] = packets;
+  j["return"] = round3(ret);
+  j["coverage"] = round3(ratio(served, active));  // a fleet's coverage: the GUE-steps some UABS serves
+  j["packets_made"] = e.empty() ? 0 : e.front().packets_made;  // every GUE's, the same for every UABS
+  j["packets_deliverable"] = deliverable;
+  j["separation_hovers"] = held;
+  j["seeds"] = {{"env", seeds.env}, {"traffic", seeds.traffic}, {"actor", seeds.actor}};
+  if (!sumo_.is_null()) {
+    j["sumo"] = sumo_;
+    j["sumo"]["seed"] = seeds.traffic;
+  }
+  j["uabs"] = std::move(uabs);
+  episodes_.write(j);
+  progress_.report(n, packets);
+}
+
+config::Json fleetTaskLine(const LineContext& context, const tasks::TaskInstance& task, const FleetTaskResult& r) {
+  const learn::FleetTaskOutcome& o = r.outcome;
+  config::Json j;
+  putContext(j, context);
+  j["task"] = task.index;
+  j["task_id"] = task.id;
+  j["episodes"] = o.fleet_packets.size();
+  j["mean_packets"] = round3(mean(o.fleet_packets));
+  j["packets"] = o.fleet_packets;
+  j["returns"] = rounded(r.returns);
+  j["coverage"] = rounded(r.served);
+  j["best_episode"] = bestOf(o.fleet_packets);
+  j["aborted"] = o.aborted;
+  j["separation_hovers"] = r.held;
+  j["bytes_exchanged"] = o.bytes_exchanged;
+  config::Json uabs = config::Json::array();
+  for (std::size_t u = 0; u < o.packets.size(); ++u) {
+    const Vec2 start = u == 0 ? task.params.uabs.startPosition()
+                              : Vec2(task.params.fleet.starts[u - 1][0], task.params.fleet.starts[u - 1][1]);
+    uabs.push_back({{"start", pointJson(start)},
+                    {"mean_packets", round3(mean(o.packets[u]))},
+                    {"packets", o.packets[u]},
+                    {"best_episode", o.best_episode.empty() ? 0 : o.best_episode[u]},
+                    {"coverage", rounded(r.coverage[u])},
+                    {"served", rounded(r.served_by[u])}});
+  }
+  j["uabs"] = std::move(uabs);
+  for (const auto& [key, value] : o.extras.items()) j[key] = roundedJson(value);
+  j["seconds"] = round3(o.seconds);
+  j["description"] = task.description();
+  return j;
+}
+
+void saveFleetInitialisations(const LogConfig& log, const std::filesystem::path& folder, int task,
+                              const learn::FleetTaskOutcome& outcome) {
+  if (!log.save_initialisations) return;
+  for (std::size_t u = 0; u < outcome.theta0.size(); ++u) {
+    const auto dir = folder / "init" / ("uabs_" + std::to_string(u));
+    makeDirectories(dir);
+    char name[32];
+    std::snprintf(name, sizeof name, "task_%06d.vec", task);
+    writeVectorFile(dir / name, outcome.theta0[u]);
+  }
+}
+
+}  // namespace uabs::runner
