@@ -59,7 +59,8 @@ constexpr const char* kUrban = R"json({
 
 }  // namespace
 
-std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna", "urban-conflicting", "urban-paper"}; }
+std::vector<std::string> presetNames() { return {"toy", "urban", "urban-bologna", "urban-bologna-fleet", "urban-conflicting", "urban-paper"};
+}
 
 bool isPreset(const std::string& name) {
   for (const auto& n : presetNames())
@@ -77,6 +78,18 @@ config::Json presetJson(const std::string& name) {
     config::Json j = config::Json::parse(kUrban);
     j["name"] = "urban-bologna";
     j["scenario"]["sumo"]["traffic"]["sumo"]["sumocfg"] = "../shared/scenarios/bologna/joined/run.sumocfg";
+    return j;
+  }
+  if (name == "urban-bologna-fleet") {
+    // A fleet of U = 4 UABS over urban-bologna (issue 21, docs/model.md "Fleet"): at the
+    // morning peak one UABS is capped at C_max for most of the area's users. Starts at
+    // least 100 m apart on the ground (two cells at 100 m altitude closer than that serve
+    // nearly the same users), orthogonal bands, best-SNR association, a learner per UABS;
+    // the methods are those with a fleet form.
+    config::Json j = presetJson("urban-bologna");
+    j["name"] = "urban-bologna-fleet";
+    j["fleet"] = {{"size", 4}, {"min_separation", 100.0}, {"learning", "independent"}};
+    j["experiment"]["methods"] = {"comps", "transfer", "conventional", "hover", "greedy", "centroid"};
     return j;
   }
   if (name == "urban-conflicting") {
