@@ -26,6 +26,27 @@ if(NOT DEFINED SUMO_DIR AND EXISTS /usr/share/sumo/cmake)
   set(SUMO_DIR /usr/share/sumo/cmake)
 endif()
 find_package(SUMO REQUIRED)   # SUMO::libsumocpp (embedded), SUMO::libtracicpp (TraCI client)
+# MPI (OpenMPI: libopenmpi-dev) for ranks that share one learner (docs/cluster.md "MPI"):
+# UABS_MPI defaults to ON when the C bindings are found; OFF builds the serial group only.
+if(NOT DEFINED UABS_MPI OR UABS_MPI)
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)  # FindMPI's C component needs the language
+    find_package(MPI COMPONENTS C QUIET)
+  endif()
+endif()
+set(_uabs_mpi_default OFF)
+if(MPI_C_FOUND)
+  set(_uabs_mpi_default ON)
+endif()
+option(UABS_MPI "Build dist::MpiGroup over MPI (default ON when MPI is found)" ${_uabs_mpi_default})
+if(UABS_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "UABS_MPI=ON but MPI (C) was not found: bash tools/install-deps.sh installs libopenmpi-dev, "
+                      "or configure with -DUABS_MPI=OFF")
+endif()
+find_program(UABS_MPIEXEC NAMES mpirun mpiexec DOC "mpirun for the MPI tests (tests/dist)")
+message(STATUS "uabs: MPI ${UABS_MPI} (${MPI_C_VERSION}), mpirun '${UABS_MPIEXEC}'")
 
 if(UABS_ARCH STREQUAL "AUTO")
   include(CheckCXXSourceRuns)

@@ -17,7 +17,7 @@ function(uabs_add_test name)
     ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 endfunction()
 
-foreach(layer core traffic radio env policy learn tasks runner experiment service cli layers)
+foreach(layer core dist traffic radio env policy learn tasks runner experiment service cli layers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

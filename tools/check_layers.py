@@ -28,17 +28,18 @@ from long_functions import blank  # noqa: E402  (comments and strings blanked)
 # Each layer and the layers it may include (besides itself); the order of docs/architecture.md.
 ALLOWED = {
     "core": set(),
+    "dist": {"core"},
     "traffic": {"core"},
     "radio": {"core"},
     "env": {"core", "traffic", "radio"},
     "policy": {"core"},
     "learn": {"core", "traffic", "radio", "env", "policy"},
     "tasks": {"core", "traffic", "radio", "env"},
-    "runner": {"core", "traffic", "radio", "env", "policy", "learn", "tasks"},
-    "experiment": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner"},
-    "service": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner"},
-    "live": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "service"},
-    "cli": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "experiment", "service", "live"},
+    "runner": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "dist"},
+    "experiment": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "dist"},
+    "service": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "dist"},
+    "live": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "service", "dist"},
+    "cli": {"core", "traffic", "radio", "env", "policy", "learn", "tasks", "runner", "experiment", "service", "live", "dist"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"uabs/([a-z_]+)/')
 SOURCES = (".hpp", ".cpp", ".inc", ".h")

@@ -19,10 +19,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_layers  # noqa: E402
 
 # (layer, row, column): row 0 at the bottom.
-PLACES = [("core", 0, 1.5), ("traffic", 1, 0.5), ("radio", 1, 2.5), ("env", 2, 1.5), ("policy", 2, 3.2),
+PLACES = [("core", 0, 1.5), ("traffic", 1, 0.5), ("radio", 1, 2.5), ("dist", 1, 3.4), ("env", 2, 1.5), ("policy", 2, 3.2),
           ("tasks", 3, 0.5), ("learn", 3, 2.5), ("runner", 4, 1.5), ("experiment", 5, 0.7), ("service", 5, 2.3),
           ("live", 6, 2.6), ("cli", 7, 1.5)]
 NOTES = {"traffic": "positions: scripted,\nSUMO (libsumo / TraCI), traces", "radio": "channel eqs. (1)-(7)",
+         "dist": "ranks: serial, MPI;\nrank-order reduction",
          "env": "the UABS task: state,\nactions, reward", "policy": "softmax MLP", "tasks": "task kinds registry",
          "learn": "episode loop,\nmethod registry", "runner": "config, task runner,\nlogs",
          "experiment": "uabs experiment", "service": "uabs serve", "live": "uabs live",

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian package uabs needs (build, tests, SUMO, plots, GUI screenshots).
+# Installs every Debian package uabs needs (build, tests, SUMO, plots, GUI screenshots, MPI).
 # Idempotent: asks apt only for what is missing. Needs root or sudo.
 set -euo pipefail
 
@@ -11,6 +11,7 @@ PACKAGES=(
   python3 python3-matplotlib
   xvfb xauth
   slurm-wlm munge
+  openmpi-bin libopenmpi-dev
 )
 
 missing=()

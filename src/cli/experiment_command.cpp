@@ -9,7 +9,9 @@
 
 #include "commands.hpp"
 #include "experiment_phases.hpp"
+#include "experiment_ranks.hpp"
 #include "uabs/core/error.hpp"
+#include "uabs/dist/group.hpp"
 #include "uabs/experiment/experiment.hpp"
 
 namespace uabs::cli {
@@ -63,6 +65,14 @@ int runGrid(const GridOptions& o, runner::ExperimentConfig config, const PhaseOp
     gui.enabled = true;  // implies TraCI, a launched sumo-gui and live traffic
     if (o.realtime > 0) gui.realtime = o.realtime;
     if (!o.screenshot_dir.empty()) gui.screenshot_dir = std::filesystem::absolute(o.screenshot_dir).string();
+  }
+  const auto world = dist::worldFromEnvironment();  // MPI under mpirun / srun, else one serial rank
+  if (world->size() > 1) {
+    if (phase != nullptr && phase->requested())
+      throw Error("--prepare, --pair, --shard and --summarize are separate invocations; under mpirun (" +
+                  world->describe() + ") every rank already runs its share of the pairs");
+    if (o.out.empty()) throw Error("under mpirun (" + world->describe() + ") the ranks share one run folder: give --out RUN");
+    return runExperimentOverRanks(*world, config, o.out);
   }
   if (phase != nullptr && phase->requested()) return runPhase(*phase, config, o.out);
   const std::filesystem::path out = o.out.empty() ? defaultOut(config.name) : std::filesystem::path(o.out);

@@ -1,0 +1,27 @@
+# The dist layer: unit tests (no MPI needed), the reduction probe under a real mpirun and in
+# serial mode, `uabs experiment` under mpirun against one process, and the probe through the
+# local Slurm cluster. The MPI tests skip (exit 77) without mpirun or in a -DUABS_MPI=OFF build.
+uabs_add_test(test_dist SOURCES test_dist.cpp LIBS uabs_dist LABELS unit)
+
+add_executable(mpi_reduce_probe mpi_reduce_probe.cpp)
+target_link_libraries(mpi_reduce_probe PRIVATE uabs_dist uabs_warnings)
+
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(_mpirun "${UABS_MPIEXEC}")
+if(NOT _mpirun)
+  set(_mpirun "none")
+endif()
+set(_mpi_flag OFF)
+if(UABS_MPI)
+  set(_mpi_flag ON)
+endif()
+add_test(NAME dist_mpi_probe
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_probe.py $<TARGET_FILE:mpi_reduce_probe> ${_mpirun} ${_mpi_flag})
+add_test(NAME dist_mpi_experiment
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_experiment.sh $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
+add_test(NAME dist_slurm_mpi
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_mpi.sh $<TARGET_FILE:mpi_reduce_probe> ${_mpirun} ${_mpi_flag})
+set_tests_properties(dist_mpi_probe PROPERTIES LABELS mpi TIMEOUT 180 SKIP_RETURN_CODE 77)
+set_tests_properties(dist_mpi_experiment PROPERTIES LABELS mpi TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+set_tests_properties(dist_slurm_mpi PROPERTIES LABELS "mpi;slurm" TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK local_slurm)
