@@ -74,9 +74,25 @@ std::string SerialGroup::describe() const {
   return "serial (virtual rank " + std::to_string(rank_) + " of " + std::to_string(size()) + ")";
 }
 
+namespace {
+
+/// A positive count from the environment, 0 when unset or not a number.
+int countFrom(const char* name) {
+  const char* value = std::getenv(name);
+  if (value == nullptr) return 0;
+  char* end = nullptr;
+  const long n = std::strtol(value, &end, 10);
+  return (end != value && *end == '\0' && n > 0 && n < (1L << 30)) ? static_cast<int>(n) : 0;
+}
+
+}  // namespace
+
 Launch launchFromEnvironment() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
-    if (const char* value = std::getenv(name)) return {true, std::string(name) + "=" + value};
+    const char* value = std::getenv(name);
+    if (value == nullptr) continue;
+    const bool pmix = std::string(name) == "PMIX_RANK";
+    return {true, std::string(name) + "=" + value, countFrom(pmix ? "SLURM_STEP_NUM_TASKS" : name)};
   }
   return {};
 }
@@ -85,7 +101,7 @@ bool mpiBuilt() noexcept { return UABS_HAVE_MPI != 0; }
 
 std::unique_ptr<Group> worldFromEnvironment() {
   const Launch launch = launchFromEnvironment();
-  if (!launch.by_launcher) return std::make_unique<SerialGroup>();
+  if (!launch.by_launcher || launch.size == 1) return std::make_unique<SerialGroup>();
 #if UABS_HAVE_MPI
   return std::make_unique<MpiGroup>(MpiSession::shared());
 #else

@@ -168,6 +168,18 @@ TEST(DistLaunch, LauncherVariablesAreRecognised) {
     const Launch launch = launchFromEnvironment();
     EXPECT_TRUE(launch.by_launcher);
     EXPECT_EQ(launch.variable, "PMIX_RANK=1");
+    EXPECT_EQ(launch.size, 0);  // PMIx alone does not say how many
+    ScopedEnv tasks("SLURM_STEP_NUM_TASKS", "3");
+    EXPECT_EQ(launchFromEnvironment().size, 3);
+  }
+  {
+    ScopedEnv size("OMPI_COMM_WORLD_SIZE", "1");
+    EXPECT_EQ(launchFromEnvironment().size, 1);
+    EXPECT_EQ(worldFromEnvironment()->describe(), "serial");  // one rank: no MPI, in any build
+  }
+  {
+    ScopedEnv size("PMI_SIZE", "two");
+    EXPECT_EQ(launchFromEnvironment().size, 0);
   }
   EXPECT_FALSE(launchFromEnvironment().by_launcher);
 }

@@ -67,11 +67,13 @@ class SerialGroup final : public Group {
   std::uint64_t bytes_sent_ = 0;
 };
 
-/// How this process was started: the launcher's name and K when mpirun (OpenMPI's
-/// OMPI_COMM_WORLD_SIZE) or srun / another PMI launcher (PMI_SIZE, PMIX_RANK) started it.
+/// How this process was started: by mpirun (OpenMPI's OMPI_COMM_WORLD_SIZE) or srun /
+/// another PMI launcher (PMI_SIZE, PMIX_RANK), and with how many ranks when it says so
+/// (PMIx: Slurm's SLURM_STEP_NUM_TASKS).
 struct Launch {
   bool by_launcher = false;
   std::string variable;  ///< the environment variable that says so, e.g. "OMPI_COMM_WORLD_SIZE=2"
+  int size = 0;          ///< the ranks the launcher started; 0 when it does not say
 };
 Launch launchFromEnvironment();
 
@@ -79,9 +81,11 @@ Launch launchFromEnvironment();
 bool mpiBuilt() noexcept;
 
 /// The group this process belongs to: an MpiGroup over MPI_COMM_WORLD when a launcher
-/// started it and the build has MPI (MPI is initialised here and finalised when the last
-/// MpiGroup is gone), else a SerialGroup of one. Throws Error when a launcher started a
-/// build without MPI (each rank would run the whole work alone).
+/// started it with more than one rank (or did not say how many) and the build has MPI (MPI
+/// is initialised here and finalised when the last MpiGroup is gone), else a SerialGroup of
+/// one (a one-rank launch, e.g. `srun` of one task with MpiDefault=pmix, needs no MPI).
+/// Throws Error when a launcher started more than one rank of a build without MPI (each
+/// rank would run the whole work alone).
 std::unique_ptr<Group> worldFromEnvironment();
 
 }  // namespace uabs::dist
