@@ -18,7 +18,7 @@ void recordStep(Experience& e, const AgentState& a, int t) {
 }  // namespace
 
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
-                                        const EpisodeSeeds& seeds) {
+                                        const EpisodeSeeds& seeds, FleetObserver* observer) {
   const int T = env.params().horizon_steps;
   const int U = env.agents();
   std::vector<Experience> out(static_cast<std::size_t>(U));
@@ -32,6 +32,7 @@ std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encod
   Rng rng(seeds.actor);
   env.reset(seeds.env, seeds.traffic);
   for (int u = 0; u < U; ++u) out[static_cast<std::size_t>(u)].trajectory.push_back(env.agent(u).position);
+  if (observer != nullptr) observer->onReset(env);
   Eigen::VectorXd x(encoder.dim());
   std::vector<int> actions(static_cast<std::size_t>(U));
   for (int t = 0; t < T; ++t) {
@@ -47,6 +48,7 @@ std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encod
     }
     env.step(actions);
     for (int u = 0; u < U; ++u) recordStep(out[static_cast<std::size_t>(u)], env.agent(u), t);
+    if (observer != nullptr) observer->onStep(env, t);
   }
   return out;
 }

@@ -94,6 +94,7 @@ bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& strea
   const learn::MethodSetup setup = methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store");
   learn::FleetLearner method(setup, config.fleet.learning, config.fleet.size);
   TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{pair.method, pair.seed, {}});
+  o.live_view = config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled;
   o.progress = progress;
   o.stop = stop;
   FleetTaskRunner runner(o, setup.discount);
@@ -121,11 +122,15 @@ void checkFleetSupport(const ExperimentConfig& config) {
   const std::string origin = "experiment (fleet.size = " + std::to_string(config.fleet.size) + ")";
   if (config.heldout.tasks > 0) throw ConfigError(origin, "heldout.tasks", "held-out curves are for one UABS; set 0");
   if (config.log.steps) throw ConfigError(origin, "log.steps", "the step log is for one UABS; set false");
-  if (config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled)
-    throw ConfigError(origin, "traffic.sumo.gui", "the sumo-gui view flies one UABS");
   for (const auto& m : config.experiment.methods)
     if (!learn::isLearner(m) && !learn::isFleetReference(m))
       throw ConfigError(origin, "experiment.methods", "\"" + m + "\" has no fleet form");
+}
+
+/// traffic.sumo.gui.fleet_rgba at its default: a folder written before the key resumes.
+void eraseDefaultFleetColours(config::Json& j) {
+  const config::Json::json_pointer at("/scenario/sumo/traffic/sumo/gui/fleet_rgba");
+  if (j.contains(at) && j[at] == config::toJson(traffic::SumoGuiConfig{})["fleet_rgba"]) j[at.parent_pointer()].erase("fleet_rgba");
 }
 
 config::Json comparable(config::Json j) {
@@ -135,6 +140,7 @@ config::Json comparable(config::Json j) {
   if (!j.contains("heldout") || j["heldout"].value("tasks", 0) == 0) j.erase("heldout");
   if (j["experiment"].value("baseline", "comps") == "comps") j["experiment"].erase("baseline");
   j.erase("live");  // uabs live only
+  eraseDefaultFleetColours(j);
   // The fleet at one UABS changes nothing: the fleet section, encoder.other_uabs, and the
   // keys U had before it (task.uabs.count = 1, other_starts = []).
   if (!j.contains("fleet") || j["fleet"] == config::toJson(FleetSettings{})) {

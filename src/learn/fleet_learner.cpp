@@ -193,7 +193,7 @@ FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
   env::FleetActor& actor = m.reference ? *m.reference : static_cast<env::FleetActor&>(policy_actor);
   for (int n = 0; n < run.episodes; ++n) {
     const auto seeds = episodeSeeds(run.seed, run.index, n, run.traffic_seed(n));
-    std::vector<env::Experience> e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds);
+    std::vector<env::Experience> e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds, run.observer);
     double fleet = 0.0;
     for (std::size_t u = 0; u < U; ++u) {
       out.packets[u].push_back(e[u].packets());

@@ -66,6 +66,7 @@ FleetTaskResult FleetTaskRunner::run(learn::FleetLearner& method, const tasks::T
   run.seed = seed;
   run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
   run.stop = o_.stop;
+  if (o_.live_view) run.observer = &live_view_;
   run.on_episode = [&](int n, const std::vector<env::Experience>& e) {
     logEpisode(n, e, learn::episodeSeeds(seed, task.index, n, task.trafficSeed(n)), result);
   };

@@ -1,5 +1,6 @@
 #include "uabs/runner/live_view_observer.hpp"
 
+#include "uabs/env/fleet_env.hpp"
 #include "uabs/traffic/live_view.hpp"
 
 namespace uabs::runner {
@@ -31,6 +32,30 @@ void LiveViewObserver::show(const env::UabsEnv& env) {
   for (std::size_t g = 0; g < links.size() && g < frame.size(); ++g)
     if (links[g].covered) covered_.push_back(frame[g].id);
   view->show(env.uabsPosition(), radius_, covered_);
+}
+
+void FleetLiveViewObserver::onReset(const env::FleetEnv& env) {
+  radius_ = coverageRadius(env.channel(), env.params().uabs.altitude_m);
+  show(env);
+}
+
+void FleetLiveViewObserver::onStep(const env::FleetEnv& env, int) { show(env); }
+
+void FleetLiveViewObserver::show(const env::FleetEnv& env) {
+  auto* view = env.traffic().liveView();
+  if (view == nullptr) return;
+  const auto U = static_cast<std::size_t>(env.agents());
+  const auto& frame = env.traffic().vehicles();
+  served_.resize(U);
+  marks_.resize(U);
+  for (std::size_t u = 0; u < U; ++u) {
+    const auto& a = env.agent(static_cast<int>(u));
+    served_[u].clear();
+    for (std::size_t g = 0; g < a.served.size() && g < frame.size(); ++g)
+      if (a.served[g] != 0) served_[u].push_back(frame[g].id);
+    marks_[u] = {a.position, radius_, served_[u]};
+  }
+  view->showFleet(marks_);
 }
 
 }  // namespace uabs::runner

@@ -11,17 +11,23 @@ namespace uabs::traffic {
 class WindowRecorder::View final : public LiveView {
  public:
   View(const WindowRecorder& owner, LiveView& inner) : owner_(owner), inner_(inner) {}
-  void show(const Vec2& uabs, double radius, std::span<const VehicleId> covered) override {
-    ids_.clear();
-    for (const VehicleId id : covered) ids_.push_back(owner_.liveId(id));
-    inner_.show(uabs, radius, ids_);
+  void showFleet(std::span<const ViewMark> fleet) override {
+    ids_.resize(fleet.size());
+    marks_.assign(fleet.begin(), fleet.end());
+    for (std::size_t u = 0; u < fleet.size(); ++u) {
+      ids_[u].clear();
+      for (const VehicleId id : fleet[u].users) ids_[u].push_back(owner_.liveId(id));
+      marks_[u].users = ids_[u];
+    }
+    inner_.showFleet(marks_);
   }
   const std::vector<std::string>& screenshots() const override { return inner_.screenshots(); }
 
  private:
   const WindowRecorder& owner_;
   LiveView& inner_;
-  std::vector<VehicleId> ids_;
+  std::vector<std::vector<VehicleId>> ids_;
+  std::vector<ViewMark> marks_;
 };
 
 WindowRecorder::WindowRecorder(TrafficSource& live, std::optional<Area> clip) : live_(live), clip_(clip) {

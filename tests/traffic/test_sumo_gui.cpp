@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "process.hpp"
@@ -158,6 +159,61 @@ TEST(SumoGui, EpisodeInSumoGuiWithUabsDiscAndScreenshots) {
   } else {
     ADD_FAILURE() << "could not analyse " << files.back() << " with python3/matplotlib";
   }
+}
+
+/// Pixels of `png` within 30 of each of `colours` (python3 + matplotlib), in order.
+std::vector<long> pixelsNear(const std::string& png, const std::string& dir, const std::vector<std::array<int, 4>>& colours) {
+  std::string python = sumo_detail::findExecutable("/usr/bin/python3");
+  if (python.empty()) python = sumo_detail::findExecutable("python3");
+  if (python.empty()) return {};
+  std::ostringstream list;
+  list << '[';
+  for (const auto& c : colours) list << '[' << c[0] << ',' << c[1] << ',' << c[2] << "],";
+  list << ']';
+  const std::string script = dir + "/near.py";
+  std::ofstream(script) << "import sys\nimport matplotlib.image as m\nimport numpy as np\n"
+                           "a = (m.imread(sys.argv[1])[:, :, :3] * 255).astype(int)\n"
+                           "print(*[int((np.abs(a - np.array(c)).max(axis=2) <= 30).sum()) for c in " << list.str() << "])\n";
+  sumo_detail::ServerProcess p(python, {script, png}, dir, dir + "/near.log");
+  p.stop(std::chrono::milliseconds(30000));
+  std::ifstream in(dir + "/near.log");
+  std::vector<long> v;
+  long x = 0;
+  while (in >> x) v.push_back(x);
+  return v;
+}
+
+// A fleet of three: one colour per UABS (marker and disc), its users in that colour.
+TEST(SumoGui, AFleetIsDrawnInOneColourPerUabs) {
+  Display display;
+  if (!display.ok()) GTEST_SKIP() << "no X display and no Xvfb (install xvfb)";
+  if (sumo_detail::findExecutable("sumo-gui").empty()) GTEST_SKIP() << "sumo-gui not installed";
+  TempDir out, shots;
+  auto c = onScenario(defaultScenario(), out.str());
+  c.sumo.warmup_s = 120;
+  c.sumo.gui.enabled = true;
+  c.sumo.gui.screenshot_dir = shots.str();
+  c.sumo.gui.screenshot_every = 10;
+  SumoTraffic s(c);
+  s.reset(0);
+  const std::vector<Vec2> at{{300, 300}, {750, 450}, {1200, 600}};
+  std::vector<std::vector<VehicleId>> users(3);
+  for (int t = 0; t <= 10; ++t) {
+    if (t > 0) s.step();
+    for (auto& u : users) u.clear();
+    for (std::size_t g = 0; g < s.vehicles().size(); ++g) users[g % 3].push_back(s.vehicles()[g].id);
+    std::vector<ViewMark> fleet;
+    for (std::size_t u = 0; u < 3; ++u) fleet.push_back({at[u], 150.0, users[u]});
+    s.liveView()->showFleet(fleet);
+  }
+  const auto files = s.liveView()->screenshots();
+  s.close();
+  ASSERT_EQ(files.size(), 2u);  // t = 0, 10
+  ASSERT_TRUE(fs::exists(files.back()));
+  const auto& palette = c.sumo.gui.fleet_rgba;
+  const auto counts = pixelsNear(files.back(), out.str(), {palette[0], palette[1], palette[2]});
+  ASSERT_EQ(counts.size(), 3u) << "could not analyse " << files.back() << " with python3/matplotlib";
+  for (std::size_t u = 0; u < 3; ++u) EXPECT_GT(counts[u], 100) << "UABS " << u << "'s colour";
 }
 
 TEST(SumoGui, ClosedGuiIsAnErrorNotAHang) {

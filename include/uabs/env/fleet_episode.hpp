@@ -27,8 +27,18 @@ class FleetActor {
   virtual ActionChoice act(const Eigen::VectorXd& features, const FleetEnv& env, int agent, Rng& rng) = 0;
 };
 
+/// Watches a fleet's episode (the sumo-gui view): after reset() and after every step.
+class FleetObserver {
+ public:
+  virtual ~FleetObserver() = default;
+  virtual void onReset(const FleetEnv& env) = 0;
+  /// After step t (the world is at t + 1).
+  virtual void onStep(const FleetEnv& env, int t) = 0;
+};
+
 /// Runs one episode of T world steps; returns one Experience per UABS, in index order.
+/// `observer`, when given, sees the reset and every step.
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
-                                        const EpisodeSeeds& seeds);
+                                        const EpisodeSeeds& seeds, FleetObserver* observer = nullptr);
 
 }  // namespace uabs::env

@@ -54,6 +54,7 @@ struct FleetTaskRun {
   /// Optional: every episode's experiences (one per UABS), as they were played.
   std::function<void(int episode, const std::vector<env::Experience>&)> on_episode;
   const std::atomic<bool>* stop = nullptr;  ///< checked after each episode
+  env::FleetObserver* observer = nullptr;   ///< optional (the live view)
 };
 
 /// What a fleet learner reports about a task.

@@ -47,6 +47,7 @@ class FleetTaskRunner {
     void onEpisode(const learn::EpisodeRecord&) override {}
   } no_sink_;  ///< ProgressSink's inner sink: the fleet's lines are written here
   ProgressSink progress_;
+  FleetLiveViewObserver live_view_;
   int task_ = 0;
   std::string task_id_;
   config::Json sumo_;

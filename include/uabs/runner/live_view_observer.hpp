@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "uabs/env/experience.hpp"
+#include "uabs/env/fleet_episode.hpp"
+#include "uabs/traffic/live_view.hpp"
 
 namespace uabs::runner {
 
@@ -22,6 +24,20 @@ class LiveViewObserver final : public env::StepObserver {
   void show(const env::UabsEnv& env);
   double radius_ = -1.0;
   std::vector<traffic::VehicleId> covered_;
+};
+
+/// The same for a fleet: every UABS with its disc, and the users it serves (association)
+/// in its colour.
+class FleetLiveViewObserver final : public env::FleetObserver {
+ public:
+  void onReset(const env::FleetEnv& env) override;
+  void onStep(const env::FleetEnv& env, int t) override;
+
+ private:
+  void show(const env::FleetEnv& env);
+  double radius_ = -1.0;
+  std::vector<std::vector<traffic::VehicleId>> served_;
+  std::vector<traffic::ViewMark> marks_;
 };
 
 }  // namespace uabs::runner

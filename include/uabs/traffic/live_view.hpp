@@ -22,14 +22,29 @@
 
 namespace uabs::traffic {
 
+/// One UABS as a view draws it: its position, its coverage disc and its users (the
+/// vehicles it covers; in a fleet, those it serves).
+struct ViewMark {
+  Vec2 position = Vec2::Zero();
+  double coverage_radius_m = 0.0;
+  std::span<const VehicleId> users;
+};
+
 class LiveView {
  public:
   virtual ~LiveView() = default;
 
-  /// Shows the UABS at `uabs` (metres, the traffic's frame) with a coverage disc of
-  /// `coverage_radius_m` and highlights the `covered` vehicles. Throws SimulationError if
-  /// the viewer is gone (e.g. the sumo-gui window was closed).
-  virtual void show(const Vec2& uabs, double coverage_radius_m, std::span<const VehicleId> covered) = 0;
+  /// Shows every UABS of `fleet` (metres, the traffic's frame) with its coverage disc and
+  /// highlights its users. One UABS is drawn in the view's UABS colours; a fleet (two or
+  /// more) in one colour per UABS, its disc and its users in that colour. Throws
+  /// SimulationError if the viewer is gone (e.g. the sumo-gui window was closed).
+  virtual void showFleet(std::span<const ViewMark> fleet) = 0;
+
+  /// One UABS at `uabs` with a disc of `coverage_radius_m` and its `covered` vehicles.
+  void show(const Vec2& uabs, double coverage_radius_m, std::span<const VehicleId> covered) {
+    const ViewMark one{uabs, coverage_radius_m, covered};
+    showFleet(std::span<const ViewMark>(&one, 1));
+  }
 
   /// Screenshots saved so far (absolute paths), in order.
   virtual const std::vector<std::string>& screenshots() const = 0;

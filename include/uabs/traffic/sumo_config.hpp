@@ -83,6 +83,12 @@ struct SumoGuiConfig {
   std::array<int, 4> ground_user_rgba{0, 90, 255, 255};
   std::array<int, 4> covered_rgba{0, 200, 0, 255};
   std::array<int, 4> background_rgba{150, 150, 150, 255};
+  /// A fleet's colours, UABS u the u-th (repeating): its marker, its disc (with
+  /// disc_rgba's alpha) and the users it serves. Eight that stay apart from the ground
+  /// users' blue and the background grey on a white map.
+  std::vector<std::array<int, 4>> fleet_rgba{{220, 20, 60, 255}, {0, 160, 0, 255},   {255, 140, 0, 255},
+                                             {148, 0, 211, 255}, {0, 170, 170, 255}, {139, 69, 19, 255},
+                                             {255, 0, 255, 255}, {128, 128, 0, 255}};
   int disc_vertices = 48;
 
   template <class V>
@@ -103,7 +109,16 @@ struct SumoGuiConfig {
     v("ground_user_rgba", ground_user_rgba, between(0, 255), "colour of ground users that are not covered");
     v("covered_rgba", covered_rgba, between(0, 255), "colour of covered ground users");
     v("background_rgba", background_rgba, between(0, 255), "colour of background vehicles (not ground users)");
+    v("fleet_rgba", fleet_rgba, any(),
+      "a fleet's colours [[r, g, b, a], ...], UABS u the u-th (repeating): its marker, disc and served users");
     v("disc_vertices", disc_vertices, between(8, 1000), "vertices of the coverage disc polygon");
+  }
+  template <class R>
+  void validate(const R& r) const {
+    if (fleet_rgba.empty()) r.failField("fleet_rgba", "needs at least one colour");
+    for (std::size_t k = 0; k < fleet_rgba.size(); ++k)
+      for (const int c : fleet_rgba[k])
+        if (c < 0 || c > 255) r.failField("fleet_rgba", "colour " + std::to_string(k) + " has a value outside [0, 255]");
   }
 };
 

@@ -38,39 +38,76 @@ GuiView::GuiView(GuiHost& host, std::string owner, const SumoConfig& sumo)
 
 void GuiView::newEpisode() {
   colour_.clear();
-  drawn_ = false;
+  drawn_.clear();
 }
 
 void GuiView::startClock() { wall_start_ = std::chrono::steady_clock::now(); }
 
-void GuiView::show(const Vec2& uabs, double radius, std::span<const VehicleId> covered) {
+namespace {
+
+/// The SUMO object ids of UABS u: "uabs", "uabs_coverage", "uabs_marker" for UABS 0 (as
+/// one UABS always had), "uabs_<u>", ... for the others.
+std::string objectId(std::size_t u, const char* suffix) {
+  std::string id = u == 0 ? "uabs" : "uabs_" + std::to_string(u);
+  return *suffix != '\0' ? id + "_" + suffix : id;
+}
+
+/// UABS u's colour in a fleet (the palette repeats past its length).
+std::array<int, 4> fleetColour(const SumoGuiConfig& g, std::size_t u) {
+  return g.fleet_rgba[u % g.fleet_rgba.size()];
+}
+
+}  // namespace
+
+void GuiView::drawUabs(Api& api, std::size_t u, const ViewMark& mark, bool fleet) {
+  const auto& g = gui_;
+  const double r = std::max(mark.coverage_radius_m, 0.5);
+  const std::array<int, 4> colour = fleet ? fleetColour(g, u) : g.uabs_rgba;
+  std::array<int, 4> disc = fleet ? colour : g.disc_rgba;
+  disc[3] = g.disc_rgba[3];  // a fleet's discs: its UABS's colour, the disc's translucency
+  if (drawn_.size() <= u) drawn_.resize(u + 1, false);
+  if (!drawn_[u]) {
+    api.addPolygon(objectId(u, "coverage"), circle(mark.position, r, g.disc_vertices), disc, -1);  // under the roads
+    api.addPolygon(objectId(u, "marker"), circle(mark.position, 0.5 * g.uabs_size_m, 4), colour, 130);
+    api.addPoi(objectId(u, ""), mark.position, colour, g.uabs_size_m);
+    drawn_[u] = true;
+  } else {
+    api.setPolygon(objectId(u, "coverage"), circle(mark.position, r, g.disc_vertices));
+    api.setPolygon(objectId(u, "marker"), circle(mark.position, 0.5 * g.uabs_size_m, 4));
+    api.movePoi(objectId(u, ""), mark.position);
+  }
+}
+
+void GuiView::colourUsers(Api& api, std::span<const ViewMark> fleet) {
+  users_sorted_.clear();
+  for (std::size_t u = 0; u < fleet.size(); ++u)
+    for (const VehicleId id : fleet[u].users) users_sorted_.emplace_back(id, static_cast<int>(u));
+  std::stable_sort(users_sorted_.begin(), users_sorted_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const bool many = fleet.size() > 1;
+  for (const auto& v : host_.groundUsers()) {
+    const auto it = std::lower_bound(users_sorted_.begin(), users_sorted_.end(), v.id,
+                                     [](const auto& a, VehicleId id) { return a.first < id; });
+    const int want = it != users_sorted_.end() && it->first == v.id ? 2 + it->second : 1;  // the first UABS listing it
+    auto& have = colour_[v.id];
+    if (have == want) continue;
+    const auto rgba = want == 1 ? gui_.ground_user_rgba
+                                : (many ? fleetColour(gui_, static_cast<std::size_t>(want - 2)) : gui_.covered_rgba);
+    api.setVehicleColor(host_.vehicleName(v.id), rgba);
+    have = want;
+  }
+}
+
+void GuiView::showFleet(std::span<const ViewMark> fleet) {
   Api* api = host_.episodeApi();
   if (api == nullptr) throw SimulationError(owner_ + ": live view: show() before reset()");
   const auto& g = gui_;
   const int t = host_.episodeStep();
   try {
     Armed armed(*api, step_timeout_s_, "the live view update at step " + std::to_string(t));
-    const double r = std::max(radius, 0.5);
-    if (!drawn_) {
-      api->setView("View #0", g.view.value_or(host_.operatingArea()));
-      api->addPolygon("uabs_coverage", circle(uabs, r, g.disc_vertices), g.disc_rgba, -1);  // under the roads
-      api->addPolygon("uabs_marker", circle(uabs, 0.5 * g.uabs_size_m, 4), g.uabs_rgba, 130);
-      api->addPoi("uabs", uabs, g.uabs_rgba, g.uabs_size_m);
-      drawn_ = true;
-    } else {
-      api->setPolygon("uabs_coverage", circle(uabs, r, g.disc_vertices));
-      api->setPolygon("uabs_marker", circle(uabs, 0.5 * g.uabs_size_m, 4));
-      api->movePoi("uabs", uabs);
-    }
-    covered_sorted_.assign(covered.begin(), covered.end());
-    std::sort(covered_sorted_.begin(), covered_sorted_.end());
-    for (const auto& v : host_.groundUsers()) {
-      const int want = std::binary_search(covered_sorted_.begin(), covered_sorted_.end(), v.id) ? 2 : 1;
-      auto& have = colour_[v.id];
-      if (have == want) continue;
-      api->setVehicleColor(host_.vehicleName(v.id), want == 2 ? g.covered_rgba : g.ground_user_rgba);
-      have = want;
-    }
+    if (drawn_.empty()) api->setView("View #0", g.view.value_or(host_.operatingArea()));
+    for (std::size_t u = 0; u < fleet.size(); ++u) drawUabs(*api, u, fleet[u], fleet.size() > 1);
+    colourUsers(*api, fleet);
     if (!g.screenshot_dir.empty() && t % g.screenshot_every == 0) {
       char file[64];
       std::snprintf(file, sizeof file, "uabs_e%03d_t%05d.png", host_.episodeIndex(), t);

@@ -43,7 +43,7 @@ class GuiView final : public LiveView {
   /// timeout and the step length (for pacing). Creates the screenshot folder.
   GuiView(GuiHost& host, std::string owner, const SumoConfig& sumo);
 
-  void show(const Vec2& uabs, double radius, std::span<const VehicleId> covered) override;
+  void showFleet(std::span<const ViewMark> fleet) override;
   const std::vector<std::string>& screenshots() const override { return shots_; }
 
   /// A new episode: nothing drawn yet, every ground user uncoloured.
@@ -62,9 +62,15 @@ class GuiView final : public LiveView {
   double step_timeout_s_;
   double step_length_s_;
 
-  bool drawn_ = false;
-  std::unordered_map<VehicleId, int> colour_;  // 1 = ground user, 2 = covered
-  std::vector<VehicleId> covered_sorted_;
+  /// Draws (the first time) or moves UABS u's disc, marker and POI.
+  void drawUabs(Api& api, std::size_t u, const ViewMark& mark, bool fleet);
+  /// Colours every ground user: its UABS's colour (fleet), covered_rgba (one UABS), else
+  /// ground_user_rgba; only the changed ones are sent.
+  void colourUsers(Api& api, std::span<const ViewMark> fleet);
+
+  std::vector<bool> drawn_;                    // per UABS
+  std::unordered_map<VehicleId, int> colour_;  // 1 = ground user, 2 + u = a user of UABS u
+  std::vector<std::pair<VehicleId, int>> users_sorted_;
   std::vector<std::string> shots_;
   bool shot_pending_ = false;
   std::chrono::steady_clock::time_point wall_start_;
