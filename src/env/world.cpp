@@ -30,22 +30,29 @@ void resetWorld(WorldState& w, const std::vector<Vec2>& starts, const std::vecto
   w.made.clear();
 }
 
+bool keepsSeparation(std::span<const Vec2> positions, std::size_t u, const Vec2& to, double min_separation) {
+  for (std::size_t v = 0; v < positions.size(); ++v)
+    if (v != u && (to - positions[v]).norm() < min_separation) return false;
+  return true;
+}
+
 // eq. (2): p_u[t+1] = f(p_u[t], a[t]) per UABS (moveUabs), with the separation rule
 int moveAgents(std::vector<AgentState>& agents, std::span<const int> actions, const TaskParams& p,
                double min_separation) {
+  thread_local std::vector<Vec2> positions;  // UABS 0..u-1 where they have moved to, the others where they are
+  positions.resize(agents.size());
+  for (std::size_t u = 0; u < agents.size(); ++u) positions[u] = agents[u].position;
   int hovers = 0;
   for (std::size_t u = 0; u < agents.size(); ++u) {
     AgentState& a = agents[u];
     a.held = false;
     const Vec2 to = moveUabs(a.position, actions[u], p.uabs.speed_mps, p.step_s, p.uabs.diagonal, p.area);
-    bool too_close = false;
-    for (std::size_t v = 0; v < agents.size() && !too_close; ++v)
-      too_close = v != u && (to - agents[v].position).norm() < min_separation;
-    if (too_close && to != a.position) {
+    if (to != a.position && !keepsSeparation(positions, u, to, min_separation)) {
       a.held = true;  // the move becomes hover (action 0): the UABS stays where it is
       ++hovers;
     } else {
       a.position = to;
+      positions[u] = to;
     }
   }
   return hovers;

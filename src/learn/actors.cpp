@@ -1,6 +1,6 @@
 #include "uabs/learn/actors.hpp"
 
-#include <limits>
+#include "uabs/learn/reference_moves.hpp"
 
 namespace uabs::learn {
 
@@ -19,39 +19,14 @@ env::ActionChoice PolicyActor::act(const Eigen::VectorXd& features, const env::U
   return {static_cast<int>(best), probs_[best]};
 }
 
-env::ActionChoice RandomActor::act(const Eigen::VectorXd&, const env::UabsEnv&, Rng& rng) {
-  return {static_cast<int>(rng.uniformInt(static_cast<std::uint64_t>(env::kNumActions))), 1.0 / env::kNumActions};
-}
+env::ActionChoice RandomActor::act(const Eigen::VectorXd&, const env::UabsEnv&, Rng& rng) { return uniformAction(rng); }
 
 double GreedyActor::expectedCovered(const env::UabsEnv& env, const Vec2& p) {
-  double sum = 0.0;
-  const double h = env.params().uabs.altitude_m;
-  for (const auto& v : *env.observation().vehicles) sum += env.channel().coverageProbability((p - v.position).norm(), h);
-  return sum;
+  return learn::expectedCovered(env.channel(), env.params().uabs.altitude_m, p, *env.observation().vehicles);
 }
 
 env::ActionChoice GreedyActor::act(const Eigen::VectorXd&, const env::UabsEnv& env, Rng&) {
-  const auto& params = env.params();
-  const auto& vehicles = *env.observation().vehicles;
-  if (vehicles.empty()) return {0, 1.0};
-  int best = 0;
-  double best_score = -1.0;
-  double best_tie = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < env::kNumActions; ++a) {
-    const Vec2 p = env::moveUabs(env.uabsPosition(), a, params.uabs.speed_mps, params.step_s, params.uabs.diagonal,
-                                 params.area);
-    const double score = expectedCovered(env, p);
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& v : vehicles) nearest = std::min(nearest, (p - v.position).squaredNorm());
-    const bool better = score > best_score + 1e-12;
-    const bool tie = std::abs(score - best_score) <= 1e-12 && nearest < best_tie - 1e-12;
-    if (better || tie) {
-      best = a;
-      best_score = score;
-      best_tie = nearest;
-    }
-  }
-  return {best, 1.0};
+  return {greedyMove(env.params(), env.channel(), env.uabsPosition(), *env.observation().vehicles), 1.0};
 }
 
 }  // namespace uabs::learn

@@ -1,9 +1,9 @@
 // Reference policy "centroid": fly toward the centroid of the ground users inside the
-// operating area, hover when there are none (or when no move gets nearer to it).
-
-#include <limits>
+// operating area, hover when there are none (or when no move gets nearer to it). The
+// centroid is k-means with one cluster (reference_moves.hpp), the fleet form's k = U.
 
 #include "reference_method.hpp"
+#include "uabs/learn/reference_moves.hpp"
 
 namespace uabs::learn {
 
@@ -13,28 +13,15 @@ class CentroidActor final : public env::Actor {
  public:
   env::ActionChoice act(const Eigen::VectorXd&, const env::UabsEnv& env, Rng&) override {
     const auto& params = env.params();
-    Vec2 sum = Vec2::Zero();
-    int n = 0;
-    for (const auto& v : *env.observation().vehicles)
-      if (params.area.contains(v.position)) {
-        sum += v.position;
-        ++n;
-      }
-    if (n == 0) return {0, 1.0};
-    const Vec2 centroid = sum / static_cast<double>(n);
-    int best = 0;  // hover first: it wins ties (e.g. when the UABS is at the centroid)
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < env::kNumActions; ++a) {
-      const Vec2 p = env::moveUabs(env.uabsPosition(), a, params.uabs.speed_mps, params.step_s, params.uabs.diagonal,
-                                   params.area);
-      const double d = (p - centroid).squaredNorm();
-      if (d < best_d - 1e-12) {
-        best = a;
-        best_d = d;
-      }
-    }
-    return {best, 1.0};
+    const Vec2 at = env.uabsPosition();
+    const auto& gues = *env.observation().vehicles;
+    const std::vector<Vec2> centre = kMeansCentroids(gues, params.area, {at}, kLloydIterations, counts_);
+    if (counts_[0] == 0) return {0, 1.0};
+    return {moveToward(params, at, centre[0]), 1.0};
   }
+
+ private:
+  std::vector<int> counts_;
 };
 
 }  // namespace

@@ -72,6 +72,12 @@ struct WorldModel {
 /// channel_rng = deriveSeed(env_seed, 1), packet_rng = deriveSeed(env_seed, 2).
 void resetWorld(WorldState& w, const std::vector<Vec2>& starts, const std::vector<int>& c_max, std::uint64_t env_seed);
 
+/// The separation rule for one move: UABS u's move to `to` keeps fleet.min_separation
+/// when `to` is at least `min_separation` from every other UABS's position (positions[v],
+/// v != u). moveAgents turns a move that does not keep it into hover; the fleet reference
+/// policies (learn/fleet_references.hpp) use it to choose only moves that are kept.
+bool keepsSeparation(std::span<const Vec2> positions, std::size_t u, const Vec2& to, double min_separation);
+
 /// eq. (2) for every UABS in index order, with the separation rule: UABS u's move becomes
 /// hover when it would end closer than `min_separation` to another UABS (UABS 0..u-1 where
 /// they have moved to, u+1..U-1 where they are). If the UABS were at least that far apart
