@@ -95,10 +95,11 @@ TEST(FleetReferences, HoverNeverMoves) {
   EXPECT_EQ(f[2].trajectory.front(), Vec2(500.0, 300.0));
 }
 
-// Mean LoS: a GUE is covered (P = 1) within the coverage radius and not (P = 0) beyond.
-// (about 360 m here). Group A sits under both UABS, group B 850 m to the east, out of both's reach. The
-// one-UABS rule would keep UABS 1 at A (nothing within reach gains); the fleet's greedy
-// leaves A to UABS 0 and sends UABS 1 east, to B, where it covers all of B.
+// Mean LoS: a GUE is covered (P = 1) within the coverage radius (about 360 m here) and not
+// (P = 0) beyond. Group A sits under both UABS, group B 850 m to the east, out of both's
+// reach. The one-UABS rule would keep UABS 1 at A (no move gains, and A's users are the
+// nearest); the fleet's greedy leaves A to UABS 0 and sends UABS 1 east, to B, where it
+// covers all of B.
 TEST(FleetReferences, GreedysSecondUabsGoesToTheOtherGroup) {
   env::TaskParams p = fleet_test::fleetParams(60);
   p.area = {0.0, 0.0, 1200.0, 400.0};
@@ -117,7 +118,8 @@ TEST(FleetReferences, GreedysSecondUabsGoesToTheOtherGroup) {
     ASSERT_EQ(ch.coverageProbability((frame[g].position - Vec2(150.0, 200.0)).norm(), 100.0), 1.0);
     ASSERT_EQ(ch.coverageProbability((frame[g].position - Vec2(165.0, 200.0)).norm(), 100.0), 1.0);
   }
-  for (int g = 3; g < 5; ++g) ASSERT_EQ(ch.coverageProbability((frame[g].position - Vec2(165.0, 200.0)).norm(), 100.0), 0.0);
+  for (int g = 3; g < 5; ++g)
+    ASSERT_EQ(ch.coverageProbability((frame[g].position - Vec2(165.0, 200.0)).norm(), 100.0), 0.0);
   const auto enc = env::makeEncoder(env::EncoderConfig{});
   auto greedy = learn::makeFleetReference("greedy");
   const auto f = env::runFleetEpisode(env, *enc, *greedy, {1, 0, 2});

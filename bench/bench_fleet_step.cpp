@@ -1,0 +1,189 @@
+// Whole-episode timing of the fleet loop: SUMO stepping (libsumo) plus the fleet's world
+// step with U UABS flying a reference policy (driven by bench/fleet_bench.sh, which also
+// times the plain `sumo` binary on the same arguments).
+//
+//   bench_fleet_step --sumocfg F --uabs U [--policy random|greedy|...] [--steps 300]
+//                    [--out DIR] [--seed 42] [--penetration 1] [--ground-users G]
+//   bench_fleet_step --sumocfg F --print-args [--ground-users G]   SUMO's arguments, NUL-separated
+//
+// Prints "fleet <U> <wall seconds> <cpu seconds> <vehicle-steps> <fleet packets>" for one
+// cold episode: start SUMO + `steps` steps + close, as the plain binary's run and
+// bench_sumo_episode's embedded_cold. U = 0 is the same loop without the world step
+// (SUMO stepping and reading every ground user's position). The task is the urban
+// preset's (radio, altitude, speed, C_max, p_msg, encoder) over a 1500 m x 900 m area
+// centred in the net; UABS 0 starts at its centre, UABS 1..U-1 drawn as
+// tasks::placeFleet draws them (env::drawOtherStarts, fleet.min_separation apart). Each
+// step encodes every UABS's state and asks the policy, as env::runFleetEpisode does.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <sys/resource.h>
+#include <vector>
+
+#include "uabs/core/error.hpp"
+#include "uabs/env/fleet_episode.hpp"
+#include "uabs/learn/fleet_references.hpp"
+#include "uabs/runner/experiment_config.hpp"
+#include "uabs/traffic/sumo_task_stream.hpp"
+#include "uabs/traffic/sumo_traffic.hpp"
+
+using namespace uabs;
+
+namespace {
+
+struct Options {
+  std::string sumocfg;
+  std::string out;
+  int steps = 300;
+  int uabs = 1;
+  std::string policy = "random";
+  std::uint32_t seed = 42;
+  double penetration = 1.0;
+  int ground_users = 0;  // > 0: a synthetic task of this many ground users (background: the scenario)
+  bool print_args = false;
+};
+
+double selfCpu() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Forwards to a source that is already at t = 0: the env's first reset() starts nothing
+/// again (the cold episode's SUMO start is the reset before the env existed).
+class AlreadyReset final : public traffic::TrafficSource {
+ public:
+  explicit AlreadyReset(traffic::TrafficSource& inner) : inner_(inner) {}
+  void reset(std::uint64_t seed) override {
+    if (!first_) inner_.reset(seed);
+    first_ = false;
+  }
+  void step() override { inner_.step(); }
+  int time() const override { return inner_.time(); }
+  const traffic::VehicleFrame& vehicles() const override { return inner_.vehicles(); }
+  const std::string& name(traffic::VehicleId id) const override { return inner_.name(id); }
+  double stepLength() const override { return inner_.stepLength(); }
+  bool deterministic() const override { return inner_.deterministic(); }
+  std::string describe() const override { return inner_.describe(); }
+
+ private:
+  traffic::TrafficSource& inner_;
+  bool first_ = true;
+};
+
+traffic::SumoTrafficConfig trafficConfig(const Options& o) {
+  traffic::SumoTrafficConfig c;
+  c.sumo.sumocfg = o.sumocfg;
+  c.sumo.backend = traffic::SumoBackend::Embedded;
+  c.sumo.output_dir = o.out;
+  c.sumo_seed = o.seed;
+  c.penetration_rate = o.penetration;
+  if (o.ground_users > 0) {
+    traffic::SumoConfig sumo;
+    sumo.sumocfg = o.sumocfg;
+    sumo.output_dir = o.out;
+    traffic::SyntheticDemandConfig d;
+    d.g_min = d.g_max = o.ground_users;
+    d.depart_max_step = 30;
+    d.routes_inside_area = false;
+    c = traffic::synthesizedTaskConfig(c, traffic::generateSyntheticTasks(sumo, d, 1, 1).front());
+  }
+  return c;
+}
+
+/// The urban preset's task over `area`, U UABS: UABS 0 at the centre, the others drawn.
+env::TaskParams fleetTask(env::TaskParams p, const Area& area, int steps, int U) {
+  p.area = area;
+  p.horizon_steps = steps;
+  const Vec2 centre(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
+  p.uabs.start = {centre.x(), centre.y()};
+  p.fleet.size = U;
+  for (const auto& s : env::drawOtherStarts(area, centre, U, p.fleet.min_separation, 7))
+    p.fleet.starts.push_back({s.x(), s.y()});
+  return p;
+}
+
+void report(int U, const std::chrono::steady_clock::time_point& wall0, double cpu0, long long vehicle_steps,
+            long long packets) {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("fleet %d %.5f %.5f %lld %lld\n", U, wall, selfCpu() - cpu0, vehicle_steps, packets);
+  std::fflush(stdout);
+}
+
+int run(const Options& o) {
+  const auto config = trafficConfig(o);
+  if (o.print_args) {
+    traffic::SumoTraffic s(config);
+    s.reset(0);
+    for (const auto& arg : s.arguments()) std::fwrite(arg.c_str(), 1, arg.size() + 1, stdout);
+    return 0;
+  }
+  const runner::ExperimentConfig urban = runner::loadExperimentConfig("urban");  // before the clock: no SUMO in it
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = selfCpu();
+  traffic::SumoTraffic sumo(config);
+  sumo.reset(0);
+  long long vehicle_steps = static_cast<long long>(sumo.vehicles().size()), packets = 0;
+  if (o.uabs == 0) {  // the traffic alone: step and read every ground user's position
+    for (int k = 0; k < o.steps; ++k) {
+      sumo.step();
+      for (const auto& v : sumo.vehicles()) vehicle_steps += v.position.x() > -1e300 ? 1 : 0;
+    }
+  } else {
+    AlreadyReset traffic(sumo);
+    const Area area = traffic::centredArea(sumo.area(), {{1500.0, 900.0}});  // the preset's area_size
+    const env::TaskParams p = fleetTask(urban.task, area, o.steps, o.uabs);
+    env::FleetEnv env(p, traffic);
+    const auto encoder = env::makeEncoder(urban.encoder, o.uabs);
+    const auto actor = learn::makeFleetReference(o.policy);
+    const auto experiences = env::runFleetEpisode(env, *encoder, *actor, {1, 0, 2});
+    vehicle_steps = experiences.front().vehicle_steps;
+    for (const auto& e : experiences) packets += static_cast<long long>(e.packets());
+  }
+  sumo.close();
+  report(o.uabs, wall0, cpu0, vehicle_steps, packets);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) {
+        std::cerr << "bench_fleet_step: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++k];
+    };
+    if (a == "--sumocfg") o.sumocfg = next();
+    else if (a == "--out") o.out = next();
+    else if (a == "--steps") o.steps = std::stoi(next());
+    else if (a == "--uabs") o.uabs = std::stoi(next());
+    else if (a == "--policy") o.policy = next();
+    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(std::stoul(next()));
+    else if (a == "--penetration") o.penetration = std::stod(next());
+    else if (a == "--ground-users") o.ground_users = std::stoi(next());
+    else if (a == "--print-args") o.print_args = true;
+    else {
+      std::cerr << "bench_fleet_step: unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  if (o.sumocfg.empty() || o.uabs < 0) {
+    std::cerr << "usage: bench_fleet_step --sumocfg FILE (--uabs U | --print-args) [--policy random] [--steps 300]\n";
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const Error& e) {
+    std::cerr << "bench_fleet_step: " << e.what() << "\n";
+    return 1;
+  }
+}
