@@ -6,9 +6,11 @@
 //                    [--out DIR] [--seed 42] [--penetration 1] [--ground-users G]
 //   bench_fleet_step --sumocfg F --print-args [--ground-users G]   SUMO's arguments, NUL-separated
 //
-// Prints "fleet <U> <wall seconds> <cpu seconds> <vehicle-steps> <fleet packets>" for one
-// cold episode: start SUMO + `steps` steps + close, as the plain binary's run and
-// bench_sumo_episode's embedded_cold. U = 0 is the same loop without the world step
+// Prints "fleet <U> <wall s> <cpu s> <vehicle-steps> <fleet packets> <loop wall s>
+// <loop cpu s> <sumo wall s> <sumo cpu s>" for one cold episode: the first two for start
+// SUMO + `steps` steps + close (as the plain binary's run and bench_sumo_episode's
+// embedded_cold), the loop's for the `steps` steps alone, SUMO's for the time inside its
+// step() during them (the loop less SUMO's is the world step, the encoder and the policy). U = 0 is the same loop without the world step
 // (SUMO stepping and reading every ground user's position). The task is the urban
 // preset's (radio, altitude, speed, C_max, p_msg, encoder) over a 1500 m x 900 m area
 // centred in the net; UABS 0 starts at its centre, UABS 1..U-1 drawn as
@@ -20,7 +22,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
-#include <sys/resource.h>
+#include <ctime>
 #include <vector>
 
 #include "uabs/core/error.hpp"
@@ -46,29 +48,43 @@ struct Options {
   bool print_args = false;
 };
 
-double selfCpu() {
-  rusage u{};
-  ::getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+/// Wall and CPU (this process: user + system) seconds since construction.
+struct Stopwatch {
+  static double cpuNow() {
+    timespec ts{};
+    ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  double cpu0 = cpuNow();
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
+  double cpu() const { return cpuNow() - cpu0; }
+};
 
-/// Forwards to a source that is already at t = 0: the env's first reset() starts nothing
-/// again (the cold episode's SUMO start is the reset before the env existed).
-class AlreadyReset final : public traffic::TrafficSource {
+/// Forwards to a source that is already at t = 0 (the env's first reset() starts nothing
+/// again: the cold episode's SUMO start is the reset before the env existed) and adds up
+/// the time spent in its step(): SUMO's stepping, inside the same process and run.
+class TimedTraffic final : public traffic::TrafficSource {
  public:
-  explicit AlreadyReset(traffic::TrafficSource& inner) : inner_(inner) {}
+  explicit TimedTraffic(traffic::TrafficSource& inner) : inner_(inner) {}
   void reset(std::uint64_t seed) override {
     if (!first_) inner_.reset(seed);
     first_ = false;
   }
-  void step() override { inner_.step(); }
+  void step() override {
+    const Stopwatch w;
+    inner_.step();
+    step_wall += w.wall();
+    step_cpu += w.cpu();
+  }
   int time() const override { return inner_.time(); }
   const traffic::VehicleFrame& vehicles() const override { return inner_.vehicles(); }
   const std::string& name(traffic::VehicleId id) const override { return inner_.name(id); }
   double stepLength() const override { return inner_.stepLength(); }
   bool deterministic() const override { return inner_.deterministic(); }
   std::string describe() const override { return inner_.describe(); }
+
+  double step_wall = 0.0, step_cpu = 0.0;
 
  private:
   traffic::TrafficSource& inner_;
@@ -107,13 +123,6 @@ env::TaskParams fleetTask(env::TaskParams p, const Area& area, int steps, int U)
   return p;
 }
 
-void report(int U, const std::chrono::steady_clock::time_point& wall0, double cpu0, long long vehicle_steps,
-            long long packets) {
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::printf("fleet %d %.5f %.5f %lld %lld\n", U, wall, selfCpu() - cpu0, vehicle_steps, packets);
-  std::fflush(stdout);
-}
-
 int run(const Options& o) {
   const auto config = trafficConfig(o);
   if (o.print_args) {
@@ -123,29 +132,32 @@ int run(const Options& o) {
     return 0;
   }
   const runner::ExperimentConfig urban = runner::loadExperimentConfig("urban");  // before the clock: no SUMO in it
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = selfCpu();
+  const Stopwatch total;
   traffic::SumoTraffic sumo(config);
   sumo.reset(0);
+  TimedTraffic traffic(sumo);
   long long vehicle_steps = static_cast<long long>(sumo.vehicles().size()), packets = 0;
+  Stopwatch loop;
   if (o.uabs == 0) {  // the traffic alone: step and read every ground user's position
     for (int k = 0; k < o.steps; ++k) {
-      sumo.step();
-      for (const auto& v : sumo.vehicles()) vehicle_steps += v.position.x() > -1e300 ? 1 : 0;
+      traffic.step();
+      for (const auto& v : traffic.vehicles()) vehicle_steps += v.position.x() > -1e300 ? 1 : 0;
     }
   } else {
-    AlreadyReset traffic(sumo);
     const Area area = traffic::centredArea(sumo.area(), {{1500.0, 900.0}});  // the preset's area_size
     const env::TaskParams p = fleetTask(urban.task, area, o.steps, o.uabs);
     env::FleetEnv env(p, traffic);
     const auto encoder = env::makeEncoder(urban.encoder, o.uabs);
     const auto actor = learn::makeFleetReference(o.policy);
+    loop = Stopwatch{};
     const auto experiences = env::runFleetEpisode(env, *encoder, *actor, {1, 0, 2});
     vehicle_steps = experiences.front().vehicle_steps;
     for (const auto& e : experiences) packets += static_cast<long long>(e.packets());
   }
+  const double loop_wall = loop.wall(), loop_cpu = loop.cpu();
   sumo.close();
-  report(o.uabs, wall0, cpu0, vehicle_steps, packets);
+  std::printf("fleet %d %.5f %.5f %lld %lld %.5f %.5f %.5f %.5f\n", o.uabs, total.wall(), total.cpu(), vehicle_steps,
+              packets, loop_wall, loop_cpu, traffic.step_wall, traffic.step_cpu);
   return 0;
 }
 

@@ -5,8 +5,12 @@ Every measurement is a separate process, run round-robin (one of each kind, then
 round) so that a change of load on a shared machine hits all kinds alike; each number is
 the median over the rounds, of wall time and of CPU time (user + system). The ratios are
 to the plain `sumo` binary on the same arguments (process start to end), measured in the
-same rounds; "world ms/step" is the median episode's extra wall time over the traffic
-alone (U = 0, the same loop without the world step), per step.
+same rounds. Inside each fleet run the driver also times the episode's steps (the loop)
+and, within them, SUMO's step() calls: "loop / SUMO" is the loop's CPU time over SUMO's
+stepping in that same process and moment (what the fleet adds to the stepping, immune to
+the machine's load changing between runs), "world ms/step" the loop's CPU time less
+SUMO's, per step: the world step, the state encoder and the policy of U UABS. Both are
+medians over the rounds of the per-run values.
 """
 import os
 import resource
@@ -36,7 +40,7 @@ def sumo_binary(extra):
                        stderr=subprocess.DEVNULL)
         t1 = time.perf_counter()
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return t1 - t0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), "", ""
+        return t1 - t0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), "", "", None, None
     return run
 
 
@@ -44,7 +48,9 @@ def fleet(u, policy, extra):
     def run():
         line = subprocess.run([driver, "--sumocfg", cfg, "--out", out, "--steps", str(steps), "--uabs", str(u),
                                "--policy", policy, *extra], check=True, capture_output=True).stdout.decode().split()
-        return float(line[2]), float(line[3]), line[4], line[5] if u > 0 else ""
+        loop_cpu, sumo_cpu = float(line[7]), float(line[9])
+        ratio = loop_cpu / sumo_cpu if sumo_cpu > 0 else float("nan")
+        return float(line[2]), float(line[3]), line[4], line[5] if u > 0 else "", ratio, (loop_cpu - sumo_cpu) / steps
     return run
 
 
@@ -57,12 +63,14 @@ for g in ("g30", "all"):
         for u in (1, 2, 4, 8):
             kinds.append((f"{g}_{policy}_u{u}", g, f"U = {u}, {policy}", fleet(u, policy, users[g])))
 
-wall, cpu, count, packets = {}, {}, {}, {}
+wall, cpu, count, packets, ratio, world = {}, {}, {}, {}, {}, {}
 for r in range(rounds):
     print(f"fleet_bench: {os.path.basename(cfg)}: round {r + 1} of {rounds}", file=sys.stderr, flush=True)
     for key, _, _, run in kinds:
-        w, c, n, p = run()
+        w, c, n, p, q, m = run()
         wall.setdefault(key, []).append(w)
+        ratio.setdefault(key, []).append(q)
+        world.setdefault(key, []).append(m)
         cpu.setdefault(key, []).append(c)
         count[key], packets[key] = n, p
 
@@ -81,10 +89,14 @@ print(f"machine: {os.cpu_count()} cores ({cpu_model}); load average before: {os.
 print(f"scenario: {cfg}; {steps} steps of 1 s; SUMO start + episode + close; urban task (1500 m x 900 m centred, "
       f"UABS at 100 m); median of {rounds} rounds")
 print()
-print("| ground users | run | wall s | CPU s | GUE-steps | fleet packets | wall / sumo | CPU / sumo | world ms/step |")
-print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+print("| ground users | run | wall s | CPU s | GUE-steps | fleet packets | wall / sumo | CPU / sumo | loop / SUMO | "
+      "world ms/step |")
+print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
 for key, g, label, _ in kinds:
-    base, alone = f"{g}_sumo", f"{g}_u0"
-    per_step = "" if key in (base, alone) else f"{1000.0 * (W[key] - W[alone]) / steps:.3f}"
+    base = f"{g}_sumo"
+    in_process = ["", ""]
+    if ratio[key][0] is not None:
+        in_process = [fmt(statistics.median(ratio[key])), f"{1000.0 * statistics.median(world[key]):.3f}"]
     print(f"| {users_label[g]} | {label} | {W[key]:.4f} | {C[key]:.3f} | {count[key]} | {packets[key]} | "
-          f"{fmt(W[key] / W[base])} | {fmt(C[key] / C[base]) if C[base] > 0 else ''} | {per_step} |")
+          f"{fmt(W[key] / W[base])} | {fmt(C[key] / C[base]) if C[base] > 0 else ''} | {in_process[0]} | "
+          f"{in_process[1]} |")
