@@ -15,3 +15,7 @@ set(live_tests LiveTools.DayScenario.Default LiveTools.DayScenario.Bologna
   LiveTools.TraciProxy.Default LiveTools.TraciProxy.Bologna)
 set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+# tools/tuned_table.py (issue 19's seeds 0-9 tables across the tuned runs' folders) on synthetic
+# run folders with hand-computed values: Python only, no SUMO.
+add_test(NAME LiveTools.TunedTable COMMAND Python3::Interpreter ${live_dir}/test_tuned_table.py)
+set_tests_properties(LiveTools.TunedTable PROPERTIES LABELS unit TIMEOUT 120)
