@@ -41,3 +41,4 @@ for cell in "${cells[@]}"; do
   run "$out/$cell/references" "$cell" --methods hover greedy random centroid "${common[@]}"
 done
 echo "tuned_runs: every cell done"
+echo "tuned_runs: the tables: python3 $ROOT/tools/tuned_table.py$(printf ' %q' "${cells[@]/#/$out/}")"
