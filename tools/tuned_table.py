@@ -262,8 +262,13 @@ class Cell:
             self.check_winner(n, f)
 
     def check_winner(self, learner, f):
+        if "config" not in f:
+            return
+        phase = f["config"].get("reinforce", {}).get("task_phase", "reinforce")
+        if phase != learner.split("-")[1]:  # e.g. a "-ppo" folder run without its --set options
+            fail(f"{f['path']}: ran reinforce.task_phase = {phase!r}, the folder's name says {learner.split('-')[1]!r}")
         w = self.winners.get(learner)
-        if "config" not in f or w is None:
+        if w is None:
             return
         ran = flatten(f["config"])
         for k, v in tune.tuned_keys(self.space, learner, w["keys"]).items():

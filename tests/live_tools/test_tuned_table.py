@@ -184,6 +184,16 @@ class TunedTable(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("transfer-ppo: ran reinforce.learning_rate = 0.5", r.stderr)
 
+    def test_a_folder_run_with_another_task_phase_stops_the_script(self):
+        path = os.path.join(self.cell, "transfer-ppo", "config.json")
+        with open(path) as f:
+            c = json.load(f)
+        c["reinforce"]["task_phase"] = "reinforce"
+        write(path, c)
+        r = run(self.top, self.cell)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("transfer-ppo: ran reinforce.task_phase = 'reinforce'", r.stderr)
+
     def test_a_broken_summary_names_its_folder(self):
         with open(os.path.join(self.cell, "transfer-reinforce", "summary.json"), "w") as f:
             f.write("{not json")

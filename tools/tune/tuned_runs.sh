@@ -33,9 +33,12 @@ for cell in "${cells[@]}"; do
   spec="$ROOT/tools/tune/$space.json"
   for learner in "${LEARNERS[@]}"; do
     method="${learner%%-*}"
+    # A learner without a scored trial stops here: with no --set options it would run the preset's
+    # defaults (REINFORCE) under its tuned name. (A process substitution's failure escapes set -e.)
+    winner="$(/usr/bin/python3 "$ROOT/tools/tune.py" "$spec" --study "$ROOT/docs/results/tune/$space" --winner-set "$learner")" \
+      || { echo "tuned_runs: no winner of $learner in docs/results/tune/$space: collect its trials first" >&2; exit 1; }
     sets=()
-    while IFS= read -r kv; do sets+=(--set "$kv"); done \
-      < <(/usr/bin/python3 "$ROOT/tools/tune.py" "$spec" --study "$ROOT/docs/results/tune/$space" --winner-set "$learner")
+    while IFS= read -r kv; do [ -n "$kv" ] && sets+=(--set "$kv"); done <<< "$winner"
     run "$out/$cell/$learner" "$cell" --methods "$method" "${common[@]}" "${sets[@]}"
   done
   run "$out/$cell/references" "$cell" --methods hover greedy random centroid "${common[@]}"
