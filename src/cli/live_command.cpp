@@ -3,7 +3,10 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/dist/group.hpp"
 #include "uabs/live/live.hpp"
+#include "uabs/live/live_ranks.hpp"
 #include "uabs/live/supervisor.hpp"
 
 namespace uabs::cli {
@@ -12,12 +15,15 @@ void addLiveCommands(CLI::App& app, Action& action) {
   auto o = std::make_shared<live::LiveOptions>();
   auto state = std::make_shared<std::string>();
   auto seed = std::make_shared<long long>(0);
+  auto ranks = std::make_shared<int>(1);
   auto* cmd = app.add_subcommand(
       "live", "online co-simulation: fly the UABS over one continuous SUMO simulation and learn from its windows");
   cmd->add_option("config", o->config_source,
                   "a preset name or JSON configuration (default: the state folder's, else urban-bologna if present, else urban)");
   cmd->add_option("--state,-s", *state, "state folder (checkpoints, windows, logs; created if missing)")->required();
-  auto* sumocfg = cmd->add_option("--sumocfg", o->sumocfg, "launch this simulation (default: the configuration's scenario)");
+  auto* sumocfg = cmd->add_option("--sumocfg", o->sumocfg,
+                                  "launch this simulation (default: the configuration's scenario); over K ranks "
+                                  "a.sumocfg,b.sumocfg gives one per rank, one gives the same to all (seed --seed + rank)");
   auto* connect = cmd->add_option("--connect", o->connect, "join a running sumo server as one of its TraCI clients (HOST:PORT)");
   sumocfg->excludes(connect);
   cmd->add_option("--client-order", o->client_order, "connect: this client's order in every step (TraCI setOrder)")
@@ -47,24 +53,36 @@ void addLiveCommands(CLI::App& app, Action& action) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--gui", o->gui, "watch it in sumo-gui: the UABS, its coverage disc and the covered vehicles");
   cmd->add_flag("--log-steps", o->log_steps, "also write live/steps.jsonl (per step, per vehicle)");
-  cmd->callback([&action, o, state, seed]() {
-    action = [o, state, seed]() {
+  cmd->add_option("--ranks", *ranks,
+                  "run K simulations in this process as K ranks that share theta^0 at every window (serial mode of "
+                  "mpirun -np K; state <state>/rank_<r>, --backend traci; docs/cluster.md)")
+      ->check(CLI::Range(1, 256));
+  cmd->callback([&action, o, state, seed, ranks]() {
+    action = [o, state, seed, ranks]() {
       live::LiveOptions opts = *o;
       opts.state = *state;
       opts.seed = static_cast<std::uint64_t>(*seed);
       opts.progress = &std::cerr;
       installStopHandlers();
       opts.stop = &stopFlag();
+      const dist::Launch launch = dist::launchFromEnvironment();
+      const bool launched = launch.by_launcher && launch.size != 1;
+      if (launched && *ranks > 1)
+        throw ConfigError("--ranks", "", "a launcher started this process as one of several ranks (" +
+                                             launch.variable + "): use mpirun -np K or --ranks K, not both");
+      if (*ranks > 1) return live::runLiveSerialRanks(opts, *ranks);  // SUMO out of process: nothing to watch
+      if (!launched) (void)live::rankOptions(opts, 0, 1, "");        // one .sumocfg for one rank
+      const auto folder = launched && launch.rank >= 0 ? opts.state / ("rank_" + std::to_string(launch.rank)) : opts.state;
       // The work runs in a watched child: an abort inside embedded SUMO still ends the run
-      // with run.jsonl's end line and status 2 (supervisor.hpp).
-      return live::superviseLive(opts.state, [&opts] {
+      // with run.jsonl's end line and status 2 (supervisor.hpp). Under a launcher MPI starts
+      // in the child, which is the rank.
+      return live::superviseLive(folder, [&opts, &launch, launched] {
+        if (launched) return live::runLiveRank(opts, launch.rank, launch.size);
         const auto r = live::runLive(opts);
         std::cout << "live: " << r.windows_flown << " windows flown, " << r.windows_learned << " learned, "
                   << r.windows_skipped << " skipped this run; " << r.learned_total << " in the checkpoint; ended: " << r.end
                   << "\n";
-        const bool fault = r.end == "sumo_failed" || r.end == "learner_failed" || r.end == "peer_protocol_error" ||
-                           r.end == "other_scenario";
-        return fault ? 2 : 0;
+        return live::liveExitStatus(r);
       });
     };
   });

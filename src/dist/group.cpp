@@ -38,6 +38,33 @@ struct SerialGroup::Hub {
     }
     return gathered;
   }
+
+  /// The stayers' hub and this rank's place in it (null when it leaves). The K-th rank to
+  /// arrive makes the hub; as in gather, no later operation completes before every rank
+  /// has read this one's result.
+  std::pair<std::shared_ptr<Hub>, int> split(int rank, bool stay) {
+    std::unique_lock<std::mutex> lock(mutex);
+    const std::uint64_t mine_generation = generation;
+    stays.resize(static_cast<std::size_t>(size));
+    stays[static_cast<std::size_t>(rank)] = stay ? 1 : 0;
+    if (++arrived == size) {
+      int stayers = 0;
+      for (char s : stays) stayers += s;
+      child = stayers > 0 ? std::make_shared<Hub>(stayers) : nullptr;
+      split_stays = stays;
+      arrived = 0;
+      ++generation;
+      changed.notify_all();
+    } else {
+      changed.wait(lock, [&] { return generation != mine_generation; });
+    }
+    if (split_stays[static_cast<std::size_t>(rank)] == 0) return {nullptr, -1};
+    int place = 0;
+    for (int r = 0; r < rank; ++r) place += split_stays[static_cast<std::size_t>(r)];
+    return {child, place};
+  }
+  std::vector<char> stays, split_stays;
+  std::shared_ptr<Hub> child;
 };
 
 SerialGroup::SerialGroup() : SerialGroup(std::make_shared<Hub>(1), 0) {}
@@ -57,12 +84,24 @@ std::vector<std::unique_ptr<SerialGroup>> SerialGroup::virtualRanks(int k) {
 int SerialGroup::size() const { return hub_->size; }
 
 std::vector<Eigen::VectorXd> SerialGroup::allGather(const Eigen::VectorXd& mine) {
-  std::vector<Eigen::VectorXd> all = size() == 1 ? std::vector<Eigen::VectorXd>{mine} : hub_->gather(rank_, mine);
+  std::vector<Eigen::VectorXd> all = allGatherAny(mine);
   std::vector<std::int64_t> lengths;
   for (const auto& v : all) lengths.push_back(static_cast<std::int64_t>(v.size()));
   detail::requireEqualLengths(lengths, "dist::SerialGroup::allGather");
+  return all;
+}
+
+std::vector<Eigen::VectorXd> SerialGroup::allGatherAny(const Eigen::VectorXd& mine) {
+  std::vector<Eigen::VectorXd> all = size() == 1 ? std::vector<Eigen::VectorXd>{mine} : hub_->gather(rank_, mine);
   bytes_sent_ += static_cast<std::uint64_t>(size() - 1) * (8 + 8 * static_cast<std::uint64_t>(mine.size()));
   return all;
+}
+
+std::unique_ptr<Group> SerialGroup::split(bool stay) {
+  if (size() == 1) return stay ? std::make_unique<SerialGroup>() : nullptr;
+  auto [hub, place] = hub_->split(rank_, stay);
+  if (!hub) return nullptr;
+  return std::unique_ptr<Group>(new SerialGroup(std::move(hub), place));
 }
 
 void SerialGroup::barrier() {
@@ -85,6 +124,15 @@ int countFrom(const char* name) {
   return (end != value && *end == '\0' && n > 0 && n < (1L << 30)) ? static_cast<int>(n) : 0;
 }
 
+/// A rank (>= 0) from the environment, -1 when unset or not a number.
+int rankFrom(const char* name) {
+  const char* value = std::getenv(name);
+  if (value == nullptr) return -1;
+  char* end = nullptr;
+  const long n = std::strtol(value, &end, 10);
+  return (end != value && *end == '\0' && n >= 0 && n < (1L << 30)) ? static_cast<int>(n) : -1;
+}
+
 }  // namespace
 
 Launch launchFromEnvironment() {
@@ -92,7 +140,9 @@ Launch launchFromEnvironment() {
     const char* value = std::getenv(name);
     if (value == nullptr) continue;
     const bool pmix = std::string(name) == "PMIX_RANK";
-    return {true, std::string(name) + "=" + value, countFrom(pmix ? "SLURM_STEP_NUM_TASKS" : name)};
+    const std::string n(name);
+    const char* rank_variable = n == "OMPI_COMM_WORLD_SIZE" ? "OMPI_COMM_WORLD_RANK" : n == "PMI_SIZE" ? "PMI_RANK" : "PMIX_RANK";
+    return {true, n + "=" + value, countFrom(pmix ? "SLURM_STEP_NUM_TASKS" : name), rankFrom(rank_variable)};
   }
   return {};
 }

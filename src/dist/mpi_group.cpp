@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
 #include <mutex>
 
@@ -35,7 +36,7 @@ MpiSession::MpiSession() {
   MPI_Initialized(&initialized);
   if (initialized == 0) {
     int provided = 0;
-    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
   }
   check(MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN), "MPI_Comm_set_errhandler");
 }
@@ -56,20 +57,34 @@ std::shared_ptr<MpiSession> MpiSession::shared() {
   return session;
 }
 
-MpiGroup::MpiGroup(std::shared_ptr<MpiSession> session) : session_(std::move(session)) {
-  check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
-  check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
+/// The group's communicator: MPI_COMM_WORLD, or one of a split (freed with the group).
+struct MpiGroup::Comm {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  ~Comm() {
+    if (comm != MPI_COMM_WORLD && comm != MPI_COMM_NULL && !finalized()) MPI_Comm_free(&comm);
+  }
+};
+
+MpiGroup::MpiGroup(std::shared_ptr<MpiSession> session) : MpiGroup(std::move(session), std::make_unique<Comm>()) {}
+
+MpiGroup::~MpiGroup() = default;
+
+MpiGroup::MpiGroup(std::shared_ptr<MpiSession> session, std::unique_ptr<Comm> comm)
+    : session_(std::move(session)), comm_(std::move(comm)) {
+  MPI_Comm_set_errhandler(comm_->comm, MPI_ERRORS_RETURN);
+  check(MPI_Comm_rank(comm_->comm, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm_->comm, &size_), "MPI_Comm_size");
   MPI_Comm node = MPI_COMM_NULL;
-  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node), "MPI_Comm_split_type");
+  check(MPI_Comm_split_type(comm_->comm, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node), "MPI_Comm_split_type");
   check(MPI_Comm_size(node, &node_ranks_), "MPI_Comm_size (node)");
   MPI_Comm_free(&node);
 }
 
 std::vector<Eigen::VectorXd> MpiGroup::allGather(const Eigen::VectorXd& mine) {
+  const MPI_Comm comm = comm_->comm;
   std::int64_t length = mine.size();
   std::vector<std::int64_t> lengths(static_cast<std::size_t>(size_));
-  check(MPI_Allgather(&length, 1, MPI_INT64_T, lengths.data(), 1, MPI_INT64_T, MPI_COMM_WORLD),
-        "MPI_Allgather (lengths)");
+  check(MPI_Allgather(&length, 1, MPI_INT64_T, lengths.data(), 1, MPI_INT64_T, comm), "MPI_Allgather (lengths)");
   detail::requireEqualLengths(lengths, "dist::MpiGroup::allGather");
   if (length > INT_MAX / static_cast<std::int64_t>(sizeof(double)))
     throw Error("dist::MpiGroup::allGather: a vector of " + std::to_string(length) +
@@ -78,7 +93,7 @@ std::vector<Eigen::VectorXd> MpiGroup::allGather(const Eigen::VectorXd& mine) {
   std::vector<double> all(static_cast<std::size_t>(length) * static_cast<std::size_t>(size_));
   double none = 0.0;  // a valid address for zero-length vectors
   check(MPI_Allgather(length > 0 ? mine.data() : &none, bytes, MPI_BYTE, length > 0 ? all.data() : &none, bytes,
-                      MPI_BYTE, MPI_COMM_WORLD),
+                      MPI_BYTE, comm),
         "MPI_Allgather (vectors)");
   bytes_sent_ += static_cast<std::uint64_t>(size_ - 1) * (8 + static_cast<std::uint64_t>(bytes));
   std::vector<Eigen::VectorXd> by_rank;
@@ -88,7 +103,43 @@ std::vector<Eigen::VectorXd> MpiGroup::allGather(const Eigen::VectorXd& mine) {
   return by_rank;
 }
 
-void MpiGroup::barrier() { check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier"); }
+std::vector<Eigen::VectorXd> MpiGroup::allGatherAny(const Eigen::VectorXd& mine) {
+  const MPI_Comm comm = comm_->comm;
+  std::int64_t length = mine.size();
+  std::vector<std::int64_t> lengths(static_cast<std::size_t>(size_));
+  check(MPI_Allgather(&length, 1, MPI_INT64_T, lengths.data(), 1, MPI_INT64_T, comm), "MPI_Allgather (lengths)");
+  std::vector<int> counts, offsets;
+  std::int64_t total = 0;
+  for (const std::int64_t n : lengths) {
+    if (total + n > INT_MAX / static_cast<std::int64_t>(sizeof(double)))
+      throw Error("dist::MpiGroup::allGatherAny: the ranks' vectors are over one MPI message's int count of bytes");
+    counts.push_back(static_cast<int>(n * static_cast<std::int64_t>(sizeof(double))));
+    offsets.push_back(static_cast<int>(total * static_cast<std::int64_t>(sizeof(double))));
+    total += n;
+  }
+  std::vector<double> all(static_cast<std::size_t>(std::max<std::int64_t>(total, 1)));
+  double none = 0.0;
+  check(MPI_Allgatherv(length > 0 ? mine.data() : &none, counts[static_cast<std::size_t>(rank_)], MPI_BYTE, all.data(),
+                       counts.data(), offsets.data(), MPI_BYTE, comm),
+        "MPI_Allgatherv (vectors)");
+  bytes_sent_ += static_cast<std::uint64_t>(size_ - 1) * (8 + 8 * static_cast<std::uint64_t>(length));
+  std::vector<Eigen::VectorXd> by_rank;
+  for (int r = 0; r < size_; ++r)
+    by_rank.emplace_back(Eigen::Map<const Eigen::VectorXd>(
+        all.data() + offsets[static_cast<std::size_t>(r)] / static_cast<int>(sizeof(double)),
+        lengths[static_cast<std::size_t>(r)]));
+  return by_rank;
+}
+
+std::unique_ptr<Group> MpiGroup::split(bool stay) {
+  auto comm = std::make_unique<Comm>();
+  comm->comm = MPI_COMM_NULL;
+  check(MPI_Comm_split(comm_->comm, stay ? 0 : MPI_UNDEFINED, rank_, &comm->comm), "MPI_Comm_split");
+  if (!stay || comm->comm == MPI_COMM_NULL) return nullptr;
+  return std::unique_ptr<Group>(new MpiGroup(session_, std::move(comm)));
+}
+
+void MpiGroup::barrier() { check(MPI_Barrier(comm_->comm), "MPI_Barrier"); }
 
 std::string MpiGroup::describe() const {
   return "mpi (rank " + std::to_string(rank_) + " of " + std::to_string(size_) + ")";

@@ -4,6 +4,7 @@
 #include "policy_learner.hpp"
 
 #include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
 #include "uabs/learn/adaptation.hpp"
 
 namespace uabs::learn {
@@ -19,6 +20,15 @@ PolicyLearner::PolicyLearner(const MethodSetup& setup, std::string carried_file)
 std::optional<Eigen::VectorXd> PolicyLearner::nextInitialisation() const {
   if (carried_.size() == 0) return std::nullopt;
   return carried_;
+}
+
+bool PolicyLearner::replaceNextInitialisation(const Eigen::VectorXd& theta0) {
+  if (carried_file_.empty() || carried_.size() == 0) return false;
+  if (theta0.size() != carried_.size())
+    throw Error("method " + name() + ": a next initialisation of " + std::to_string(theta0.size()) +
+                " parameters replaces one of " + std::to_string(carried_.size()));
+  carried_ = theta0;
+  return true;
 }
 
 void PolicyLearner::saveState(const std::filesystem::path& folder) const {

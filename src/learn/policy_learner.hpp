@@ -21,6 +21,7 @@ class PolicyLearner : public Method {
   /// (conventional RL).
   explicit PolicyLearner(const MethodSetup& setup, std::string carried_file = {});
   std::optional<Eigen::VectorXd> nextInitialisation() const override;
+  bool replaceNextInitialisation(const Eigen::VectorXd& theta0) override;
   void saveState(const std::filesystem::path& folder) const override;
   void loadState(const std::filesystem::path& folder) override;
   std::optional<Eigen::VectorXd> deployable(bool adapted) const override;

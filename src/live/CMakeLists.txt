@@ -5,3 +5,6 @@ target_link_libraries(uabs_live PUBLIC uabs_service uabs_sumo Threads::Threads P
 target_sources(uabs_live PRIVATE live_lines.cpp window_cut.cpp)
 # The watched worker process of the command (supervisor.hpp).
 target_sources(uabs_live PRIVATE live_supervisor.cpp)
+# Over K ranks: MPI or virtual ranks in threads, the rounds of the shared theta^0 (live_ranks.hpp).
+target_sources(uabs_live PRIVATE live_ranks.cpp rank_exchange.cpp)
+target_link_libraries(uabs_live PUBLIC uabs_dist)

@@ -174,6 +174,7 @@ LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files,
   // The deployed policy at the start, then the learner thread.
   actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
   LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
+  lc.exchange = o.exchange;
   learner_ = std::make_unique<LiveLearner>(lc);
   for (auto& w : l.pending) {
     w.restored = true;
@@ -300,9 +301,14 @@ void LiveLoop::commit(Flight& f) {
     saveWindow(o_.state / "windows", f.task);
   }
   line["lag"] = lagJson(*learner_, f);
-  files_.windows.write(line);
+  const bool shared = o_.exchange != nullptr;  // over ranks: the line waits for the window's round
+  if (!shared) files_.windows.write(line);
   if (f.learnable) result_.windows_skipped += learner_->push(f.task);  // a copy: the progress line reads it
   if (live_.synchronous && f.cut.name != "stopped") learner_->waitIdle();
+  if (shared) {
+    if (auto x = learner_->takeExchange(f.task.window)) line["exchange"] = std::move(*x);
+    files_.windows.write(line);
+  }
   ++result_.windows_flown;
   if (o_.progress != nullptr) progressLine(*o_.progress, f, live_.deployed, *learner_);
 }
@@ -347,6 +353,10 @@ void awaitOtherClients(traffic::LiveTraffic& source, const LiveOptions& o) {
 LiveResult runLive(const LiveOptions& o) {
   const service::StateLock lock(o.state);  // first: live.json is read and written under it
   const LiveSettings s = resolveLiveSettings(o);
+  if (o.exchange != nullptr && !s.config.live.synchronous)
+    throw ConfigError("uabs live over " + std::to_string(o.rank ? o.rank->ranks : 0) + " ranks", "live.synchronous",
+                      "must be true (--set live.synchronous=true): the ranks share theta^0 at every window boundary, "
+                      "so each rank's learner must finish its window before the next one flies");
   RunFiles files = openRunFiles(o.state, s.config.live);
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);

@@ -84,6 +84,15 @@ int LiveLearner::queued() const {
   return static_cast<int>(queue_.size());
 }
 
+std::optional<config::Json> LiveLearner::takeExchange(int window) {
+  std::lock_guard lock(mutex_);
+  const auto it = exchanges_.find(window);
+  if (it == exchanges_.end()) return std::nullopt;
+  Json j = std::move(it->second);
+  exchanges_.erase(it);
+  return j;
+}
+
 std::optional<std::string> LiveLearner::failure() const {
   std::lock_guard lock(mutex_);
   return failure_;
@@ -189,6 +198,8 @@ void LiveLearner::learn(WindowTask& w) {
     while (Clock::now() < until && !abandon_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (abandon_) return;
   }
+  std::optional<Json> exchange;  // over ranks: every method's theta^0 replaced by the ranks' average
+  if (c_.exchange != nullptr) exchange = c_.exchange->exchange(w.window, *c_.set);
   Flying next = c_.set->flying(i + 1, c_.config->live.handover);
   c_.set->setFlying(next);
   const service::CheckpointInfo info =
@@ -203,9 +214,10 @@ void LiveLearner::learn(WindowTask& w) {
     std::lock_guard lock(mutex_);
     handover_ = std::move(actor);
     handover_version_ = i + 1;
+    if (exchange) exchanges_[w.window] = *exchange;
   }
   const auto end = Clock::now();
-  tasks_log_.write(Json{{"window", w.window},
+  Json line{{"window", w.window},
                         {"task", i},
                         {"cut", w.cut},
                         {"steps", w.trace->steps()},
@@ -219,7 +231,9 @@ void LiveLearner::learn(WindowTask& w) {
                         {"checkpoint", info.version},
                         {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
                         {"learner_s", runner::round3(seconds(begin, end))},
-                        {"waited_s", runner::round3(seconds(w.queued_at, begin))}});
+                        {"waited_s", runner::round3(seconds(w.queued_at, begin))}};
+  if (exchange) line["exchange"] = *exchange;
+  tasks_log_.write(line);
 }
 
 }  // namespace uabs::live

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "learner_set.hpp"
+#include "rank_exchange.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/env/state_encoder.hpp"
 #include "uabs/runner/task_runner.hpp"
@@ -35,6 +36,7 @@ struct LearnerContext {
   int learned = 0;                       ///< windows in the checkpoint
   int last_window = -1;                  ///< the checkpoint's last window
   const std::atomic<bool>* stop = nullptr;
+  RankExchange* exchange = nullptr;      ///< over ranks: theta^0 averaged after each learned window
 };
 
 class LiveLearner {
@@ -62,6 +64,9 @@ class LiveLearner {
   int queued() const;
   int busyWith() const { return busy_with_.load(); }    ///< window being learned, -1 if idle
   int lastWindow() const { return last_window_.load(); }  ///< the last window learned (-1: none)
+  /// Over ranks: the round's record of window `window` once learned (taken: a second call
+  /// gives none).
+  std::optional<config::Json> takeExchange(int window);
   /// The failure that stopped the learner thread, if any (it stops on an error).
   std::optional<std::string> failure() const;
 
@@ -76,6 +81,7 @@ class LiveLearner {
   std::vector<std::unique_ptr<runner::TaskRunner>> runners_;
   JsonlWriter tasks_log_;
   std::map<int, Flying> history_;  ///< what each method flew after v learned windows
+  std::map<int, config::Json> exchanges_;  ///< over ranks: the rounds' records not yet logged by the loop
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable idle_;

@@ -136,6 +136,22 @@ void checkScenario(const Json& stored, const Json& now, const std::string& file)
   throw ConfigError(file, "scenario.inputs", before + " reads other files than when the stream began");
 }
 
+Json ranksJson(const RankInfo& r) {
+  return Json{{"rank", r.rank}, {"ranks", r.ranks}, {"mode", r.mode}, {"base_seed", r.base_seed},
+              {"seed_rule", "seed = base_seed + rank"}};
+}
+
+/// A rank's restart: the same rank of as many ranks (its folder is <state>/rank_<r>).
+void checkRanks(const Json& stored, const RankInfo& now, const std::string& file) {
+  if (!stored.contains("ranks")) return;  // a stream begun alone, now one rank of several: its own folder
+  const Json& r = stored["ranks"];
+  if (r.value("rank", -1) != now.rank || r.value("ranks", -1) != now.ranks)
+    throw ConfigError(file, "ranks", "this stream is rank " + std::to_string(r.value("rank", -1)) + " of " +
+                                         std::to_string(r.value("ranks", -1)) + "; this start is rank " +
+                                         std::to_string(now.rank) + " of " + std::to_string(now.ranks) +
+                                         " (restart with as many ranks, or use another --state)");
+}
+
 }  // namespace
 
 LiveSettings resolveLiveSettings(const LiveOptions& o) {
@@ -176,6 +192,8 @@ LiveSettings resolveLiveSettings(const LiveOptions& o) {
   if (stored_scenario != nullptr) checkScenario(*stored_scenario, s.scenario, file.string());
   if (stored && stored->contains("area")) s.stored_area = (*stored)["area"];
   s.first_start = !stored;
+  s.rank = o.rank;
+  if (stored && o.rank) checkRanks(*stored, *o.rank, file.string());
   return s;
 }
 
@@ -187,8 +205,9 @@ void recordLiveSettings(const fs::path& state, const LiveSettings& s, const Json
                             area.dump() + " (another net): use another --state for a new stream");
     return;
   }
-  const Json now{{"format", kFormat}, {"config", runner::resolvedJson(s.config)}, {"seed", s.seed},
-                 {"scenario", s.scenario}, {"area", area}};
+  Json now{{"format", kFormat}, {"config", runner::resolvedJson(s.config)}, {"seed", s.seed},
+           {"scenario", s.scenario}, {"area", area}};
+  if (s.rank) now["ranks"] = ranksJson(*s.rank);
   writeFileAtomic(state / "live.json", now.dump(2) + "\n");
 }
 

@@ -25,6 +25,7 @@ struct LiveSettings {
   bool first_start = false;                 ///< no live.json yet: recordLiveSettings() writes it
   std::optional<config::Json> stored_area;  ///< live.json "area" of the stream's first start
   std::vector<std::string> changed;         ///< the keys this restart's --set changed (those that may change)
+  std::optional<RankInfo> rank;             ///< over ranks: live.json "ranks"
 };
 
 /// A first start: the options, else the default preset (urban-bologna when its scenario is

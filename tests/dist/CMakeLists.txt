@@ -25,3 +25,15 @@ set_tests_properties(dist_mpi_probe PROPERTIES LABELS mpi TIMEOUT 180 SKIP_RETUR
 set_tests_properties(dist_mpi_experiment PROPERTIES LABELS mpi TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 set_tests_properties(dist_slurm_mpi PROPERTIES LABELS "mpi;slurm" TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK local_slurm)
+
+# `uabs live` over 2 ranks (docs/cluster.md, "uabs live over ranks"): under mpirun and in
+# serial mode (--ranks 2), the same theta^0 hash on both ranks at every window and equal
+# numbers; a rank that leaves; and the same as a 2-task sbatch job on the local cluster.
+add_test(NAME Dist.MpiLive
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_live.py $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
+add_test(NAME Dist.SlurmLive
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_live.sh $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
+set_tests_properties(Dist.MpiLive PROPERTIES LABELS "mpi;sumo" TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+set_tests_properties(Dist.SlurmLive PROPERTIES LABELS "mpi;slurm;sumo" TIMEOUT 1200 SKIP_RETURN_CODE 77
+  RESOURCE_LOCK local_slurm ENVIRONMENT "SUMO_HOME=/usr/share/sumo")

@@ -151,6 +151,40 @@ TEST(DistSerialGroup, ALengthThatDiffersThrowsOnEveryRank) {
   EXPECT_THROW(SerialGroup::virtualRanks(0), Error);
 }
 
+TEST(DistSerialGroup, AllGatherAnyKeepsEachRanksLengthAndSplitKeepsTheStayersInOrder) {
+  constexpr int kRanks = 4;
+  auto ranks = SerialGroup::virtualRanks(kRanks);
+  std::vector<std::vector<Eigen::Index>> lengths(kRanks);
+  std::vector<int> new_rank(kRanks, -2), new_size(kRanks, 0);
+  std::vector<std::vector<double>> after(kRanks);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < kRanks; ++r)
+    threads.emplace_back([&, r] {
+      const auto k = static_cast<std::size_t>(r);
+      for (const auto& v : ranks[k]->allGatherAny(Eigen::VectorXd::Constant(r + 1, r))) lengths[k].push_back(v.size());
+      auto stayers = ranks[k]->split(r != 1 && r != 2);  // ranks 1 and 2 leave
+      if (!stayers) {
+        new_rank[k] = -1;
+        return;
+      }
+      new_rank[k] = stayers->rank();
+      new_size[k] = stayers->size();
+      for (const auto& v : stayers->allGather(Eigen::VectorXd::Constant(1, 10.0 * r))) after[k].push_back(v[0]);
+    });
+  for (auto& t : threads) t.join();
+  for (int r = 0; r < kRanks; ++r)
+    EXPECT_EQ(lengths[static_cast<std::size_t>(r)], (std::vector<Eigen::Index>{1, 2, 3, 4})) << "rank " << r;
+  EXPECT_EQ(new_rank, (std::vector<int>{0, -1, -1, 1}));  // the stayers in their old order
+  EXPECT_EQ(new_size, (std::vector<int>{2, 0, 0, 2}));
+  EXPECT_EQ(after[0], (std::vector<double>{0.0, 30.0}));
+  EXPECT_EQ(after[3], (std::vector<double>{0.0, 30.0}));
+  // bytes: to each of the 3 others, the length and the vector (rank 3: 4 doubles)
+  EXPECT_EQ(ranks[3]->bytesSent(), std::uint64_t{3} * (8 + 8 * 4));
+  SerialGroup one;
+  EXPECT_EQ(one.split(true)->size(), 1);
+  EXPECT_EQ(one.split(false), nullptr);
+}
+
 /// Sets an environment variable for one scope.
 struct ScopedEnv {
   ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }

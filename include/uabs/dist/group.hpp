@@ -33,6 +33,14 @@ class Group {
   /// it, in the same order as the others, with vectors of one length; a length that
   /// differs throws Error on every rank (naming the ranks and the lengths).
   virtual std::vector<Eigen::VectorXd> allGather(const Eigen::VectorXd& mine) = 0;
+  /// As allGather, but the ranks' vectors may have lengths that differ (MPI_Allgatherv):
+  /// for messages whose length says what they are (the live mode's rounds, docs/cluster.md).
+  virtual std::vector<Eigen::VectorXd> allGatherAny(const Eigen::VectorXd& mine) = 0;
+  /// A collective of every rank: the ranks with `stay` form a new group, in the order of
+  /// their ranks here (MPI_Comm_split with key = rank); a rank that does not stay gets
+  /// null and no longer takes part in anything (it leaves). This group stays usable only
+  /// for ranks that ... no one: after a split, use the new group.
+  virtual std::unique_ptr<Group> split(bool stay) = 0;
   /// Returns when every rank has called it.
   virtual void barrier() = 0;
   /// Bytes this rank has given to the others so far: for each allGather, its vector's
@@ -56,6 +64,8 @@ class SerialGroup final : public Group {
   int size() const override;
   int nodeRanks() const override { return size(); }
   std::vector<Eigen::VectorXd> allGather(const Eigen::VectorXd& mine) override;
+  std::vector<Eigen::VectorXd> allGatherAny(const Eigen::VectorXd& mine) override;
+  std::unique_ptr<Group> split(bool stay) override;
   void barrier() override;
   std::uint64_t bytesSent() const override { return bytes_sent_; }
   std::string describe() const override;
@@ -74,6 +84,7 @@ struct Launch {
   bool by_launcher = false;
   std::string variable;  ///< the environment variable that says so, e.g. "OMPI_COMM_WORLD_SIZE=2"
   int size = 0;          ///< the ranks the launcher started; 0 when it does not say
+  int rank = -1;         ///< this process's rank as the launcher says (OMPI_COMM_WORLD_RANK, PMI_RANK, PMIX_RANK); -1 when it does not
 };
 Launch launchFromEnvironment();
 

@@ -110,6 +110,9 @@ class Method {
 
   /// The initialisation the next task will start from (learners), for checkpoints and logs.
   virtual std::optional<Eigen::VectorXd> nextInitialisation() const { return std::nullopt; }
+  /// Replaces that initialisation (the live mode over ranks: the average of every rank's,
+  /// docs/cluster.md); false, changing nothing, for a method that carries none.
+  virtual bool replaceNextInitialisation(const Eigen::VectorXd& /*theta0*/) { return false; }
   /// Checkpoint: what the method keeps between tasks (not the experience store, which is
   /// on disk already). Both must be crash-safe (atomic files).
   virtual void saveState(const std::filesystem::path& /*folder*/) const {}

@@ -35,6 +35,17 @@
 
 namespace uabs::live {
 
+class RankExchange;  // live over ranks: the rounds of the shared initialisation (src/live/rank_exchange.hpp)
+
+/// One rank of a live run over K ranks (live_ranks.hpp, docs/cluster.md): recorded in
+/// live.json ("ranks"), checked on a restart.
+struct RankInfo {
+  int rank = 0;
+  int ranks = 1;
+  std::uint64_t base_seed = 0;  ///< --seed; this rank's seed is base_seed + rank
+  std::string mode;             ///< "mpi" or "serial"
+};
+
 struct LiveOptions {
   std::filesystem::path state;
   std::string config_source;            ///< preset or JSON; empty = the state's, else urban-bologna / urban
@@ -61,6 +72,10 @@ struct LiveOptions {
   /// seconds a launched simulation would warm up (live.warmup_s + the resumed stream's).
   /// Empty: SUMO as the options above ask.
   std::function<std::unique_ptr<traffic::LiveTraffic>(double warmup_s)> traffic;
+  /// Over K > 1 ranks: this rank, and the rounds in which its learners share theta^0
+  /// (requires live.synchronous); null / none when the run is alone.
+  std::optional<RankInfo> rank;
+  RankExchange* exchange = nullptr;
 };
 
 struct LiveResult {
