@@ -121,8 +121,7 @@ def check_shared(state, name, windows=WINDOWS):
 def check_bytes_and_checkpoint(logs, name):
     for r, log in enumerate(logs):
         ck = json.load(open(os.path.join(log["folder"], "checkpoint.json")))
-        files = glob.glob(os.path.join(log["folder"], "checkpoints", str(ck["tasks_done"]), "**", "comps", "theta0.vec"),
-                          recursive=True)
+        files = glob.glob(os.path.join(log["folder"], ck["folder"], "**", "comps", "theta0.vec"), recursive=True)
         if len(files) != 1:
             fail("%s rank %d: the checkpoint's comps/theta0.vec: %s" % (name, r, files))
         params, doubles = read_vector(files[0])
