@@ -9,6 +9,7 @@
 #include "live_learner.hpp"
 #include "live_lines.hpp"
 #include "live_settings.hpp"
+#include "locked_traffic.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/runner/live_view_observer.hpp"
@@ -94,6 +95,10 @@ std::unique_ptr<traffic::LiveTraffic> makeSource(const LiveSettings& s, const Li
   if (s.connect) t.sumo.connect_timeout_s = o.connect_timeout_s.value_or(kConnectWaitS);
   if (!s.connect && o.connect_timeout_s) t.sumo.connect_timeout_s = *o.connect_timeout_s;
   if (o.step_timeout_s) t.sumo.step_timeout_s = *o.step_timeout_s;
+  if (o.rank && o.rank->mode == "serial") {  // K simulations over TraCI in one process: one call at a time
+    std::lock_guard lock(simulationMutex());
+    return std::make_unique<LockedTraffic>(std::make_unique<traffic::SumoTraffic>(std::move(t)));
+  }
   return std::make_unique<traffic::SumoTraffic>(std::move(t));
 }
 
