@@ -195,6 +195,13 @@ def main(uabs, mpirun, flag):
         return 77
     mpi = [mpirun, "--oversubscribe", "--bind-to", "none", "-np", "2"] + (["--allow-run-as-root"] if os.getuid() == 0 else [])
     with tempfile.TemporaryDirectory() as tmp:
+        # learners that lag the flight are refused over ranks, naming the key
+        args = live_args(os.path.join(tmp, "async"))
+        assert args[-2:] == ["--set", "live.synchronous=true"]
+        p = subprocess.run([uabs] + args[:-2] + ["--ranks", "2", "--sumocfg", CFG], capture_output=True, text=True,
+                           timeout=120)
+        if p.returncode != 1 or "live.synchronous" not in p.stderr:
+            fail("--ranks 2 without live.synchronous: exit %d, %s" % (p.returncode, p.stderr[-500:]))
         a, b = os.path.join(tmp, "mpi"), os.path.join(tmp, "serial")
         run(mpi + [uabs] + live_args(a) + ["--sumocfg", CFG + "," + CFG], "mpirun -np 2 uabs live")
         run([uabs] + live_args(b) + ["--ranks", "2", "--sumocfg", CFG], "uabs live --ranks 2")
