@@ -4,9 +4,7 @@
 #include "uabs/runner/fleet_task_runner.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
-#include "uabs/core/binary_io.hpp"
 #include "uabs/env/fleet_env.hpp"
 
 namespace uabs::runner {
@@ -159,13 +157,8 @@ config::Json fleetTaskLine(const LineContext& context, const tasks::TaskInstance
 void saveFleetInitialisations(const LogConfig& log, const std::filesystem::path& folder, int task,
                               const learn::FleetTaskOutcome& outcome) {
   if (!log.save_initialisations) return;
-  for (std::size_t u = 0; u < outcome.theta0.size(); ++u) {
-    const auto dir = folder / "init" / ("uabs_" + std::to_string(u));
-    makeDirectories(dir);
-    char name[32];
-    std::snprintf(name, sizeof name, "task_%06d.vec", task);
-    writeVectorFile(dir / name, outcome.theta0[u]);
-  }
+  for (std::size_t u = 0; u < outcome.theta0.size(); ++u)
+    writeInitialisation(folder / "init" / ("uabs_" + std::to_string(u)), task, outcome.theta0[u]);
 }
 
 }  // namespace uabs::runner

@@ -154,13 +154,16 @@ config::Json taskLine(const LineContext& context, const tasks::TaskInstance& tas
   return j;
 }
 
-void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
-                        const learn::TaskOutcome& outcome) {
-  if (!log.save_initialisations || !outcome.theta0) return;
-  makeDirectories(folder / "init");
+void writeInitialisation(const std::filesystem::path& dir, int task, const Eigen::VectorXd& theta0) {
+  makeDirectories(dir);
   char name[32];
   std::snprintf(name, sizeof name, "task_%06d.vec", task);
-  writeVectorFile(folder / "init" / name, *outcome.theta0);
+  writeVectorFile(dir / name, theta0);
+}
+
+void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
+                        const learn::TaskOutcome& outcome) {
+  if (log.save_initialisations && outcome.theta0) writeInitialisation(folder / "init", task, *outcome.theta0);
 }
 
 void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/config_fields.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/runner/experiment_config.hpp"
@@ -23,13 +24,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-std::vector<nlohmann::json> readLines(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  std::string line;
-  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));  // throws on a torn line
-  return out;
-}
+std::vector<nlohmann::json> readLines(const fs::path& file) { return uabs::test::readJsonLines(file); }
 
 TEST(Cli, RunWritesResolvedConfigAndEpisodeLogs) {
   const fs::path out = scratch("run");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "support/test_util.hpp"
 #include "uabs/core/config_fields.hpp"
 
 namespace {
@@ -24,13 +25,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-std::vector<nlohmann::json> readLines(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  std::string line;
-  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
+std::vector<nlohmann::json> readLines(const fs::path& file) { return uabs::test::readJsonLines(file); }
 
 std::vector<std::string> fleetRun(const fs::path& out, const std::string& methods, const std::string& mode, int u) {
   return {"experiment", "toy", "-K", "3", "-N", "4", "--seeds", "1", "-o", out.string(), "--methods", methods,

@@ -76,4 +76,13 @@ inline std::string scriptedTask(const std::string& id, int g, double speed = 1.0
   return nlohmann::json{{"kind", "scripted"}, {"id", id}, {"vehicles", vehicles}}.dump();
 }
 
+/// Every line of a JSON Lines file, parsed (throws on a torn line).
+inline std::vector<nlohmann::json> readJsonLines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> out;
+  std::string line;
+  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
 }  // namespace uabs::test

@@ -74,26 +74,33 @@ bool isPng(const std::string& file) {
   return in && std::string(magic, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
-/// Counts pixels of the screenshot near three colours (python3 + matplotlib reads PNGs):
-/// the disc (translucent over white), the UABS marker, and dark road pixels.
-std::vector<long> colourCounts(const std::string& png, const std::string& dir) {
-  // Debian's python3 has matplotlib (python3-matplotlib); another python3 in PATH may not.
+/// Runs the Python `program` (numpy as np, `a`: the PNG's RGB values 0-255) on `png` and
+/// returns the numbers it prints; empty without python3 + matplotlib (Debian's
+/// python3-matplotlib; another python3 in PATH may not have it).
+std::vector<long> pngNumbers(const std::string& png, const std::string& dir, const std::string& program) {
   std::string python = sumo_detail::findExecutable("/usr/bin/python3");
   if (python.empty()) python = sumo_detail::findExecutable("python3");
   if (python.empty()) return {};
-  const std::string script = dir + "/count.py";
+  const std::string script = dir + "/png.py";
   std::ofstream(script) << "import sys\nimport matplotlib.image as m\nimport numpy as np\n"
                            "a = (m.imread(sys.argv[1])[:, :, :3] * 255).astype(int)\n"
-                           "def near(c, tol):\n    return int((np.abs(a - np.array(c)).max(axis=2) <= tol).sum())\n"
-                           "disc = [255 - (255 - 30) * 60 // 255, 255 - (255 - 144) * 60 // 255, 255]\n"
-                           "print(near(disc, 14), near([220, 20, 60], 30), int((a.max(axis=2) < 60).sum()))\n";
-  sumo_detail::ServerProcess p(python, {script, png}, dir, dir + "/count.log");
+                        << program;
+  sumo_detail::ServerProcess p(python, {script, png}, dir, dir + "/png.log");
   p.stop(std::chrono::milliseconds(30000));
-  std::ifstream in(dir + "/count.log");
+  std::ifstream in(dir + "/png.log");
   std::vector<long> v;
   long x = 0;
   while (in >> x) v.push_back(x);
   return v;
+}
+
+/// Counts pixels of the screenshot near three colours: the disc (translucent over white),
+/// the UABS marker, and dark road pixels.
+std::vector<long> colourCounts(const std::string& png, const std::string& dir) {
+  return pngNumbers(png, dir,
+                    "def near(c, tol):\n    return int((np.abs(a - np.array(c)).max(axis=2) <= tol).sum())\n"
+                    "disc = [255 - (255 - 30) * 60 // 255, 255 - (255 - 144) * 60 // 255, 255]\n"
+                    "print(near(disc, 14), near([220, 20, 60], 30), int((a.max(axis=2) < 60).sum()))\n");
 }
 
 TEST(SumoGui, EpisodeInSumoGuiWithUabsDiscAndScreenshots) {
@@ -161,26 +168,13 @@ TEST(SumoGui, EpisodeInSumoGuiWithUabsDiscAndScreenshots) {
   }
 }
 
-/// Pixels of `png` within 30 of each of `colours` (python3 + matplotlib), in order.
+/// Pixels of `png` within 30 of each of `colours`, in order.
 std::vector<long> pixelsNear(const std::string& png, const std::string& dir, const std::vector<std::array<int, 4>>& colours) {
-  std::string python = sumo_detail::findExecutable("/usr/bin/python3");
-  if (python.empty()) python = sumo_detail::findExecutable("python3");
-  if (python.empty()) return {};
-  std::ostringstream list;
-  list << '[';
-  for (const auto& c : colours) list << '[' << c[0] << ',' << c[1] << ',' << c[2] << "],";
-  list << ']';
-  const std::string script = dir + "/near.py";
-  std::ofstream(script) << "import sys\nimport matplotlib.image as m\nimport numpy as np\n"
-                           "a = (m.imread(sys.argv[1])[:, :, :3] * 255).astype(int)\n"
-                           "print(*[int((np.abs(a - np.array(c)).max(axis=2) <= 30).sum()) for c in " << list.str() << "])\n";
-  sumo_detail::ServerProcess p(python, {script, png}, dir, dir + "/near.log");
-  p.stop(std::chrono::milliseconds(30000));
-  std::ifstream in(dir + "/near.log");
-  std::vector<long> v;
-  long x = 0;
-  while (in >> x) v.push_back(x);
-  return v;
+  std::ostringstream program;
+  program << "print(*[int((np.abs(a - np.array(c)).max(axis=2) <= 30).sum()) for c in [";
+  for (const auto& c : colours) program << '[' << c[0] << ',' << c[1] << ',' << c[2] << "],";
+  program << "]])\n";
+  return pngNumbers(png, dir, program.str());
 }
 
 // A fleet of three: one colour per UABS (marker and disc), its users in that colour.

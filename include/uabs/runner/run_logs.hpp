@@ -120,6 +120,10 @@ class ObserverList final : public env::StepObserver {
 /// colour, whether it learns), from the method registry.
 void writeMethodsFile(const std::filesystem::path& file, const std::vector<std::string>& methods);
 
+/// theta^0 of task i as <dir>/task_<i>.vec (i in 6 digits): the one writer of the
+/// initialisation files.
+void writeInitialisation(const std::filesystem::path& dir, int task, const Eigen::VectorXd& theta0);
+
 /// theta_i^0 of task i as <folder>/init/task_<i>.vec (i in 6 digits, as the experience
 /// store's task files), when log.save_initialisations and the method had one (learners).
 void saveInitialisation(const LogConfig& log, const std::filesystem::path& folder, int task,
