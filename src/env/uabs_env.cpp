@@ -10,7 +10,8 @@ namespace {
 const TaskParams& oneUabs(const TaskParams& params) {
   if (params.fleet.size != 1)
     throw Error("fleet.size = " + std::to_string(params.fleet.size) +
-                " but this environment flies one UABS (a fleet needs env::FleetEnv)");
+                ": this command flies one UABS; a fleet runs in `uabs experiment` and `uabs run` for now "
+                "(docs/model.md, \"Fleet learning\")");
   return params;
 }
 }  // namespace
