@@ -36,33 +36,63 @@ struct Pair {
   std::uint64_t seed;
 };
 
-/// Runs all K tasks of one (seed, method) pair into its folder. A pair runs on one thread
-/// (traffic was prepared before), so that thread's CPU time is the pair's cost.
-bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
-             const Pair& pair, const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu_start = threadCpuSeconds();
-  double heldout_cpu = 0.0;
-  std::error_code ec;
-  fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
-  makeDirectories(folder);
-  const auto encoder = makeConfiguredEncoder(config);
-  auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
+/// What every pair does around its tasks: a fresh folder (an unfinished earlier attempt
+/// starts over), its wall and thread-CPU clocks, and done.json last. A pair runs on one
+/// thread (traffic was prepared before), so that thread's CPU time is the pair's cost.
+class PairRecord {
+ public:
+  explicit PairRecord(fs::path folder) : folder_(std::move(folder)) {
+    std::error_code ec;
+    fs::remove_all(folder_, ec);
+    makeDirectories(folder_);
+  }
+  /// done.json: method, seed, seconds, cpu_seconds (less `excluded_cpu`), then `extra`'s keys.
+  void finish(const ExperimentConfig& config, const Pair& pair, double excluded_cpu, const config::Json& extra) const {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double cpu = threadCpuSeconds() - cpu_start_ - excluded_cpu;
+    std::error_code ec;
+    if (!config.log.keep_experience) fs::remove_all(folder_ / "store", ec);
+    config::Json done{{"method", pair.method}, {"seed", pair.seed}, {"seconds", round3(seconds)}, {"cpu_seconds", round3(cpu)}};
+    for (const auto& [key, value] : extra.items()) done[key] = value;
+    writeFileAtomic(folder_ / "done.json", done.dump(2));
+  }
 
-  TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{method->name(), pair.seed, {}});
+ private:
+  fs::path folder_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double cpu_start_ = threadCpuSeconds();
+};
+
+/// The task runner's options of a pair: its logs in `folder`, the live view, progress, stop.
+TaskRunnerOptions pairOptions(const ExperimentConfig& config, const Pair& pair, const fs::path& folder,
+                              Progress* progress, const std::atomic<bool>* stop) {
+  TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{pair.method, pair.seed, {}});
   o.live_view = config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled;
   o.progress = progress;
   o.stop = stop;
+  return o;
+}
+
+/// "comps s3 task 12/50": the progress label of task i of a pair.
+std::string taskLabel(const Pair& pair, int i, int tasks) {
+  return pair.method + " s" + std::to_string(pair.seed) + " task " + std::to_string(i + 1) + "/" + std::to_string(tasks);
+}
+
+/// Runs all K tasks of one (seed, method) pair into its folder.
+bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
+             const Pair& pair, const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
+  const PairRecord record(folder);
+  double heldout_cpu = 0.0;
+  const auto encoder = makeConfiguredEncoder(config);
+  auto method = learn::makeMethod(methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store"));
+  const TaskRunnerOptions o = pairOptions(config, pair, folder, progress, stop);
   TaskRunner runner(o);
   JsonlWriter tasks(folder / "tasks.jsonl");
   JsonlWriter heldout_log;
   if (heldout != nullptr) heldout_log = JsonlWriter(folder / "heldout.jsonl");
-  const std::string label = method->name() + " s" + std::to_string(pair.seed);
-
   for (int i = 0; i < stream.size(); ++i) {
     const tasks::TaskInstance task = stream.task(i);
-    const std::string task_label = label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size());
-    const learn::TaskOutcome outcome = runner.run(*method, task, *encoder, pair.seed, task_label);
+    const learn::TaskOutcome outcome = runner.run(*method, task, *encoder, pair.seed, taskLabel(pair, i, stream.size()));
     if (outcome.aborted) return false;
     saveInitialisation(config.log, folder, i, outcome);
     tasks.write(taskLine(o.context, task, outcome));
@@ -72,12 +102,9 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
       heldout_cpu += threadCpuSeconds() - before;
     }
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double cpu = threadCpuSeconds() - cpu_start - heldout_cpu;
-  if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
-  config::Json done{{"method", method->name()}, {"seed", pair.seed}, {"seconds", round3(seconds)}, {"cpu_seconds", round3(cpu)}};
-  if (heldout != nullptr) done["heldout_cpu_seconds"] = round3(heldout_cpu);
-  writeFileAtomic(folder / "done.json", done.dump(2));
+  config::Json extra = config::Json::object();
+  if (heldout != nullptr) extra["heldout_cpu_seconds"] = round3(heldout_cpu);
+  record.finish(config, pair, heldout_cpu, extra);
   return true;
 }
 
@@ -85,34 +112,21 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
 /// learners as fleet.learning says, the references in their fleet forms) on the same tasks.
 bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const Pair& pair,
                   const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu_start = threadCpuSeconds();
-  std::error_code ec;
-  fs::remove_all(folder, ec);  // an unfinished earlier attempt starts over
-  makeDirectories(folder);
+  const PairRecord record(folder);
   const auto encoder = makeConfiguredEncoder(config);
   const learn::MethodSetup setup = methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store");
   learn::FleetLearner method(setup, config.fleet.learning, config.fleet.size);
-  TaskRunnerOptions o = taskRunnerOptions(config, Command::Experiment, folder, LineContext{pair.method, pair.seed, {}});
-  o.live_view = config.scenario.sumo && config.scenario.sumo->traffic.sumo.gui.enabled;
-  o.progress = progress;
-  o.stop = stop;
+  const TaskRunnerOptions o = pairOptions(config, pair, folder, progress, stop);
   FleetTaskRunner runner(o, setup.discount);
   JsonlWriter tasks(folder / "tasks.jsonl");
-  const std::string label = pair.method + " s" + std::to_string(pair.seed);
   for (int i = 0; i < stream.size(); ++i) {
     const tasks::TaskInstance task = stream.task(i);
-    const std::string task_label = label + " task " + std::to_string(i + 1) + "/" + std::to_string(stream.size());
-    const FleetTaskResult result = runner.run(method, task, *encoder, pair.seed, task_label);
+    const FleetTaskResult result = runner.run(method, task, *encoder, pair.seed, taskLabel(pair, i, stream.size()));
     if (result.outcome.aborted) return false;
     saveFleetInitialisations(config.log, folder, i, result.outcome);
     tasks.write(fleetTaskLine(o.context, task, result));
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!config.log.keep_experience) fs::remove_all(folder / "store", ec);
-  config::Json done{{"method", pair.method}, {"seed", pair.seed}, {"seconds", round3(seconds)},
-                    {"cpu_seconds", round3(threadCpuSeconds() - cpu_start)}, {"fleet_size", config.fleet.size}};
-  writeFileAtomic(folder / "done.json", done.dump(2));
+  record.finish(config, pair, 0.0, {{"fleet_size", config.fleet.size}});
   return true;
 }
 
