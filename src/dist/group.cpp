@@ -24,18 +24,25 @@ struct SerialGroup::Hub {
   std::vector<Eigen::VectorXd> slots;
   std::vector<Eigen::VectorXd> gathered;
 
-  std::vector<Eigen::VectorXd> gather(int rank, const Eigen::VectorXd& mine) {
-    std::unique_lock<std::mutex> lock(mutex);
+  /// One collective: the caller (holding `lock`) has put its part in; the last of the
+  /// `size` ranks to arrive runs `complete` and releases the others, who wait for it.
+  template <class Complete>
+  void rendezvous(std::unique_lock<std::mutex>& lock, Complete complete) {
     const std::uint64_t mine_generation = generation;
-    slots[static_cast<std::size_t>(rank)] = mine;
     if (++arrived == size) {
-      gathered = slots;
+      complete();
       arrived = 0;
       ++generation;
       changed.notify_all();
     } else {
       changed.wait(lock, [&] { return generation != mine_generation; });
     }
+  }
+
+  std::vector<Eigen::VectorXd> gather(int rank, const Eigen::VectorXd& mine) {
+    std::unique_lock<std::mutex> lock(mutex);
+    slots[static_cast<std::size_t>(rank)] = mine;
+    rendezvous(lock, [&] { gathered = slots; });
     return gathered;
   }
 
@@ -44,20 +51,14 @@ struct SerialGroup::Hub {
   /// has read this one's result.
   std::pair<std::shared_ptr<Hub>, int> split(int rank, bool stay) {
     std::unique_lock<std::mutex> lock(mutex);
-    const std::uint64_t mine_generation = generation;
     stays.resize(static_cast<std::size_t>(size));
     stays[static_cast<std::size_t>(rank)] = stay ? 1 : 0;
-    if (++arrived == size) {
+    rendezvous(lock, [&] {
       int stayers = 0;
       for (char s : stays) stayers += s;
       child = stayers > 0 ? std::make_shared<Hub>(stayers) : nullptr;
       split_stays = stays;
-      arrived = 0;
-      ++generation;
-      changed.notify_all();
-    } else {
-      changed.wait(lock, [&] { return generation != mine_generation; });
-    }
+    });
     if (split_stays[static_cast<std::size_t>(rank)] == 0) return {nullptr, -1};
     int place = 0;
     for (int r = 0; r < rank; ++r) place += split_stays[static_cast<std::size_t>(r)];
