@@ -17,40 +17,59 @@ void recordStep(Experience& e, const AgentState& a, int t) {
 
 }  // namespace
 
+FleetEpisodeStepper::FleetEpisodeStepper(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
+                                         const EpisodeSeeds& seeds, FleetObserver* observer)
+    : env_(env), encoder_(encoder), actor_(actor), observer_(observer), rng_(seeds.actor),
+      out_(static_cast<std::size_t>(env.agents())), x_(encoder.dim()), actions_(static_cast<std::size_t>(env.agents())),
+      horizon_(env.params().horizon_steps) {
+  for (auto& e : out_) {
+    e.states.resize(horizon_, encoder.dim());
+    e.actions.resize(static_cast<std::size_t>(horizon_));
+    e.rewards.resize(horizon_);
+    e.behaviour.resize(horizon_);
+    e.trajectory.reserve(static_cast<std::size_t>(horizon_) + 1);
+  }
+  env.reset(seeds.env, seeds.traffic);
+  for (int u = 0; u < env.agents(); ++u) out_[static_cast<std::size_t>(u)].trajectory.push_back(env.agent(u).position);
+  if (observer != nullptr) observer->onReset(env);
+}
+
+int FleetEpisodeStepper::step() {
+  const int t = t_;
+  const int U = env_.agents();
+  for (int u = 0; u < U; ++u) {
+    Experience& e = out_[static_cast<std::size_t>(u)];
+    encoder_.encode(env_.observation(u), x_);
+    x_ = x_.cast<float>().cast<double>();  // as EpisodeStepper: float-representable states
+    const ActionChoice c = actor_.act(x_, env_, u, rng_);
+    e.states.row(t) = x_.transpose();
+    e.actions[static_cast<std::size_t>(t)] = c.action;
+    e.behaviour[t] = c.probability;
+    actions_[static_cast<std::size_t>(u)] = c.action;
+  }
+  env_.step(actions_);
+  for (int u = 0; u < U; ++u) recordStep(out_[static_cast<std::size_t>(u)], env_.agent(u), t);
+  ++t_;
+  if (observer_ != nullptr) observer_->onStep(env_, t);
+  return env_.fleetReward();
+}
+
+std::vector<Experience> FleetEpisodeStepper::finish() {
+  if (t_ < horizon_)
+    for (auto& e : out_) {
+      e.states.conservativeResize(t_, e.states.cols());
+      e.actions.resize(static_cast<std::size_t>(t_));
+      e.rewards.conservativeResize(t_);
+      e.behaviour.conservativeResize(t_);
+    }
+  return std::move(out_);
+}
+
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
                                         const EpisodeSeeds& seeds, FleetObserver* observer) {
-  const int T = env.params().horizon_steps;
-  const int U = env.agents();
-  std::vector<Experience> out(static_cast<std::size_t>(U));
-  for (auto& e : out) {
-    e.states.resize(T, encoder.dim());
-    e.actions.resize(static_cast<std::size_t>(T));
-    e.rewards.resize(T);
-    e.behaviour.resize(T);
-    e.trajectory.reserve(static_cast<std::size_t>(T) + 1);
-  }
-  Rng rng(seeds.actor);
-  env.reset(seeds.env, seeds.traffic);
-  for (int u = 0; u < U; ++u) out[static_cast<std::size_t>(u)].trajectory.push_back(env.agent(u).position);
-  if (observer != nullptr) observer->onReset(env);
-  Eigen::VectorXd x(encoder.dim());
-  std::vector<int> actions(static_cast<std::size_t>(U));
-  for (int t = 0; t < T; ++t) {
-    for (int u = 0; u < U; ++u) {
-      Experience& e = out[static_cast<std::size_t>(u)];
-      encoder.encode(env.observation(u), x);
-      x = x.cast<float>().cast<double>();  // as EpisodeStepper: float-representable states
-      const ActionChoice c = actor.act(x, env, u, rng);
-      e.states.row(t) = x.transpose();
-      e.actions[static_cast<std::size_t>(t)] = c.action;
-      e.behaviour[t] = c.probability;
-      actions[static_cast<std::size_t>(u)] = c.action;
-    }
-    env.step(actions);
-    for (int u = 0; u < U; ++u) recordStep(out[static_cast<std::size_t>(u)], env.agent(u), t);
-    if (observer != nullptr) observer->onStep(env, t);
-  }
-  return out;
+  FleetEpisodeStepper stepper(env, encoder, actor, seeds, observer);
+  while (!stepper.done()) stepper.step();
+  return stepper.finish();
 }
 
 }  // namespace uabs::env

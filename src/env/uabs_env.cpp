@@ -10,8 +10,7 @@ namespace {
 const TaskParams& oneUabs(const TaskParams& params) {
   if (params.fleet.size != 1)
     throw Error("fleet.size = " + std::to_string(params.fleet.size) +
-                ": this command flies one UABS; a fleet runs in `uabs experiment` and `uabs run` for now "
-                "(docs/model.md, \"Fleet learning\")");
+                ": the one-UABS environment flies one UABS; a fleet flies in env::FleetEnv");
   return params;
 }
 }  // namespace

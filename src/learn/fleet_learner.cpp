@@ -7,7 +7,9 @@
 #include <string>
 
 #include "comps_task_end.hpp"
+#include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/learn/adaptation.hpp"
 #include "uabs/learn/comps.hpp"
@@ -45,6 +47,31 @@ class FleetPolicyActor final : public env::FleetActor {
   const std::vector<Eigen::VectorXd>& thetas_;
 };
 
+/// pi_{theta_u} with its own copy of the network and of every theta_u (makeActor).
+class OwnedFleetPolicyActor final : public env::FleetActor {
+ public:
+  OwnedFleetPolicyActor(const policy::MlpPolicy& policy, std::vector<Eigen::VectorXd> thetas, bool argmax)
+      : policy_(policy), thetas_(std::move(thetas)), argmax_(argmax), probs_(policy.numActions()) {}
+  env::ActionChoice act(const Eigen::VectorXd& x, const env::FleetEnv&, int agent, Rng& rng) override {
+    const Eigen::VectorXd& theta = thetas_.at(static_cast<std::size_t>(agent));
+    if (!argmax_) {
+      double p = 0.0;
+      const int a = policy_.sample(theta, x, rng, &p);
+      return {a, p};
+    }
+    policy_.probabilities(theta, x, probs_);  // as PolicyActor's argmax
+    Eigen::Index best = 0;
+    probs_.maxCoeff(&best);
+    return {static_cast<int>(best), probs_[best]};
+  }
+
+ private:
+  policy::MlpPolicy policy_;
+  std::vector<Eigen::VectorXd> thetas_;
+  bool argmax_;
+  Eigen::VectorXd probs_;
+};
+
 /// The mean of the vectors: FedAvg's (and pooled transfer's) one initialisation. For one
 /// vector it is that vector exactly (x / 1.0 == x).
 Eigen::VectorXd average(const std::vector<Eigen::VectorXd>& v) {
@@ -69,6 +96,8 @@ struct FleetLearner::Impl {
   std::vector<std::unique_ptr<Optimizer>> meta_optimizers;  ///< one per initialisation meta-updated
   std::vector<std::unique_ptr<SkilledChooser>> skilled;     ///< one per store
   std::unique_ptr<env::FleetActor> reference;  ///< a reference method's fleet form (nothing learned)
+  std::vector<Eigen::VectorXd> last_adapted;   ///< theta*_u of the last finished task (the live mode flies it)
+  int next_task = 0;                           ///< i + 1 after task i finished
 
   Impl(const MethodSetup& s, FleetLearning m, int u)
       : setup(s), mode(m), U(u), policy(s.input_dim, env::kNumActions, s.policy),
@@ -174,6 +203,71 @@ const ExperienceStore& FleetLearner::store(int k) const { return *impl_->stores.
 int FleetLearner::storeOf(int u) const noexcept { return impl_->storeOf(u); }
 Eigen::VectorXd FleetLearner::nextInitialisation(int u) const { return impl_->carried[impl_->learnerOf(u)]; }
 
+const std::string& FleetLearner::method() const noexcept { return impl_->setup.method; }
+bool FleetLearner::learns() const noexcept { return !impl_->reference; }
+int FleetLearner::initialisations() const noexcept { return static_cast<int>(impl_->carried.size()); }
+
+bool FleetLearner::replaceInitialisation(int k, const Eigen::VectorXd& theta0) {
+  Eigen::VectorXd& kept = impl_->carried.at(static_cast<std::size_t>(k));
+  if (kept.size() == 0) return false;
+  if (theta0.size() != kept.size())
+    throw Error("fleet method " + method() + ": an initialisation of " + std::to_string(theta0.size()) +
+                " parameters replaces one of " + std::to_string(kept.size()));
+  kept = theta0;
+  return true;
+}
+
+std::vector<Eigen::VectorXd> FleetLearner::deployable(bool adapted) const {
+  const Impl& m = *impl_;
+  if (m.reference) return {};
+  if (adapted && !m.last_adapted.empty()) return m.last_adapted;
+  std::vector<Eigen::VectorXd> out;
+  for (int u = 0; u < m.U; ++u) {
+    const Eigen::VectorXd& kept = m.carried[m.learnerOf(u)];
+    out.push_back(kept.size() > 0 ? kept : freshInitialisation(m.policy, m.seedOf(u), m.next_task));
+  }
+  return out;
+}
+
+std::unique_ptr<env::FleetActor> FleetLearner::makeActor(const std::vector<Eigen::VectorXd>* thetas, bool argmax) const {
+  if (impl_->reference) return makeFleetReference(method());
+  return std::make_unique<OwnedFleetPolicyActor>(impl_->policy, thetas != nullptr ? *thetas : deployable(false), argmax);
+}
+
+namespace {
+
+std::string indexed(const std::string& stem, std::size_t k) { return stem + "_" + std::to_string(k) + ".vec"; }
+
+}  // namespace
+
+void FleetLearner::saveState(const std::filesystem::path& folder) const {
+  const Impl& m = *impl_;
+  for (std::size_t k = 0; k < m.carried.size(); ++k)
+    if (m.carried[k].size() > 0) writeVectorFile(folder / indexed("theta0", k), m.carried[k]);
+  for (std::size_t u = 0; u < m.last_adapted.size(); ++u) writeVectorFile(folder / indexed("adapted", u), m.last_adapted[u]);
+  writeFileAtomic(folder / "fleet.json", config::Json{{"next_task", m.next_task}, {"fleet_size", m.U},
+                                                      {"learning", config::enumName(m.mode)}}.dump() + "\n");
+}
+
+void FleetLearner::loadState(const std::filesystem::path& folder) {
+  Impl& m = *impl_;
+  const auto facts_file = folder / "fleet.json";
+  if (!std::filesystem::exists(facts_file)) return;  // nothing learned yet
+  const config::Json facts = config::loadJsonFile(facts_file.string());
+  if (facts.value("fleet_size", 0) != m.U || facts.value("learning", std::string()) != config::enumName(m.mode))
+    throw ConfigError(facts_file.string(), "fleet", "the checkpoint is of another fleet (fleet.size " +
+                      std::to_string(facts.value("fleet_size", 0)) + ", fleet.learning " +
+                      facts.value("learning", std::string("?")) + ") than the configuration's");
+  m.next_task = facts.value("next_task", 0);
+  for (std::size_t k = 0; k < m.carried.size(); ++k) {
+    const auto f = folder / indexed("theta0", k);
+    if (std::filesystem::exists(f)) m.carried[k] = readVectorFile(f);
+  }
+  m.last_adapted.clear();
+  for (std::size_t u = 0; std::filesystem::exists(folder / indexed("adapted", u)); ++u)
+    m.last_adapted.push_back(readVectorFile(folder / indexed("adapted", u)));
+}
+
 FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
   const auto start = std::chrono::steady_clock::now();
   Impl& m = *impl_;
@@ -215,7 +309,11 @@ FleetTaskOutcome FleetLearner::runTask(const FleetTaskRun& run) {
     }
   }
   out.theta_star = thetas;
-  if (!out.aborted && !m.reference) m.endTask(run.index, kept, out);
+  if (!out.aborted && !m.reference) {
+    m.endTask(run.index, kept, out);
+    m.last_adapted = out.theta_star;
+  }
+  if (!out.aborted) m.next_task = run.index + 1;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

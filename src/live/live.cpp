@@ -5,6 +5,7 @@
 #include <chrono>
 #include <spdlog/spdlog.h>
 
+#include "fleet_set.hpp"
 #include "learner_set.hpp"
 #include "live_learner.hpp"
 #include "live_lines.hpp"
@@ -22,6 +23,7 @@
 #include "uabs/traffic/sumo_traffic.hpp"
 #include "uabs/traffic/window_recorder.hpp"
 #include "window_cut.hpp"
+#include "window_flyer.hpp"
 #include "window_stats.hpp"
 
 namespace uabs::live {
@@ -64,7 +66,8 @@ RunFiles openRunFiles(const fs::path& state, const runner::LiveConfig& live) {
 /// learned, and where the stream resumes.
 struct Learners {
   std::unique_ptr<env::StateEncoder> encoder;
-  std::unique_ptr<LearnerSet> set;
+  std::unique_ptr<LearnerSet> set;  ///< one UABS
+  std::unique_ptr<FleetSet> fleet;  ///< a fleet (fleet.size > 1) instead
   int learned = 0;        ///< windows in the checkpoint
   int last_learned = -1;  ///< the checkpoint's last window
   std::vector<WindowTask> pending;
@@ -76,8 +79,15 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
   const auto checkpoint = service::currentCheckpoint(state);
   service::restoreStore(state, checkpoint);
   l.encoder = runner::makeConfiguredEncoder(s.config);
-  l.set = std::make_unique<LearnerSet>(s.config, s.seed, l.encoder->dim(), state / "store");
-  if (checkpoint) service::loadCheckpoint(*checkpoint, *l.set);
+  learn::Method* method = nullptr;
+  if (s.config.fleet.size > 1) {
+    l.fleet = std::make_unique<FleetSet>(s.config, s.seed, l.encoder->dim(), state / "store");
+    method = l.fleet.get();
+  } else {
+    l.set = std::make_unique<LearnerSet>(s.config, s.seed, l.encoder->dim(), state / "store");
+    method = l.set.get();
+  }
+  if (checkpoint) service::loadCheckpoint(*checkpoint, *method);
   l.learned = checkpoint ? checkpoint->tasks_done : 0;
   l.last_learned = checkpoint ? checkpoint->last_seq : -1;
   l.pending = pendingWindows(state / "windows", l.last_learned);
@@ -126,8 +136,10 @@ class LiveLoop {
  private:
   std::optional<Ending> beforeWindow();
   Flight fly(int w);
-  void step(env::EpisodeStepper& stepper, CutState& state, WindowStats& stats);
-  void readAfterStep(CutState& state, const env::EpisodeStepper& stepper);
+  std::unique_ptr<WindowFlyer> flyer(const env::TaskParams& p, const env::EpisodeSeeds& seeds,
+                                     runner::ObserverList& observers);
+  void step(WindowFlyer& flyer, CutState& state, WindowStats& stats);
+  void readAfterStep(CutState& state, const WindowFlyer& flyer);
   WindowTask windowTask(int w, const env::TaskParams& p, const env::EpisodeSeeds& seeds, double sim_begin) const;
   void commit(Flight& f);
   LiveResult end(const Ending& ending);
@@ -141,14 +153,16 @@ class LiveLoop {
   const traffic::LiveFacts facts_;
   const Area area_;
   env::TaskParams params_;
-  std::unique_ptr<env::Actor> actor_;
+  std::unique_ptr<env::Actor> actor_;             ///< one UABS
+  std::unique_ptr<env::FleetActor> fleet_actor_;  ///< a fleet
   int version_;
   std::atomic<bool> never_{false};
   std::unique_ptr<LiveLearner> learner_;
   traffic::WindowRecorder recorder_;
   std::unique_ptr<runner::StepLog> steps_;
   runner::LiveViewObserver view_;
-  Vec2 position_;
+  runner::FleetLiveViewObserver fleet_view_;
+  std::vector<Vec2> positions_;  ///< where UABS 0..U-1 are
   double elapsed_;
   const std::optional<double> end_time_;
   Clock::time_point run_start_;
@@ -168,17 +182,27 @@ Vec2 startPosition(const ResumePoint& resume, const Area& area) {
   return Vec2(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
 }
 
+/// Where UABS 0..U-1 begin the run: the resumed stream's positions, else UABS 0 at the
+/// area's centre and the others as fleet.starts says or drawn.
+std::vector<Vec2> startPositions(const ResumePoint& resume, const Area& area, const LiveSettings& s) {
+  return fleetPositions(s.config.fleet, area, startPosition(resume, area), resume.fleet, s.seed);
+}
+
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,
                    traffic::LiveTraffic& source, const traffic::LiveFacts& facts, std::optional<double> end_time)
     : o_(o), s_(s), live_(s.config.live), files_(files), l_(l), source_(source), facts_(facts),
       area_(operatingArea(source, s.config.live)), params_(runner::taskParams(s.config, runner::Command::Live)),
       version_(l.learned),
-      recorder_(source, area_), position_(startPosition(l.resume, area_)), elapsed_(l.resume.elapsed_s),
+      recorder_(source, area_), positions_(startPositions(l.resume, area_, s)), elapsed_(l.resume.elapsed_s),
       end_time_(end_time), reloads_seen_(source.reloads()) {
   params_.area = area_;
   // The deployed policy at the start, then the learner thread.
-  actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
+  if (l.fleet)
+    fleet_actor_ = l.fleet->actor(0, l.fleet->loaded(), live_.argmax);
+  else
+    actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
   LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
+  lc.fleet = l.fleet.get();
   lc.exchange = o.exchange;
   learner_ = std::make_unique<LiveLearner>(lc);
   for (auto& w : l.pending) {
@@ -209,15 +233,22 @@ LiveResult LiveLoop::run() {
 /// A failed learner ends the run; else the policy handed over since the last window flies.
 std::optional<Ending> LiveLoop::beforeWindow() {
   if (const auto f = learner_->failure()) return Ending{"learner_failed", *f, false};
-  if (auto a = learner_->handover(version_)) actor_ = std::move(a);
+  if (fleet_actor_) {
+    if (auto a = learner_->fleetHandover(version_)) fleet_actor_ = std::move(a);
+  } else if (auto a = learner_->handover(version_)) {
+    actor_ = std::move(a);
+  }
   return std::nullopt;
 }
 
 /// One window's flight: the deployed policy steps the recorder until the window's cut.
 Flight LiveLoop::fly(int w) {
   env::TaskParams p = params_;
-  p.uabs.start = {position_.x(), position_.y()};
-  env::UabsEnv env(p, recorder_);
+  p.uabs.start = {positions_[0].x(), positions_[0].y()};
+  if (fleet_actor_) {
+    p.fleet.starts.clear();
+    for (std::size_t u = 1; u < positions_.size(); ++u) p.fleet.starts.push_back({positions_[u].x(), positions_[u].y()});
+  }
   const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
   runner::ObserverList observers;
   if (steps_) {
@@ -228,7 +259,7 @@ Flight LiveLoop::fly(int w) {
   Flight f;
   f.task = windowTask(w, p, seeds, source_.simulationTime());
   const auto window_start = Clock::now();
-  env::EpisodeStepper stepper(env, *l_.encoder, *actor_, seeds, observers.empty() ? nullptr : &observers);
+  const auto stepper = flyer(p, seeds, observers);
   const CutRules rules{live_.min_window_steps, live_.abrupt_factor, live_.abrupt_min_users};
   CutState state;
   state.connect = s_.connect;
@@ -236,32 +267,36 @@ Flight LiveLoop::fly(int w) {
   state.end_s = end_time_;
   state.filling = result_.windows_flown == 0 && recorder_.vehicles().empty();
   for (;;) {
-    state.done = stepper.done();
+    state.done = stepper->done();
     state.stop = o_.stop != nullptr && o_.stop->load();
     if (auto cut = windowCut(state, rules, f.stats)) {
       f.cut = std::move(*cut);
       break;
     }
-    step(stepper, state, f.stats);
+    step(*stepper, state, f.stats);
   }
   run_stats_.add(f.stats);
-  const env::Experience e = stepper.finish();
-  position_ = env.uabsPosition();
+  f.steps = stepper->steps();
+  positions_ = stepper->finish(f);
   f.task.cut = f.cut.name;
-  f.task.live_packets = e.packets();
+  f.task.live_packets = f.packets;
   f.task.sim_end_s = source_.simulationTime();
   f.task.elapsed_end_s = elapsed_;
-  f.steps = e.steps();
-  f.packets = e.packets();
-  f.coverage = e.coverageRatio();
-  f.end_position = position_;
-  f.learnable = e.steps() >= live_.min_window_steps;
+  f.learnable = f.steps >= live_.min_window_steps;
   f.wall_s = since(window_start);
   return f;
 }
 
+/// The deployed policy of the window: one UABS (with the step log and the live view) or
+/// the fleet (with its live view).
+std::unique_ptr<WindowFlyer> LiveLoop::flyer(const env::TaskParams& p, const env::EpisodeSeeds& seeds,
+                                             runner::ObserverList& observers) {
+  if (fleet_actor_) return fleetFlyer(p, recorder_, *l_.encoder, *fleet_actor_, seeds, o_.gui ? &fleet_view_ : nullptr);
+  return oneUabsFlyer(p, recorder_, *l_.encoder, *actor_, seeds, observers.empty() ? nullptr : &observers);
+}
+
 /// One live step: its latency and ground users, its pacing, then what the cut reads.
-void LiveLoop::step(env::EpisodeStepper& stepper, CutState& state, WindowStats& stats) {
+void LiveLoop::step(WindowFlyer& stepper, CutState& state, WindowStats& stats) {
   state.stepped = true;
   const auto t0 = Clock::now();
   try {
@@ -278,7 +313,7 @@ void LiveLoop::step(env::EpisodeStepper& stepper, CutState& state, WindowStats& 
   readAfterStep(state, stepper);
 }
 
-void LiveLoop::readAfterStep(CutState& state, const env::EpisodeStepper& stepper) {
+void LiveLoop::readAfterStep(CutState& state, const WindowFlyer& stepper) {
   state.reloaded = source_.reloads() != reloads_seen_;
   reloads_seen_ = source_.reloads();
   state.steps = stepper.steps();
@@ -291,6 +326,7 @@ WindowTask LiveLoop::windowTask(int w, const env::TaskParams& p, const env::Epis
   WindowTask task;
   task.window = w;
   task.start = Vec2(p.uabs.start[0], p.uabs.start[1]);
+  for (std::size_t u = 1; u < positions_.size(); ++u) task.others.push_back(positions_[u]);
   task.seeds = seeds;
   task.policy_version = version_;
   task.sim_begin_s = sim_begin;
@@ -362,6 +398,9 @@ LiveResult runLive(const LiveOptions& o) {
     throw ConfigError("uabs live over " + std::to_string(o.rank ? o.rank->ranks : 0) + " ranks", "live.synchronous",
                       "must be true (--set live.synchronous=true): the ranks share theta^0 at every window boundary, "
                       "so each rank's learner must finish its window before the next one flies");
+  if (s.config.fleet.size > 1 && s.config.log.steps)
+    throw ConfigError("uabs live (fleet.size = " + std::to_string(s.config.fleet.size) + ")", "log.steps",
+                      "the step log is for one UABS; set false (windows.jsonl has the fleet's per-UABS columns)");
   RunFiles files = openRunFiles(o.state, s.config.live);
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);

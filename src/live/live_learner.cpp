@@ -26,6 +26,24 @@ LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks
   learned_ = c_.learned;
   last_window_ = c_.last_window;
   handover_version_ = c_.learned;
+  if (c_.fleet != nullptr) {
+    FleetFlying f = c_.fleet->loaded();
+    f.version = c_.learned;
+    fleet_history_[c_.learned] = std::move(f);
+    for (std::size_t k = 0; k < c_.fleet->size(); ++k) {
+      if (!c_.fleet->learns(k)) {
+        fleet_runners_.push_back(nullptr);
+        continue;
+      }
+      auto& m = c_.fleet->at(k);
+      runner::TaskRunnerOptions o =
+          runner::taskRunnerOptions(*c_.config, runner::Command::Live, c_.logs, {m.method(), c_.seed, ""});
+      o.stop = &abandon_;
+      fleet_runners_.push_back(std::make_unique<runner::FleetTaskRunner>(o, c_.config->reinforce.discount));
+    }
+    thread_ = std::thread([this] { loop(); });
+    return;
+  }
   Flying f = c_.set->loaded();  // what the checkpoint flew (the set saves the same until a window is learned)
   f.version = c_.learned;
   history_[c_.learned] = std::move(f);
@@ -82,6 +100,13 @@ std::unique_ptr<env::Actor> LiveLearner::handover(int& version) {
 int LiveLearner::queued() const {
   std::lock_guard lock(mutex_);
   return static_cast<int>(queue_.size());
+}
+
+std::unique_ptr<env::FleetActor> LiveLearner::fleetHandover(int& version) {
+  std::lock_guard lock(mutex_);
+  if (!fleet_handover_ || handover_version_ <= version) return nullptr;
+  version = handover_version_;
+  return std::move(fleet_handover_);
 }
 
 std::optional<config::Json> LiveLearner::takeExchange(int window) {
@@ -174,24 +199,45 @@ config::Json LiveLearner::replayAll(const Flying& flying, const WindowTask& w, c
   return methods;
 }
 
-void LiveLearner::learn(WindowTask& w) {
-  const auto begin = Clock::now();
-  const int i = learned_.load();
-  const int flew_version = flyingFor(w.policy_version).version;
-  const tasks::TaskInstance task =
-      w.taskInstance(i, c_.params, runner::penetrationRate(*c_.config, runner::Command::Live));
+std::optional<Json> LiveLearner::learnWindow(const WindowTask& w, const tasks::TaskInstance& task, int& flew_version) {
+  flew_version = flyingFor(w.policy_version).version;
   Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
   for (std::size_t k = 0; k < c_.set->size(); ++k) {
     if (!runners_[k]) continue;
     auto& m = c_.set->at(k);
     const auto out = runners_[k]->run(m, task, *c_.encoder, c_.seed, m.name() + " window " + std::to_string(w.window));
-    if (out.aborted) return;  // stopping: the window stays pending
+    if (out.aborted) return std::nullopt;
     auto& line = methods[m.name()];
     line["learned"] = Json{{"mean_packets", runner::round3(out.meanPackets())},
                            {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
                            {"seconds", runner::round3(out.seconds)}};
     for (const auto& [key, value] : out.extras.items()) line[key] = runner::roundedJson(value);
   }
+  return methods;
+}
+
+service::CheckpointInfo LiveLearner::handOver(int i, const WindowTask& w) {
+  Flying next = c_.set->flying(i + 1, c_.config->live.handover);
+  c_.set->setFlying(next);
+  const service::CheckpointInfo info =
+      service::commitCheckpoint(c_.state, *c_.set, i + 1, i + 1, w.window, "window-" + std::to_string(w.window));
+  history_[i + 1] = next;
+  while (history_.size() > 1 && history_.begin()->first < w.policy_version) history_.erase(history_.begin());
+  auto actor = c_.set->actor(0, next, c_.config->live.argmax);
+  std::lock_guard lock(mutex_);
+  handover_ = std::move(actor);
+  handover_version_ = i + 1;
+  return info;
+}
+
+void LiveLearner::learn(WindowTask& w) {
+  const auto begin = Clock::now();
+  const int i = learned_.load();
+  int flew_version = 0;
+  const tasks::TaskInstance task =
+      w.taskInstance(i, c_.params, runner::penetrationRate(*c_.config, runner::Command::Live));
+  const auto methods = c_.fleet != nullptr ? learnFleetWindow(w, task, flew_version) : learnWindow(w, task, flew_version);
+  if (!methods) return;  // stopping: the window stays pending
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(c_.config->live.learner_delay_s));
@@ -199,39 +245,32 @@ void LiveLearner::learn(WindowTask& w) {
     if (abandon_) return;
   }
   std::optional<Json> exchange;  // over ranks: every method's theta^0 replaced by the ranks' average
-  if (c_.exchange != nullptr) exchange = c_.exchange->exchange(w.window, *c_.set);
-  Flying next = c_.set->flying(i + 1, c_.config->live.handover);
-  c_.set->setFlying(next);
-  const service::CheckpointInfo info =
-      service::commitCheckpoint(c_.state, *c_.set, i + 1, i + 1, w.window, "window-" + std::to_string(w.window));
+  if (c_.exchange != nullptr)
+    exchange = c_.fleet != nullptr ? c_.exchange->exchange(w.window, *c_.fleet) : c_.exchange->exchange(w.window, *c_.set);
+  if (exchange) {
+    std::lock_guard lock(mutex_);
+    exchanges_[w.window] = *exchange;
+  }
+  const service::CheckpointInfo info = c_.fleet != nullptr ? handOverFleet(i, w) : handOver(i, w);
   learned_ = i + 1;
   last_window_ = w.window;
   if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);
-  history_[i + 1] = next;
-  while (history_.size() > 1 && history_.begin()->first < w.policy_version) history_.erase(history_.begin());
-  auto actor = c_.set->actor(0, next, c_.config->live.argmax);
-  {
-    std::lock_guard lock(mutex_);
-    handover_ = std::move(actor);
-    handover_version_ = i + 1;
-    if (exchange) exchanges_[w.window] = *exchange;
-  }
   const auto end = Clock::now();
   Json line{{"window", w.window},
-                        {"task", i},
-                        {"cut", w.cut},
-                        {"steps", w.trace->steps()},
-                        {"sim_begin_s", w.sim_begin_s},
-                        {"sim_end_s", w.sim_end_s},
-                        {"deployed", c_.set->at(0).name()},
-                        {"live_packets", w.live_packets},
-                        {"policy_version", w.policy_version},
-                        {"policy_version_replayed", flew_version},
-                        {"methods", methods},
-                        {"checkpoint", info.version},
-                        {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
-                        {"learner_s", runner::round3(seconds(begin, end))},
-                        {"waited_s", runner::round3(seconds(w.queued_at, begin))}};
+            {"task", i},
+            {"cut", w.cut},
+            {"steps", w.trace->steps()},
+            {"sim_begin_s", w.sim_begin_s},
+            {"sim_end_s", w.sim_end_s},
+            {"deployed", c_.config->live.deployed},
+            {"live_packets", w.live_packets},
+            {"policy_version", w.policy_version},
+            {"policy_version_replayed", flew_version},
+            {"methods", *methods},
+            {"checkpoint", info.version},
+            {"handover", {{"version", i + 1}, {"kind", config::enumName(c_.config->live.handover)}}},
+            {"learner_s", runner::round3(seconds(begin, end))},
+            {"waited_s", runner::round3(seconds(w.queued_at, begin))}};
   if (exchange) line["exchange"] = *exchange;
   tasks_log_.write(line);
 }

@@ -53,7 +53,44 @@ Json areaJson(const Area& area) {
   return Json{{"x_min", area.x_min}, {"y_min", area.y_min}, {"x_max", area.x_max}, {"y_max", area.y_max}};
 }
 
+namespace {
+
+/// A fleet window's per-UABS columns and totals (docs/logs.md, "Fleet columns").
+void addFleetColumns(Json& line, const Flight& f) {
+  Json uabs = Json::array();
+  double served = 0.0;
+  std::int64_t held = 0;
+  for (const auto& u : f.uabs) {
+    uabs.push_back(Json{{"packets", u.packets},
+                        {"coverage", runner::round3(u.coverage)},
+                        {"served", runner::round3(u.served)},
+                        {"start", runner::pointJson(u.start)},
+                        {"end_position", runner::pointJson(u.end)},
+                        {"separation_hovers", u.separation_hovers}});
+    served += u.served;
+    held += u.separation_hovers;
+  }
+  line["fleet_size"] = f.uabs.size();
+  line["served"] = runner::round3(served);
+  line["separation_hovers"] = held;
+  line["uabs"] = std::move(uabs);
+}
+
+}  // namespace
+
 Json windowLine(const Flight& f, const runner::LiveConfig& live, double warmup_s) {
+  Json line = windowLineOfOne(f, live, warmup_s);
+  if (!f.uabs.empty()) addFleetColumns(line, f);
+  // Where every UABS ended, unrounded: what a restart resumes from (the rounded columns
+  // would move a restarted UABS by up to half a millimetre).
+  Json exact = Json::array();
+  if (f.uabs.empty()) exact.push_back({f.end_position.x(), f.end_position.y()});
+  for (const auto& u : f.uabs) exact.push_back({u.end.x(), u.end.y()});
+  line["resume_positions"] = std::move(exact);
+  return line;
+}
+
+Json windowLineOfOne(const Flight& f, const runner::LiveConfig& live, double warmup_s) {
   const WindowTask& t = f.task;
   return Json{{"window", t.window},
               {"steps", f.steps},

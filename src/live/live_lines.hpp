@@ -14,6 +14,16 @@
 
 namespace uabs::live {
 
+/// One UABS of a fleet over a window (windows.jsonl's "uabs" columns).
+struct UabsFlight {
+  double packets = 0.0;
+  double coverage = 0.0;  ///< its covered GUE-steps / active GUE-steps
+  double served = 0.0;    ///< the GUE-steps it served / active GUE-steps
+  Vec2 start = Vec2::Zero();
+  Vec2 end = Vec2::Zero();
+  std::int64_t separation_hovers = 0;
+};
+
 /// One window as flown: its task (the facts; the trace once it is taken), the live
 /// episode's totals and what the loop measured.
 struct Flight {
@@ -26,6 +36,7 @@ struct Flight {
   WindowStats stats;
   double wall_s = 0.0;
   bool learnable = false;  ///< at least live.min_window_steps steps
+  std::vector<UabsFlight> uabs;  ///< a fleet's UABS (empty: one UABS); packets and coverage are then the fleet's
 };
 
 /// run.jsonl's start line before the simulation starts: mode, scenario, seed, resume point.
@@ -35,8 +46,11 @@ config::Json startLine(const LiveSettings& s, int learned, int last_learned, con
 config::Json simulationJson(const traffic::LiveFacts& facts, const std::string& describe, double begin_s);
 config::Json areaJson(const Area& area);
 
-/// windows.jsonl's line of a window, without its "lag".
+/// windows.jsonl's line of a window, without its "lag": a fleet's has the fleet's totals in
+/// the one-UABS keys and per-UABS columns under "uabs".
 config::Json windowLine(const Flight& f, const runner::LiveConfig& live, double warmup_s);
+/// The keys every window line has (a fleet's "start" and "end_position" are UABS 0's).
+config::Json windowLineOfOne(const Flight& f, const runner::LiveConfig& live, double warmup_s);
 /// The "lag" of a window's line, read before the window is queued.
 config::Json lagJson(const LiveLearner& learner, const Flight& f);
 /// One progress line of a window.

@@ -254,26 +254,37 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
 ResumePoint resumePoint(const fs::path& state, int last_learned_window, const std::vector<WindowTask>& pending) {
   ResumePoint r;
   r.next_window = last_learned_window + 1;
-  auto consider = [&r](int w, double elapsed, std::optional<Vec2> pos) {
+  auto consider = [&r](int w, double elapsed, std::optional<Vec2> pos, std::vector<Vec2> fleet) {
     if (w + 1 < r.next_window) return;
     if (w + 1 == r.next_window && !pos) return;  // a pending window already in windows.jsonl: keep its end position
     r.next_window = w + 1;
     r.elapsed_s = elapsed;
     r.position = pos;
+    r.fleet = std::move(fleet);
   };
   std::ifstream in(state / "live" / "windows.jsonl");
   std::string line;
   while (std::getline(in, line)) {
     try {
       const Json j = Json::parse(line);
-      const auto& e = j.at("end_position");
-      consider(j.at("window").get<int>(), j.at("elapsed_end_s").get<double>(),
-               Vec2(e.at(0).get<double>(), e.at(1).get<double>()));
+      // Unrounded where present (resume_positions: UABS 0..U-1), else the rounded columns.
+      std::vector<Vec2> ends;
+      if (j.contains("resume_positions"))
+        for (const auto& p : j.at("resume_positions")) ends.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+      else if (j.contains("uabs"))
+        for (const auto& u : j.at("uabs"))
+          ends.emplace_back(u.at("end_position").at(0).get<double>(), u.at("end_position").at(1).get<double>());
+      else
+        ends.emplace_back(j.at("end_position").at(0).get<double>(), j.at("end_position").at(1).get<double>());
+      if (ends.empty()) continue;  // not a window line of uabs live
+      const Vec2 first = ends.front();
+      if (ends.size() == 1) ends.clear();  // one UABS: its position only
+      consider(j.at("window").get<int>(), j.at("elapsed_end_s").get<double>(), first, std::move(ends));
     } catch (const Json::exception&) {
       // a line of another format or a torn last line: skip
     }
   }
-  for (const auto& w : pending) consider(w.window, w.elapsed_end_s, std::nullopt);
+  for (const auto& w : pending) consider(w.window, w.elapsed_end_s, std::nullopt, {});
   return r;
 }
 

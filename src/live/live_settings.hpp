@@ -50,6 +50,7 @@ struct ResumePoint {
   int next_window = 0;
   double elapsed_s = 0.0;
   std::optional<Vec2> position;
+  std::vector<Vec2> fleet;  ///< a fleet's UABS 0..U-1 where the last window flown ended (windows.jsonl "uabs")
 };
 ResumePoint resumePoint(const std::filesystem::path& state, int last_learned_window,
                         const std::vector<WindowTask>& pending);

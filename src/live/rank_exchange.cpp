@@ -24,17 +24,6 @@ std::string rankList(const std::vector<int>& ranks) {
   return out;
 }
 
-/// The learning methods that carry a next initialisation, and those vectors, in set order.
-void carried(const LearnerSet& set, std::vector<std::string>& names, std::vector<Eigen::VectorXd>& thetas) {
-  for (std::size_t k = 0; k < set.size(); ++k) {
-    if (!set.learns(k)) continue;
-    auto theta = set.at(k).nextInitialisation();
-    if (!theta) continue;  // conventional RL: a fresh initialisation every window, nothing to share
-    names.push_back(set.at(k).name());
-    thetas.push_back(std::move(*theta));
-  }
-}
-
 }  // namespace
 
 RankExchange::RankExchange(std::unique_ptr<dist::Group> group)
@@ -58,17 +47,42 @@ RankExchange::Round RankExchange::gather(const Eigen::VectorXd& mine, bool leavi
   return round;
 }
 
+/// The learning methods that carry a next initialisation, and those vectors, in set order.
 Json RankExchange::exchange(int window, LearnerSet& set) {
-  std::vector<std::string> names;
-  std::vector<Eigen::VectorXd> thetas;
-  carried(set, names, thetas);
+  std::vector<Carried> carried;
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    if (!set.learns(k)) continue;
+    auto theta = set.at(k).nextInitialisation();
+    if (!theta) continue;  // conventional RL: a fresh initialisation every window, nothing to share
+    learn::Method& m = set.at(k);
+    carried.push_back({m.name(), std::move(*theta), [&m](const Eigen::VectorXd& t) { m.replaceNextInitialisation(t); }});
+  }
+  return exchangeCarried(window, carried);
+}
+
+Json RankExchange::exchange(int window, FleetSet& set) {
+  std::vector<Carried> carried;
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    learn::FleetLearner& m = set.at(k);
+    if (!m.learns()) continue;
+    for (int j = 0; j < m.initialisations(); ++j) {
+      Eigen::VectorXd theta = m.nextInitialisation(j);  // learner j's: independent UABS j's, else the shared one
+      if (theta.size() == 0) continue;  // conventional RL: nothing kept
+      const std::string name = m.initialisations() > 1 ? m.method() + "/uabs_" + std::to_string(j) : m.method();
+      carried.push_back({name, std::move(theta), [&m, j](const Eigen::VectorXd& t) { m.replaceInitialisation(j, t); }});
+    }
+  }
+  return exchangeCarried(window, carried);
+}
+
+Json RankExchange::exchangeCarried(int window, const std::vector<Carried>& carried) {
   Eigen::Index length = kHeader;
-  for (const auto& t : thetas) length += t.size();
+  for (const auto& c : carried) length += c.theta.size();
   Eigen::VectorXd mine(length);
   mine.head(kHeader) << kHere, static_cast<double>(window), static_cast<double>(rank_);
-  for (Eigen::Index at = kHeader; const auto& t : thetas) {
-    mine.segment(at, t.size()) = t;
-    at += t.size();
+  for (Eigen::Index at = kHeader; const auto& c : carried) {
+    mine.segment(at, c.theta.size()) = c.theta;
+    at += c.theta.size();
   }
   const std::uint64_t bytes_before = bytes_total_;
   std::vector<int> left, averaged;
@@ -100,12 +114,11 @@ Json RankExchange::exchange(int window, LearnerSet& set) {
   const Eigen::VectorXd average = dist::averageInRankOrder(by_rank);
   Json hashes = Json::object();
   Eigen::Index at = 0;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const Eigen::VectorXd theta = average.segment(at, thetas[k].size());
-    at += thetas[k].size();
-    for (std::size_t j = 0; j < set.size(); ++j)
-      if (set.at(j).name() == names[k]) set.at(j).replaceNextInitialisation(theta);
-    hashes[names[k]] = dist::hashText(dist::parameterHash(theta));
+  for (const auto& c : carried) {
+    const Eigen::VectorXd theta = average.segment(at, c.theta.size());
+    at += c.theta.size();
+    c.replace(theta);
+    hashes[c.name] = dist::hashText(dist::parameterHash(theta));
   }
   return Json{{"window", window},       {"ranks", averaged},         {"theta0", hashes},
               {"bytes_sent", bytes_total_ - bytes_before}, {"bytes_total", bytes_total_}, {"rounds", rounds},

@@ -15,10 +15,12 @@
 // A round with a leaver ends with Group::split: the others go on in a smaller group.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "fleet_set.hpp"
 #include "learner_set.hpp"
 #include "uabs/core/config_fields.hpp"
 #include "uabs/dist/group.hpp"
@@ -42,6 +44,10 @@ class RankExchange {
   /// round's record for the logs: {"window", "ranks" (averaged, in order), "theta0" {method:
   /// hash}, "bytes_sent" (this rank, these rounds), "bytes_total", "rounds", "left"}.
   config::Json exchange(int window, LearnerSet& set);
+  /// The same for a fleet: every kept initialisation of every learning method (independent:
+  /// one per UABS, "<method>/uabs_<u>" in the record; pooled and federated: one, "<method>"),
+  /// averaged over the ranks of this window.
+  config::Json exchange(int window, FleetSet& set);
   /// Leaves the group (one round with status 2, then the split). Idempotent; after it,
   /// exchange() averages over this rank alone.
   void leave() noexcept;
@@ -51,7 +57,14 @@ class RankExchange {
     std::vector<Eigen::VectorXd> messages;  ///< in group order
     std::vector<int> left;                  ///< first-group ranks that left in this round
   };
+  /// One initialisation that travels: its name in the record, and where it goes back.
+  struct Carried {
+    std::string name;
+    Eigen::VectorXd theta;
+    std::function<void(const Eigen::VectorXd&)> replace;
+  };
   Round gather(const Eigen::VectorXd& mine, bool leaving);
+  config::Json exchangeCarried(int window, const std::vector<Carried>& carried);
 
   std::unique_ptr<dist::Group> group_;  ///< null once this rank left
   int rank_ = 0;

@@ -23,7 +23,7 @@ std::string stem(int w) {
 }  // namespace
 
 Json WindowTask::facts() const {
-  return Json{{"window", window},
+  Json j{{"window", window},
               {"start", {start.x(), start.y()}},
               {"seeds", {{"env", seeds.env}, {"traffic", seeds.traffic}, {"actor", seeds.actor}}},
               {"policy_version", policy_version},
@@ -33,6 +33,12 @@ Json WindowTask::facts() const {
               {"elapsed_end_s", elapsed_end_s},
               {"cut", cut},
               {"sumo_seed", sumo_seed}};
+  if (!others.empty()) {
+    Json a = Json::array();
+    for (const auto& p : others) a.push_back({p.x(), p.y()});
+    j["fleet_starts"] = std::move(a);
+  }
+  return j;
 }
 
 WindowTask WindowTask::fromFacts(const Json& j, const std::string& file) {
@@ -49,6 +55,7 @@ WindowTask WindowTask::fromFacts(const Json& j, const std::string& file) {
     w.elapsed_end_s = j.at("elapsed_end_s").get<double>();
     w.cut = j.at("cut").get<std::string>();
     w.sumo_seed = j.at("sumo_seed").get<std::uint64_t>();
+    for (const auto& p : j.value("fleet_starts", Json::array())) w.others.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
     return w;
   } catch (const Json::exception& e) {
     throw ConfigError(file, "", std::string("not a window file of uabs live: ") + e.what());
@@ -70,6 +77,10 @@ tasks::TaskInstance WindowTask::taskInstance(int i, const env::TaskParams& param
   task.params = params;
   task.params.horizon_steps = trace->steps();
   task.params.uabs.start = {start.x(), start.y()};
+  if (!others.empty()) {  // a fleet: where its UABS 1..U-1 began the window
+    task.params.fleet.starts.clear();
+    for (const auto& p : others) task.params.fleet.starts.push_back({p.x(), p.y()});
+  }
   task.traffic = std::make_shared<traffic::TraceReplayFactory>(trace);
   task.fixed_traffic = true;
   task.traffic_seed = sumo_seed;

@@ -22,6 +22,7 @@ struct WindowTask {
   int window = 0;                  ///< w: its place in the stream (across restarts)
   std::shared_ptr<const traffic::Trace> trace;
   Vec2 start = Vec2::Zero();       ///< p_u[0]: where the live UABS was when the window began
+  std::vector<Vec2> others;        ///< a fleet's UABS 1..U-1 at the window's begin (empty: one UABS)
   env::EpisodeSeeds seeds;         ///< the live episode's seeds (every method is replayed with them)
   int policy_version = 0;          ///< windows learned when the policy that flew was handed over
   double live_packets = 0.0;       ///< what the deployed policy collected live

@@ -2,9 +2,11 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <set>
+#include <vector>
 
 #include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
@@ -35,6 +37,16 @@ void syncTree(const fs::path& folder) {
 bool isStoreFile(const fs::path& p) {
   const std::string n = p.filename().string();
   return n.rfind("task_", 0) == 0 && n.size() > 4 && n.substr(n.size() - 4) == ".exp";
+}
+
+/// The experience-store files under `root`, relative to it (a fleet's stores are subfolders).
+std::vector<fs::path> storeFiles(const fs::path& root) {
+  std::vector<fs::path> out;
+  if (!fs::exists(root)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file() && isStoreFile(e.path())) out.push_back(fs::relative(e.path(), root));
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 bool sameFile(const fs::path& a, const fs::path& b) {
@@ -92,10 +104,10 @@ void writeCheckpoint(const fs::path& state, const learn::Method& method, Checkpo
   makeDirectories(tmp / "store");
   method.saveState(tmp / "method");
   if (const auto init = method.nextInitialisation()) writeVectorFile(tmp / "init.vec", *init);
-  const fs::path store = state / "store";
-  if (fs::exists(store))
-    for (const auto& e : fs::directory_iterator(store))
-      if (e.is_regular_file() && isStoreFile(e.path())) linkOrCopy(e.path(), tmp / "store" / e.path().filename());
+  for (const auto& rel : storeFiles(state / "store")) {  // a fleet's stores are subfolders (uabs_<u>/)
+    makeDirectories((tmp / "store" / rel).parent_path());
+    linkOrCopy(state / "store" / rel, tmp / "store" / rel);
+  }
   Json files = Json::array();
   for (const auto& e : fs::recursive_directory_iterator(tmp))
     if (e.is_regular_file()) files.push_back(fs::relative(e.path(), tmp).generic_string());
@@ -136,19 +148,27 @@ CheckpointInfo commitCheckpoint(const fs::path& state, const learn::Method& meth
 void restoreStore(const fs::path& state, const std::optional<CheckpointInfo>& info) {
   const fs::path store = state / "store";
   makeDirectories(store);
-  std::set<std::string> wanted;
+  std::set<fs::path> wanted;  // relative: a fleet's stores are subfolders
   if (info && fs::exists(info->folder / "store"))
-    for (const auto& e : fs::directory_iterator(info->folder / "store"))
-      if (e.is_regular_file()) wanted.insert(e.path().filename().string());
-  for (const auto& e : fs::directory_iterator(store)) {
-    const std::string name = e.path().filename().string();
-    if (wanted.count(name) == 0 || !sameFile(e.path(), info->folder / "store" / name)) {
-      std::error_code ec;
-      fs::remove_all(e.path(), ec);
-    }
+    for (const auto& e : fs::recursive_directory_iterator(info->folder / "store"))
+      if (e.is_regular_file()) wanted.insert(fs::relative(e.path(), info->folder / "store"));
+  std::vector<fs::path> unwanted;
+  for (const auto& e : fs::recursive_directory_iterator(store)) {
+    if (e.is_directory() && !e.is_symlink()) continue;
+    const fs::path rel = fs::relative(e.path(), store);
+    if (wanted.count(rel) == 0 || !sameFile(e.path(), info->folder / "store" / rel)) unwanted.push_back(e.path());
   }
-  for (const auto& name : wanted)
-    if (!fs::exists(store / name)) linkOrCopy(info->folder / "store" / name, store / name);
+  for (const auto& p : unwanted) {
+    std::error_code ec;
+    fs::remove_all(p, ec);
+  }
+  for (const auto& rel : wanted)
+    if (!fs::exists(store / rel)) {
+      makeDirectories((store / rel).parent_path());
+      linkOrCopy(info->folder / "store" / rel, store / rel);
+    }
+  for (const auto& e : fs::recursive_directory_iterator(store))
+    if (e.is_directory()) syncPath(e.path());
   syncPath(store);
 }
 
@@ -164,8 +184,10 @@ void verifyCheckpoint(const CheckpointInfo& info) {
     if (!e.is_regular_file()) continue;
     if (e.path().extension() == ".vec") (void)readVectorFile(e.path());
   }
-  if (fs::exists(info.folder / "store")) {
-    const learn::ExperienceStore store(info.folder / "store");  // reads every header
+  std::set<fs::path> folders;  // the store, or a fleet's store per subfolder
+  for (const auto& rel : storeFiles(info.folder / "store")) folders.insert((info.folder / "store" / rel).parent_path());
+  for (const auto& folder : folders) {
+    const learn::ExperienceStore store(folder);  // reads every header
     for (auto key : store.keys()) (void)store.loadSkilled(key);
   }
 }

@@ -12,7 +12,8 @@ foreach(scenario default bologna)
   add_test(NAME Live.Connect.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_connect.py $<TARGET_FILE:uabs> ${scenario})
   add_test(NAME Live.Resume.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_resume.py $<TARGET_FILE:uabs> ${scenario})
   add_test(NAME Live.Lag.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_lag.py $<TARGET_FILE:uabs> ${scenario})
-  list(APPEND live_e2e Live.Windows.${tag} Live.Connect.${tag} Live.Resume.${tag} Live.Lag.${tag})
+  add_test(NAME Live.Fleet.${tag} COMMAND Python3::Interpreter ${live_tests_dir}/test_live_fleet.py $<TARGET_FILE:uabs> ${scenario})
+  list(APPEND live_e2e Live.Windows.${tag} Live.Connect.${tag} Live.Resume.${tag} Live.Lag.${tag} Live.Fleet.${tag})
 endforeach()
 add_test(NAME Live.Gui COMMAND Python3::Interpreter ${live_tests_dir}/test_live_gui.py $<TARGET_FILE:uabs>)
 add_test(NAME Live.Faults COMMAND Python3::Interpreter ${live_tests_dir}/test_live_faults.py $<TARGET_FILE:uabs>)
@@ -36,7 +37,7 @@ uabs_add_test(test_window_stats SOURCES test_window_stats.cpp LIBS uabs_core)
 target_include_directories(test_window_stats PRIVATE ${PROJECT_SOURCE_DIR}/src/live)
 
 # The live loop on scripted traffic (no SUMO): window cuts, resume, lag.
-uabs_add_test(test_live_loop SOURCES test_window_cut.cpp test_live_loop.cpp test_live_resume.cpp LIBS uabs_live)
+uabs_add_test(test_live_loop SOURCES test_window_cut.cpp test_live_loop.cpp test_live_resume.cpp test_live_fleet.cpp LIBS uabs_live)
 target_include_directories(test_live_loop PRIVATE ${PROJECT_SOURCE_DIR}/src/live)
 
 # The TraCI relay's framing checks (src/traffic/sumo/traci_frames.hpp), no SUMO running.

@@ -36,6 +36,33 @@ class FleetObserver {
   virtual void onStep(const FleetEnv& env, int t) = 0;
 };
 
+/// One fleet episode step by step (the live mode flies a window so, cutting it where it
+/// must): the constructor resets `env` (reset(seeds.env, seeds.traffic)) and tells the
+/// observer; step() is world step t = steps(); finish() gives one Experience per UABS,
+/// trimmed to the steps taken. runFleetEpisode is this stepper run for T steps.
+class FleetEpisodeStepper {
+ public:
+  FleetEpisodeStepper(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor, const EpisodeSeeds& seeds,
+                      FleetObserver* observer = nullptr);
+  /// a_u[t] for every UABS (drawn in index order), one world step; returns sum_u r_u[t].
+  int step();
+  int steps() const noexcept { return t_; }
+  bool done() const noexcept { return t_ >= horizon_; }
+  std::vector<Experience> finish();
+
+ private:
+  FleetEnv& env_;
+  const StateEncoder& encoder_;
+  FleetActor& actor_;
+  FleetObserver* observer_;
+  Rng rng_;
+  std::vector<Experience> out_;
+  Eigen::VectorXd x_;
+  std::vector<int> actions_;
+  int horizon_;
+  int t_ = 0;
+};
+
 /// Runs one episode of T world steps; returns one Experience per UABS, in index order.
 /// `observer`, when given, sees the reset and every step.
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,

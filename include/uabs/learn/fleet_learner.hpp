@@ -30,8 +30,10 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "uabs/core/config_fields.hpp"
@@ -88,6 +90,26 @@ class FleetLearner {
   /// theta_{u,i+1}^0: where UABS u starts the next task (empty before the first task for
   /// methods that draw it then).
   Eigen::VectorXd nextInitialisation(int u) const;
+  /// The method's registered name (setup.method), and whether it learns (not a reference).
+  const std::string& method() const noexcept;
+  bool learns() const noexcept;
+  /// The initialisations kept between tasks: U independent, 1 pooled and federated.
+  int initialisations() const noexcept;
+  /// Replaces kept initialisation k (the live mode over ranks: the ranks' average); false,
+  /// changing nothing, when the method keeps none yet.
+  bool replaceInitialisation(int k, const Eigen::VectorXd& theta0);
+  /// What each UABS would fly now (the live mode): theta*_{u,i} of the last finished task
+  /// when `adapted` (and there is one), else theta_{u,i+1}^0 (a fresh draw when nothing is
+  /// kept); empty for a reference.
+  std::vector<Eigen::VectorXd> deployable(bool adapted) const;
+  /// A self-contained fleet actor (it shares nothing with the learner, so the live loop
+  /// flies it while the learner learns): pi_{theta_u} for UABS u, sampled or argmax, with
+  /// `thetas` (null: deployable(false)); a reference flies its own fleet form.
+  std::unique_ptr<env::FleetActor> makeActor(const std::vector<Eigen::VectorXd>* thetas, bool argmax) const;
+  /// Checkpoint (the live mode): the kept initialisations, the last theta*_u and the next
+  /// task's index into `folder` (atomic files); the experience stores are on disk already.
+  void saveState(const std::filesystem::path& folder) const;
+  void loadState(const std::filesystem::path& folder);
   /// The experience stores (CoMPS): U independent and federated, 1 pooled; 0 otherwise.
   int stores() const noexcept;
   const ExperienceStore& store(int k) const;

@@ -1,0 +1,88 @@
+// The live mode's fleet methods as one checkpointed learner state.
+#include "fleet_set.hpp"
+
+#include "learner_set.hpp"
+#include "uabs/core/binary_io.hpp"
+#include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
+#include "uabs/learn/fleet_references.hpp"
+#include "uabs/learn/method_registry.hpp"
+#include "uabs/runner/setup.hpp"
+
+namespace uabs::live {
+
+namespace fs = std::filesystem;
+
+FleetSet::FleetSet(const runner::ExperimentConfig& config, std::uint64_t seed, int input_dim, const fs::path& store_folder)
+    : Method(runner::methodSetup(config, "live", seed, input_dim, store_folder)) {
+  const auto names = liveMethods(config.live);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (!learn::isLearner(names[k]) && !learn::isFleetReference(names[k]))
+      throw ConfigError(k == 0 ? "live.deployed" : "live.shadows[" + std::to_string(k - 1) + "]", "",
+                        "\"" + names[k] + "\" has no fleet form (fleet.size = " + std::to_string(config.fleet.size) +
+                            "): a fleet flies comps, transfer, conventional, hover, random, greedy or centroid");
+    methods_.push_back(std::make_unique<learn::FleetLearner>(
+        runner::methodSetup(config, names[k], seed, input_dim, store_folder), config.fleet.learning, config.fleet.size));
+  }
+  loaded_ = flying(0, runner::Handover::Initialisation);
+  current_ = loaded_;
+}
+
+FleetFlying FleetSet::flying(int version, runner::Handover handover) const {
+  FleetFlying f;
+  f.version = version;
+  for (const auto& m : methods_) f.thetas.push_back(m->deployable(handover == runner::Handover::Adapted));
+  return f;
+}
+
+std::unique_ptr<env::FleetActor> FleetSet::actor(std::size_t k, const FleetFlying& flying, bool argmax) const {
+  const auto& thetas = flying.thetas.at(k);
+  return methods_[k]->makeActor(thetas.empty() ? nullptr : &thetas, argmax);
+}
+
+std::optional<Eigen::VectorXd> FleetSet::nextInitialisation() const {
+  if (methods_[0]->initialisations() == 0) return std::nullopt;
+  Eigen::VectorXd theta = methods_[0]->nextInitialisation(0);
+  if (theta.size() == 0) return std::nullopt;
+  return theta;
+}
+
+void FleetSet::saveState(const fs::path& folder) const {
+  for (std::size_t k = 0; k < methods_.size(); ++k) {
+    const fs::path sub = folder / methods_[k]->method();
+    makeDirectories(sub);
+    methods_[k]->saveState(sub);
+    const auto& thetas = current_.thetas[k];
+    for (std::size_t u = 0; u < thetas.size(); ++u)
+      writeVectorFile(sub / ("flying_" + std::to_string(u) + ".vec"), thetas[u]);
+  }
+}
+
+void FleetSet::loadState(const fs::path& folder) {
+  for (std::size_t k = 0; k < methods_.size(); ++k) {
+    const fs::path sub = folder / methods_[k]->method();
+    if (!fs::exists(sub))
+      throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
+                        "the checkpoint holds no state of method \"" + methods_[k]->method() +
+                            "\": this state folder was made with other live.deployed / live.shadows");
+    methods_[k]->loadState(sub);
+    auto& thetas = loaded_.thetas[k];
+    for (std::size_t u = 0; u < thetas.size(); ++u) {
+      const fs::path f = sub / ("flying_" + std::to_string(u) + ".vec");
+      if (!fs::exists(f))
+        throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
+                          "the checkpoint holds no policy of UABS " + std::to_string(u) + " of method \"" +
+                              methods_[k]->method() + "\" (" + f.string() + "): it was made with another fleet.size");
+      thetas[u] = readVectorFile(f);
+    }
+  }
+  current_ = loaded_;
+}
+
+std::unique_ptr<env::Actor> FleetSet::makeActor(const Eigen::VectorXd*, bool) const {
+  throw Error("the live fleet set flies fleet actors (use actor(k, flying, argmax))");
+}
+
+env::Actor& FleetSet::actor() { throw Error("the live fleet set is not a method that acts (use actor(k, ...))"); }
+
+}  // namespace uabs::live
