@@ -6,9 +6,13 @@
                                versus i, mean over seeds with a 10th-90th percentile band, one line per method,
                                reference policies dashed; above it, the initial trajectory
                                from CoMPS's theta_i^0 for a few i (the paper's Fig. 3 / 4)
+                               (a fleet, fleet.size = U > 1: thin lines, each UABS's own packets)
   plot_results.py RUN_DIR --out PREFIX --trajectory METHOD:SEED:TASK [--net NET.xml[.gz]]
       PREFIX_trajectory.png    first and last UABS trajectory of that task over the road
-                               network of its net (default: the net in config.json)
+                               network of its net (default: the net in config.json); a
+                               fleet: one trajectory per UABS (first dashed, last solid) in
+                               the colours of traffic.sumo.gui.fleet_rgba, as sumo-gui
+  --dump-json FILE             also writes the plotted lines (points, colour, style) to FILE
 
 Everything is read from the run folder (summary.json, tasks.jsonl, episodes.jsonl,
 config.json), so any figure can be re-made from the folder alone.
@@ -34,6 +38,11 @@ LEGACY_METHODS = [
     {"name": "random", "label": "random (reference)", "colour": "tab:gray", "learns": False},
     {"name": "hover", "label": "hover (reference)", "colour": "tab:brown", "learns": False},
 ]
+
+# traffic.sumo.gui.fleet_rgba's default (SumoGuiConfig, include/uabs/traffic/sumo_config.hpp):
+# UABS u's colour in sumo-gui and in the fleet figures when the run's config.json has none.
+DEFAULT_FLEET_RGBA = [[220, 20, 60, 255], [0, 160, 0, 255], [255, 140, 0, 255], [148, 0, 211, 255],
+                      [0, 170, 170, 255], [139, 69, 19, 255], [255, 0, 255, 255], [128, 128, 0, 255]]
 
 
 def run_methods(run_dir):
@@ -63,9 +72,17 @@ def area_of(config, run_dir=None, task=None):
     return a["x_min"], a["y_min"], a["x_max"], a["y_max"]
 
 
+def sumo_of(config):
+    """The configuration's scenario.sumo.traffic.sumo section ({} when absent or null)."""
+    node = config
+    for key in ("scenario", "sumo", "traffic", "sumo"):
+        node = node.get(key) if isinstance(node, dict) else None
+    return node if isinstance(node, dict) else {}
+
+
 def net_file_of(run_dir, config):
     """The road net of a SUMO run: scenario.sumo.traffic.sumo.net_file, else the sumocfg's net-file."""
-    sumo = ((config.get("scenario") or {}).get("sumo") or {}).get("traffic", {}).get("sumo", {})
+    sumo = sumo_of(config)
     if sumo.get("net_file"):
         return sumo["net_file"]
     cfg = sumo.get("sumocfg")
@@ -138,6 +155,22 @@ def seed_curves(run_dir, method, seeds):
     return curves
 
 
+def uabs_curves(run_dir, method, seeds, length):
+    """A fleet's per-UABS curves of `method`: for each UABS u, its mean packets per task i
+    (tasks.jsonl's uabs[u].mean_packets), mean over the seeds that have every task; [] for one UABS."""
+    per_seed = []
+    for seed in seeds:
+        path = os.path.join(run_dir, method, "seed_%d" % seed, "tasks.jsonl")
+        if not os.path.exists(path):
+            continue
+        by_task = {t["task"]: t.get("uabs") for t in read_jsonl(path)}
+        if all(by_task.get(i) for i in range(length)):
+            per_seed.append([[by_task[i][u]["mean_packets"] for i in range(length)] for u in range(len(by_task[0]))])
+    if not per_seed:
+        return []
+    return [[sum(c[u][i] for c in per_seed) / len(per_seed) for i in range(length)] for u in range(len(per_seed[0]))]
+
+
 def percentile(values, q):
     """The q-quantile of `values` by linear interpolation (numpy's default), 0 <= q <= 1."""
     v = sorted(values)
@@ -158,7 +191,7 @@ def band(run_dir, method, seeds, length):
     return lo, hi
 
 
-def plot_packets(run_dir, out, title, rollouts):
+def plot_packets(run_dir, out, title, rollouts, dump=None):
     summary = load(os.path.join(run_dir, "summary.json"))
     config = load(os.path.join(run_dir, "config.json"))
     methods = summary["methods"]
@@ -184,6 +217,7 @@ def plot_packets(run_dir, out, title, rollouts):
         ax_main = fig.add_subplot(grid[1, :])
     else:
         ax_main = fig.add_subplot(1, 1, 1)
+    fleet_size = 1
     for info in run_methods(run_dir):
         m = info["name"]
         if m not in methods:
@@ -196,10 +230,16 @@ def plot_packets(run_dir, out, title, rollouts):
         spread = band(run_dir, m, config["experiment"]["seeds"], len(mean)) if not dashed else None
         if spread:
             ax_main.fill_between(xs, spread[0], spread[1], color=info["colour"], alpha=0.18, linewidth=0)
+        for u, curve in enumerate(uabs_curves(run_dir, m, config["experiment"]["seeds"], len(mean))):
+            ax_main.plot(xs, curve, color=info["colour"], linestyle="--" if dashed else "-", linewidth=0.6,
+                         alpha=0.6, gid="uabs:%s:%d" % (m, u))
+            fleet_size = u + 1
     ax_main.set_xlabel("task index i")
     ax_main.set_ylabel("packets per episode (mean over N = %d episodes)" % summary["episodes"])
-    ax_main.text(1.01, 0.0, "lines: mean over seeds\nbands: 10th to 90th\npercentile over seeds",
-                 transform=ax_main.transAxes, fontsize=7, color="0.35", va="bottom")
+    note = "lines: mean over seeds\nbands: 10th to 90th\npercentile over seeds"
+    if fleet_size > 1:
+        note += "\nthin lines: each of the\n%d UABS's own packets,\nmean over seeds" % fleet_size
+    ax_main.text(1.01, 0.0, note, transform=ax_main.transAxes, fontsize=7, color="0.35", va="bottom")
     ax_main.grid(alpha=0.3)
     ax_main.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     if title:
@@ -209,32 +249,114 @@ def plot_packets(run_dir, out, title, rollouts):
                  ha="center", fontsize=8)
     fig.savefig(out + "_packets.png", dpi=130, bbox_inches="tight")
     print(out + "_packets.png")
+    if dump:
+        dump_lines(fig, dump, {"figure": out + "_packets.png", "run_dir": run_dir, "fleet_size": fleet_size})
 
 
-def plot_trajectory(run_dir, out, spec, net, title):
-    method, seed, task = spec.split(":")
-    config = load(os.path.join(run_dir, "config.json"))
-    episodes = [e for e in read_jsonl(os.path.join(run_dir, method, "seed_" + seed, "episodes.jsonl"))
-                if e["task"] == int(task) and "trajectory" in e]
-    if not episodes:
-        sys.exit("no logged trajectory for %s (log.trajectories must be all or first_last)" % spec)
+def trajectory_episodes(run_dir, method, seed, task):
+    """The logged episodes of a task that carry trajectories: one UABS's lines with
+    "trajectory", a fleet's with "uabs" (docs/logs.md, "Fleet columns") and every UABS's."""
+    lines = [e for e in read_jsonl(os.path.join(run_dir, method, "seed_" + seed, "episodes.jsonl")) if e["task"] == task]
+    fleet = any("uabs" in e for e in lines)
+    if fleet:
+        return True, [e for e in lines if e.get("uabs") and all("trajectory" in x for x in e["uabs"])]
+    return False, [e for e in lines if "trajectory" in e]
+
+
+def fleet_colours(config):
+    """UABS u's colour (matplotlib RGBA in [0, 1]), u = 0, 1, ... repeating: the run's
+    traffic.sumo.gui.fleet_rgba (config.json), else that key's default, as sumo-gui draws it."""
+    rgba = (sumo_of(config).get("gui") or {}).get("fleet_rgba") or DEFAULT_FLEET_RGBA
+    return [tuple(c / 255.0 for c in colour) for colour in rgba]
+
+
+def trajectory_axes(run_dir, config, net, task):
+    """A figure with the task's road net, ground users' routes and operating area drawn."""
     fig, ax = plt.subplots(figsize=(9, 6))
     net = net or net_file_of(run_dir, config)
     if net and os.path.exists(net):
-        draw_net(ax, read_net(net), task_routes(run_dir, int(task)))
-    draw_area(ax, config, run_dir, int(task))
+        draw_net(ax, read_net(net), task_routes(run_dir, task))
+    draw_area(ax, config, run_dir, task)
+    return fig, ax
+
+
+def draw_single(ax, episodes):
+    """One UABS: its first (grey) and last (red) trajectory and its start."""
     first, last = episodes[0], episodes[-1]
     for e, color, label in ((first, "tab:gray", "episode %d" % first["episode"]),
                             (last, "tab:red", "episode %d" % last["episode"])):
         xs, ys = zip(*e["trajectory"])
-        ax.plot(xs, ys, color=color, linewidth=1.6, label="%s: %d packets" % (label, e["packets"]), zorder=3)
-    ax.plot(first["trajectory"][0][0], first["trajectory"][0][1], "o", color="black", zorder=4, label="p_u[0]")
+        ax.plot(xs, ys, color=color, linewidth=1.6, label="%s: %d packets" % (label, e["packets"]), zorder=3,
+                gid="trajectory:%d:0" % e["episode"])
+    ax.plot(first["trajectory"][0][0], first["trajectory"][0][1], "o", color="black", zorder=4, label="p_u[0]",
+            gid="start:0")
     ax.legend(fontsize=8)
+
+
+def draw_fleet(ax, episodes, colours):
+    """A fleet: per UABS u in its colour, the first episode's trajectory dashed and thin, the
+    last's solid, its start p_u[0] a dot; the legend names UABS u and the two episodes."""
+    first, last = episodes[0], episodes[-1]
+    handles = []
+    for u in range(len(first["uabs"])):
+        colour = colours[u % len(colours)]
+        for e, style, width in ((first, "--", 0.9), (last, "-", 1.8)):
+            xs, ys = zip(*e["uabs"][u]["trajectory"])
+            line, = ax.plot(xs, ys, color=colour, linestyle=style, linewidth=width, zorder=3,
+                            gid="trajectory:%d:%d" % (e["episode"], u))
+        x0, y0 = first["uabs"][u]["trajectory"][0]
+        ax.plot(x0, y0, "o", color=colour, markeredgecolor="black", markersize=7, zorder=4, gid="start:%d" % u)
+        line.set_label("UABS %d: %d -> %d packets" % (u, first["uabs"][u]["packets"], last["uabs"][u]["packets"]))
+        handles.append(line)
+    handles.append(ax.plot([], [], color="0.3", linestyle="--", linewidth=0.9,
+                           label="episode %d (first): %d packets" % (first["episode"], first["packets"]))[0])
+    handles.append(ax.plot([], [], color="0.3", linestyle="-", linewidth=1.8,
+                           label="episode %d (last): %d packets" % (last["episode"], last["packets"]))[0])
+    handles.append(ax.plot([], [], "o", color="white", markeredgecolor="black", label="p_u[0]")[0])
+    ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+
+
+def plot_trajectory(run_dir, out, spec, net, title, dump=None):
+    method, seed, task = spec.split(":")
+    config = load(os.path.join(run_dir, "config.json"))
+    fleet, episodes = trajectory_episodes(run_dir, method, seed, int(task))
+    if not episodes:
+        sys.exit("no logged trajectory for %s (log.trajectories must be all or first_last)" % spec)
+    fig, ax = trajectory_axes(run_dir, config, net, int(task))
+    if fleet:
+        draw_fleet(ax, episodes, fleet_colours(config))
+    else:
+        draw_single(ax, episodes)
+    last = episodes[-1]
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title(title or "UABS trajectory, %s seed %s task %s (%s)" % (method, seed, task, last.get("task_id", "")))
+    if fleet:
+        default = "Fleet of %d UABS, %s seed %s task %s (%s): first episode dashed, last solid" % (
+            len(last["uabs"]), method, seed, task, last.get("task_id", ""))
+    else:
+        default = "UABS trajectory, %s seed %s task %s (%s)" % (method, seed, task, last.get("task_id", ""))
+    ax.set_title(title or default)
     fig.savefig(out + "_trajectory.png", dpi=130, bbox_inches="tight")
     print(out + "_trajectory.png")
+    if dump:
+        dump_lines(fig, dump, {"figure": out + "_trajectory.png", "run_dir": run_dir, "trajectory": spec,
+                               "net": net or net_file_of(run_dir, config), "fleet": fleet,
+                               "episodes": [e["episode"] for e in (episodes[0], last)]})
+
+
+def dump_lines(fig, path, what):
+    """Writes what the figure drew: every line with a gid (its points, colour, style, label)."""
+    lines = []
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if line.get_gid():
+                lines.append({"gid": line.get_gid(), "label": line.get_label(),
+                              "xy": [[float(x), float(y)] for x, y in line.get_xydata()],
+                              "colour": list(matplotlib.colors.to_rgba(line.get_color())),
+                              "linestyle": line.get_linestyle(), "linewidth": line.get_linewidth()})
+    with open(path, "w") as f:
+        json.dump(dict(what, lines=lines), f, indent=1)
+    print(path)
 
 
 def main():
@@ -245,12 +367,13 @@ def main():
     p.add_argument("--rollouts", default="0,5,10,25,49", help="task indices of the initial-trajectory panels")
     p.add_argument("--trajectory", help="METHOD:SEED:TASK: plot that task's trajectories over its net instead")
     p.add_argument("--net", help="net file for --trajectory (default: from the run's configuration)")
+    p.add_argument("--dump-json", help="also write the figure's data lines (points, colour, style) to this JSON file")
     a = p.parse_args()
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     if a.trajectory:
-        plot_trajectory(a.run_dir, a.out, a.trajectory, a.net, a.title)
+        plot_trajectory(a.run_dir, a.out, a.trajectory, a.net, a.title, a.dump_json)
     else:
-        plot_packets(a.run_dir, a.out, a.title, [int(x) for x in a.rollouts.split(",") if x != ""])
+        plot_packets(a.run_dir, a.out, a.title, [int(x) for x in a.rollouts.split(",") if x != ""], a.dump_json)
 
 
 if __name__ == "__main__":
