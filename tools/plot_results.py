@@ -297,6 +297,7 @@ def draw_fleet(ax, episodes, colours):
     """A fleet: per UABS u in its colour, the first episode's trajectory dashed and thin, the
     last's solid, its start p_u[0] a dot; the legend names UABS u and the two episodes."""
     first, last = episodes[0], episodes[-1]
+    drawn = ax.get_legend_handles_labels()[0]  # the ground users' routes, if any
     handles = []
     for u in range(len(first["uabs"])):
         colour = colours[u % len(colours)]
@@ -313,7 +314,7 @@ def draw_fleet(ax, episodes, colours):
     handles.append(ax.plot([], [], color="0.3", linestyle="-", linewidth=1.8,
                            label="episode %d (last): %d packets" % (last["episode"], last["packets"]))[0])
     handles.append(ax.plot([], [], "o", color="white", markeredgecolor="black", label="p_u[0]")[0])
-    ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    ax.legend(handles=handles + drawn, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
 
 
 def plot_trajectory(run_dir, out, spec, net, title, dump=None):
