@@ -19,3 +19,8 @@ set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETUR
 # run folders with hand-computed values: Python only, no SUMO.
 add_test(NAME LiveTools.TunedTable COMMAND Python3::Interpreter ${live_dir}/test_tuned_table.py)
 set_tests_properties(LiveTools.TunedTable PROPERTIES LABELS unit TIMEOUT 120)
+# tools/osm_scenario.py (issue 22's OSM city) on ../shared/scenarios/osm: sumo runs it, the same
+# seed gives byte-identical files, hostile extracts are named, and uabs live flies 2 windows on it.
+add_test(NAME LiveTools.OsmScenario COMMAND Python3::Interpreter ${live_dir}/test_osm_scenario.py $<TARGET_FILE:uabs>)
+set_tests_properties(LiveTools.OsmScenario PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
