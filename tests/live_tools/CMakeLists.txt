@@ -24,3 +24,7 @@ set_tests_properties(LiveTools.TunedTable PROPERTIES LABELS unit TIMEOUT 120)
 add_test(NAME LiveTools.OsmScenario COMMAND Python3::Interpreter ${live_dir}/test_osm_scenario.py $<TARGET_FILE:uabs>)
 set_tests_properties(LiveTools.OsmScenario PROPERTIES LABELS sumo TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
   ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+# tools/multi_city_table.py (issue 22's shared-vs-alone table) on a synthetic study folder with
+# hand-computed values: Python only, no SUMO.
+add_test(NAME LiveTools.MultiCityTable COMMAND Python3::Interpreter ${live_dir}/test_multi_city_table.py)
+set_tests_properties(LiveTools.MultiCityTable PROPERTIES LABELS unit TIMEOUT 120)
