@@ -23,7 +23,10 @@
 # warm-up (H hours of demand): Bologna joined and the default scenario repeated hourly with a
 # flat profile (tools/make_day_scenario.py, seed 1), the OSM city by tools/osm_scenario.py
 # (seed 1). Resumable: finished state folders (W windows, or their simulation's end) are
-# skipped, unfinished ones resume (uabs live's own restart). Progress and an ETA on stderr.
+# skipped, unfinished ones resume (uabs live's own restart: the window cut by the stop stays
+# in the stream, so an interrupted run's windows are no longer aligned with its partner's;
+# multi_city_table.py counts such seeds, rerun them from scratch for exact pairs). Progress
+# and an ETA on stderr.
 # Environment: UABS_BIN (build/uabs), PRESET (urban), SET (more "--set key=value" for every
 # run), UABS_BOLOGNA_DIR (../shared/scenarios/bologna), UABS_OSM_EXTRACT
 # (../shared/scenarios/osm/badhersfeld_bbox.osm.xml.gz), NICE (15).
@@ -87,17 +90,20 @@ PY
   --out "$SC/osm" --name osm --hours "$HOURS" --seed 1 >"$OUT/logs/scenario_osm.log"
 CFGS=("$SC/bologna/day.sumocfg" "$SC/default/day.sumocfg" "$SC/osm/osm.sumocfg")
 
-# Windows flown in a state folder, or W when its simulation ended.
+# Windows flown in a state folder (a window stopped at 0 steps by an interruption does not
+# count), or W when its simulation ended.
 flown() {
   local state=$1
   [ -f "$state/live/run.jsonl" ] && tail -n 1 "$state/live/run.jsonl" | grep -q '"cause":"simulation_end"' && { echo "$WINDOWS"; return; }
-  [ -f "$state/live/windows.jsonl" ] && wc -l <"$state/live/windows.jsonl" || echo 0
+  [ -f "$state/live/windows.jsonl" ] || { echo 0; return; }
+  grep -vc '"steps":0,' "$state/live/windows.jsonl" || true
 }
 
 TOTAL=$(( SEEDS * 6 )) DONE_UNITS=0 RUN_UNITS=0 START=$(date +%s)
 progress() {  # $1: label; units are city-runs (a shared run is 3)
   local now elapsed eta="?"
   now=$(date +%s); elapsed=$(( now - START ))
+  [ "$DONE_UNITS" -ge "$TOTAL" ] && eta=0
   [ "$RUN_UNITS" -gt 0 ] && eta=$(( elapsed * (TOTAL - DONE_UNITS) / RUN_UNITS ))
   printf 'multi_city_study: %s; %d of %d city-runs done, %d s so far, ETA %s s\n' "$1" "$DONE_UNITS" "$TOTAL" "$elapsed" "$eta" >&2
 }

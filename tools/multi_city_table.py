@@ -13,7 +13,8 @@ The table gives mean +- std over seeds of each, the paired differences shared - 
 many seeds the shared run wins and the exact two-sided sign-flip p-value
 (live_summary.sign_flip_p). The pairing is checked: both runs' live.json seeds must be
 s + r; windows 0 and 1 (flown before an exchanged theta^0 takes effect) are reported equal
-or not. Writes the table to --out, the values to its .json next to it, and prints it.
+or not, and the seeds whose runs were interrupted (a `stopped` window: after the restart
+their windows are no longer aligned). Writes the table to --out, the values to its .json next to it, and prints it.
 """
 import argparse
 import json
@@ -69,7 +70,8 @@ def pair(out, s, r, city, first, last):
     early = [k for k in (0, 1) if k in runs[0] and k in runs[1]]
     equal = all(runs[0][k]["packets"] == runs[1][k]["packets"] and runs[0][k]["sumo"] == runs[1][k]["sumo"]
                 for k in early)
-    return a, b, equal and len(early) == 2
+    stopped = any(w.get("cut") == "stopped" for run in runs for k, w in run.items() if k < last)
+    return a, b, equal and len(early) == 2, stopped
 
 
 def collect(out, first):
@@ -81,7 +83,8 @@ def collect(out, first):
         for s in range(study["seeds"]):
             p = pair(out, s, r, city, first, last)
             if p:
-                rows[city].append({"seed": s, "shared": p[0], "alone": p[1], "windows_0_1_equal": p[2]})
+                rows[city].append({"seed": s, "shared": p[0], "alone": p[1], "windows_0_1_equal": p[2],
+                                   "interrupted": p[3]})
     return study, rows
 
 
@@ -91,18 +94,19 @@ def table(study, rows, first):
            "window), alone = the city by itself with the rank's seed" % (study["preset"], study["windows"], first,
                                                                          study["windows"]),
            "",
-           "| city | seeds | shared | alone | shared - alone | std | shared wins | sign-flip p | windows 0-1 equal |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| city | seeds | shared | alone | shared - alone | std | shared wins | sign-flip p | windows 0-1 equal "
+           "| interrupted |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for city, v in rows.items():
         if not v:
-            out.append("| %s | 0 | | | | | | | |" % LABELS.get(city, city))
+            out.append("| %s | 0 | | | | | | | | |" % LABELS.get(city, city))
             continue
         a, b = mean_std([x["shared"] for x in v]), mean_std([x["alone"] for x in v])
         d = [x["shared"] - x["alone"] for x in v]
         md = mean_std(d)
-        out.append("| %s | %d | %.1f +- %.1f | %.1f +- %.1f | %+.1f | %.1f | %d/%d | %.3f | %d/%d |" % (
+        out.append("| %s | %d | %.1f +- %.1f | %.1f +- %.1f | %+.1f | %.1f | %d/%d | %.3f | %d/%d | %d |" % (
             LABELS.get(city, city), len(v), a[0], a[1], b[0], b[1], md[0], md[1], sum(1 for x in d if x > 0), len(d),
-            sign_flip_p(d), sum(1 for x in v if x["windows_0_1_equal"]), len(v)))
+            sign_flip_p(d), sum(1 for x in v if x["windows_0_1_equal"]), len(v), sum(1 for x in v if x["interrupted"])))
     return "\n".join(out) + "\n"
 
 

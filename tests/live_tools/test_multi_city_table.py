@@ -7,6 +7,7 @@ Study: 4 seeds, W = 12 windows, scored from window 10 (windows 10 and 11).
   4/4 wins, sign-flip p = 2/16 = 0.125; window 11 of seed 0's shared run was cut early
   (150 steps, 50.5 packets: 101 per 300 s, the same score);
 - default (rank 1): differences +1, -1, +3, -3: mean 0, p = 1; windows 0-1 differ on seed 3;
+  seed 1's alone run has a window cut `stopped` (an interruption): 1 interrupted seed;
 - osm (rank 2): seed 2's alone run is missing: 3 seeds; a window >= W (12) is ignored.
 A live.json whose seed is not s + r stops the tool with an error naming the folder.
 """
@@ -27,7 +28,7 @@ def fail(msg):
     sys.exit(1)
 
 
-def write_run(state, seed, packets, early=(7.0, 8.0), cut=None, extra=None):
+def write_run(state, seed, packets, early=(7.0, 8.0), cut=None, extra=None, stopped=None):
     os.makedirs(os.path.join(state, "live"))
     json.dump({"seed": seed}, open(os.path.join(state, "live.json"), "w"))
     with open(os.path.join(state, "live", "windows.jsonl"), "w") as f:
@@ -35,7 +36,10 @@ def write_run(state, seed, packets, early=(7.0, 8.0), cut=None, extra=None):
             p, steps = (early[w] if w < 2 else (packets if w >= 10 else 1.0)), 300
             if cut is not None and w == cut:
                 p, steps = packets / 2, 150
-            f.write(json.dumps({"window": w, "steps": steps, "packets": p, "sumo": {"seed": 1000 + seed}}) + "\n")
+            line = {"window": w, "steps": steps, "packets": p, "sumo": {"seed": 1000 + seed}}
+            if w == stopped:
+                line["cut"] = "stopped"
+            f.write(json.dumps(line) + "\n")
         if extra is not None:
             f.write(json.dumps({"window": 12, "steps": 300, "packets": extra, "sumo": {"seed": 1000 + seed}}) + "\n")
 
@@ -49,7 +53,7 @@ def build(top):
         write_run(sh(0), s, 100.0 + s, cut=11 if s == 0 else None)
         write_run(al("bologna"), s, 98.0 + s)
         write_run(sh(1), s + 1, 50.0 + diffs_default[s])
-        write_run(al("default"), s + 1, 50.0, early=(7.0, 9.0) if s == 3 else (7.0, 8.0))
+        write_run(al("default"), s + 1, 50.0, early=(7.0, 9.0) if s == 3 else (7.0, 8.0), stopped=5 if s == 1 else None)
         write_run(sh(2), s + 2, 20.0, extra=1e6)
         if s != 2:
             write_run(al("osm"), s + 2, 10.0)
@@ -77,7 +81,8 @@ def main():
                  if l.startswith("| ") and not l.startswith("| city |")}
         if lines["Bologna joined"][6:9] != ["4/4", "0.125", "4/4"] or lines["Bologna joined"][4] != "+2.0":
             fail("Bologna line %s" % lines["Bologna joined"])
-        if lines["bundled default"][4] != "+0.0" or lines["bundled default"][7] != "1.000":
+        if lines["bundled default"][4] != "+0.0" or lines["bundled default"][7] != "1.000" \
+                or lines["bundled default"][9] != "1" or lines["Bologna joined"][9] != "0":
             fail("default line %s" % lines["bundled default"])
         if lines["OSM city"][1] != "3" or lines["OSM city"][7] != "0.250":
             fail("osm line %s" % lines["OSM city"])
