@@ -31,6 +31,11 @@ set_tests_properties(dist_slurm_mpi PROPERTIES LABELS "mpi;slurm" TIMEOUT 300 SK
 # numbers; a rank that leaves; and the same as a 2-task sbatch job on the local cluster.
 add_test(NAME Dist.MpiLive
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_live.py $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
+# The same with a fleet of 2 UABS per rank: every kept initialisation shared (issue 22's U per rank).
+add_test(NAME Dist.MpiLiveFleet
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_live_fleet.py $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
+set_tests_properties(Dist.MpiLiveFleet PROPERTIES LABELS "mpi;sumo" TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 add_test(NAME Dist.SlurmLive
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_live.sh $<TARGET_FILE:uabs> ${_mpirun} ${_mpi_flag})
 set_tests_properties(Dist.MpiLive PROPERTIES LABELS "mpi;sumo" TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE

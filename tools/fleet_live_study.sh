@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The fleet study of docs/results.md ("A fleet over Bologna"): `uabs live` over the same
+# day-long Bologna stream as tools/live_study.sh (five hours of Bologna joined's own demand
+# from 6:00), one run per (fleet configuration, seed), then the table.
+#
+#   bash tools/fleet_live_study.sh OUT [ARCHIVE]
+#
+# A configuration is U:MODE (fleet.size and fleet.learning; U = 1 is live_study.sh's one
+# UABS). Every run is preset urban-bologna with CoMPS deployed and the default shadows
+# (transfer RL, conventional RL and the references, in their fleet forms for U > 1), UABS at
+# least FLEET_SEPARATION m apart, synchronous (every number re-makes bit for bit).
+# Environment: CONFIGS (default "1:independent 2:independent 4:independent 4:pooled
+# 4:federated"), SEEDS ("0 1 2 3 4 5 6 7 8 9"), WINDOWS (50), FLEET_SEPARATION (100),
+# UABS_BIN (build/uabs), UABS_BOLOGNA_DIR (../shared/scenarios/bologna), SET (extra --set
+# options for every run). Runs go seed by seed through the configurations (every finished
+# seed is a complete paired row). A finished run's logs (live.json, live/*.jsonl without the
+# episodes, methods.json) are copied to ARCHIVE/<U>-<MODE>/seed_<s>/ (default
+# docs/results/fleet/runs): a run archived there is not run again, so a study resumes on
+# another machine from the archive alone; a run that stopped resumes from its state folder.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+OUT="${1:?usage: fleet_live_study.sh OUT [ARCHIVE]}"
+ARCHIVE="${2:-$ROOT/docs/results/fleet/runs}"
+UABS="${UABS_BIN:-$ROOT/build/uabs}"
+BOLOGNA="${UABS_BOLOGNA_DIR:-$ROOT/../shared/scenarios/bologna}/joined/run.sumocfg"
+CONFIGS="${CONFIGS:-1:independent 2:independent 4:independent 4:pooled 4:federated}"
+SEEDS="${SEEDS:-0 1 2 3 4 5 6 7 8 9}"
+WINDOWS="${WINDOWS:-50}"
+SEPARATION="${FLEET_SEPARATION:-100}"
+[ -f "$BOLOGNA" ] || { echo "fleet_live_study: Bologna joined not found at $BOLOGNA" >&2; exit 1; }
+mkdir -p "$OUT" "$ARCHIVE"
+[ -f "$OUT/day/day.sumocfg" ] || python3 "$ROOT/tools/make_day_scenario.py" "$BOLOGNA" --out "$OUT/day" \
+  --hours 5 --start-hour 6 --seed 1
+
+lines() { [ -f "$1" ] && wc -l < "$1" || echo 0; }
+
+# run_one U MODE SEED: one run unless archived; archives it once it has WINDOWS windows.
+run_one() {
+  local U=$1 mode=$2 s=$3
+  local name="$U-$mode" state="$OUT/$U-$mode/seed_$s" kept="$ARCHIVE/$U-$mode/seed_$s"
+  [ "$(lines "$kept/live/windows.jsonl")" -ge "$WINDOWS" ] && return 0
+  local left=$((WINDOWS - $(lines "$state/live/windows.jsonl")))
+  local fleet=()
+  [ "$U" -gt 1 ] && fleet=(--set "fleet.size=$U" --set "fleet.min_separation=$SEPARATION" --set "fleet.learning=$mode")
+  if [ "$left" -gt 0 ]; then
+    mkdir -p "$OUT/$name"
+    # shellcheck disable=SC2086
+    "$UABS" live urban-bologna --state "$state" --sumocfg "$OUT/day/day.sumocfg" --seed "$s" --windows "$left" \
+      --set live.synchronous=true "${fleet[@]}" ${SET:-} > "$OUT/$name/seed_$s.log" 2>&1 \
+      || { echo "fleet_live_study: $name seed $s failed (see $OUT/$name/seed_$s.log)" >&2; return 1; }
+  fi
+  mkdir -p "$kept/live"
+  cp "$state/live.json" "$kept/"
+  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do cp "$state/live/$f" "$kept/live/"; done
+}
+
+runs=()
+for s in $SEEDS; do for c in $CONFIGS; do runs+=("${c%%:*} ${c#*:} $s"); done; done
+total=${#runs[@]} done_runs=0 timed=0 spent=0
+for r in "${runs[@]}"; do
+  read -r U mode s <<< "$r"
+  if [ "$(lines "$ARCHIVE/$U-$mode/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
+    done_runs=$((done_runs + 1)); continue
+  fi
+  t0=$(date +%s)
+  eta="unknown"
+  [ "$timed" -gt 0 ] && eta="$(( (spent / timed) * (total - done_runs) / 60 )) min"
+  echo "fleet_live_study: [$done_runs/$total] U = $U $mode seed $s (ETA of the rest: $eta)"
+  run_one "$U" "$mode" "$s"
+  spent=$((spent + $(date +%s) - t0)); timed=$((timed + 1)); done_runs=$((done_runs + 1))
+done
+echo "fleet_live_study: $done_runs of $total runs archived in $ARCHIVE"
+python3 "$ROOT/tools/fleet_live_table.py" "$ARCHIVE" --from-window 10 --out "$ARCHIVE/../summary.md"

@@ -1,0 +1,152 @@
+#!/usr/bin/env python3
+"""The table of tools/fleet_live_study.sh: `uabs live` fleets over one Bologna stream.
+
+    python3 tools/fleet_live_table.py ARCHIVE [--from-window 10] [--out summary.md]
+
+ARCHIVE/<U>-<MODE>/seed_<s>/ holds one run's live.json and live/*.jsonl (U UABS,
+fleet.learning = MODE). Per run and method, the score is the fleet's packets per window
+normalised to 300 s over the windows w >= --from-window (tools/live_summary.py's scores:
+live/tasks.jsonl, every method replayed on the same windows). Printed:
+  1. per configuration and method: mean +- std over the seeds, and per UABS (/ U);
+  2. the deployed CoMPS fleet as flown: packets, the fraction of ground-user steps served
+     (windows.jsonl "served"; for U = 1 its "coverage", the covered fraction, which bounds
+     the served one from above), packets per UABS, separation hovers per window;
+  3. paired sign-flip comparisons over the seeds both ran: each U against the next smaller
+     (and U = 1) for CoMPS, transfer RL and greedy, independent learning; and at each U with
+     several modes, every pair of learning modes for CoMPS and for transfer RL.
+Only seeds present in both configurations of a comparison are paired; a configuration
+with fewer seeds than the others says so.
+"""
+import argparse
+import os
+import re
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import live_summary as ls  # noqa: E402
+
+LABELS = {"comps": "CoMPS", "transfer": "transfer RL", "conventional": "conventional RL", "greedy": "greedy",
+          "hover": "hover", "random": "random", "centroid": "centroid"}
+
+
+def load(archive):
+    """{(U, mode): {seed: run}} of every finished run folder."""
+    configs = {}
+    for name in sorted(os.listdir(archive)):
+        m = re.fullmatch(r"(\d+)-(independent|pooled|federated)", name)
+        if not m:
+            continue
+        runs = {}
+        for seed_dir in sorted(os.listdir(os.path.join(archive, name))):
+            state = os.path.join(archive, name, seed_dir)
+            if os.path.exists(os.path.join(state, "live.json")):
+                run = ls.load_run(state)
+                runs[run["seed"]] = run
+        if runs:
+            configs[(int(m.group(1)), m.group(2))] = runs
+    return configs
+
+
+def score(run, method, first):
+    s = ls.scores(run, method, first)
+    return statistics.fmean(s) if s else None
+
+
+def flown(run, first):
+    """The deployed fleet as flown: packets per 300 s, served fraction, separation hovers per window."""
+    ws = [w for w in run["windows"].values() if w["window"] >= first and w["steps"] > 0]
+    if not ws:
+        return None
+    packets = statistics.fmean(ls.per_300s(w["packets"], w["steps"]) for w in ws)
+    served = statistics.fmean(w.get("served", w["coverage"]) for w in ws)
+    held = statistics.fmean(w.get("separation_hovers", 0) for w in ws)
+    return packets, served, held
+
+
+def fmt(xs, scale=1.0, digits=1):
+    if not xs:
+        return "-"
+    mu, sd = ls.mean_std([x / scale for x in xs])
+    return "%.*f +- %.*f" % (digits, mu, digits, sd)
+
+
+def paired(a_runs, b_runs, method, first):
+    seeds = sorted(set(a_runs) & set(b_runs))
+    d = []
+    for s in seeds:
+        x, y = score(a_runs[s], method, first), score(b_runs[s], method, first)
+        if x is not None and y is not None:
+            d.append(x - y)
+    return d
+
+
+def comparison_row(label, d):
+    if not d:
+        return "| %s | - | - | - | - |" % label
+    mu, sd = ls.mean_std(d)
+    return "| %s | %+.1f | %.1f | %d/%d | %.3f |" % (label, mu, sd, sum(1 for x in d if x > 0), len(d), ls.sign_flip_p(d))
+
+
+def methods_table(configs, first):
+    out = ["| U | learning | seeds | method | packets/window (fleet) | per UABS |", "|---|---|---|---|---|---|"]
+    for (U, mode), runs in sorted(configs.items()):
+        names = [m["name"] for m in next(iter(runs.values()))["methods"]]
+        for m in names:
+            xs = [x for x in (score(r, m, first) for r in runs.values()) if x is not None]
+            out.append("| %d | %s | %d | %s | %s | %s |" % (U, mode, len(xs), LABELS.get(m, m), fmt(xs), fmt(xs, U)))
+    return out
+
+
+def flown_table(configs, first):
+    out = ["| U | learning | seeds | CoMPS flown: packets/window | served fraction | per UABS | separation hovers/window |",
+           "|---|---|---|---|---|---|---|"]
+    for (U, mode), runs in sorted(configs.items()):
+        f = [x for x in (flown(r, first) for r in runs.values()) if x is not None]
+        out.append("| %d | %s | %d | %s | %s%s | %s | %s |" % (
+            U, mode, len(f), fmt([x[0] for x in f]), fmt([x[1] for x in f], digits=3), " (covered)" if U == 1 else "",
+            fmt([x[0] for x in f], U), fmt([x[2] for x in f])))
+    return out
+
+
+def comparisons(configs, first):
+    out = ["| comparison (paired by seed) | mean difference | std | wins | sign-flip p |", "|---|---|---|---|---|"]
+    sizes = sorted(U for (U, mode) in configs if mode == "independent")
+    for k, U in enumerate(sizes[1:], 1):
+        for V in sorted({sizes[k - 1], sizes[0]}):
+            for m in ("comps", "transfer", "greedy"):
+                d = paired(configs[(U, "independent")], configs[(V, "independent")], m, first)
+                out.append(comparison_row("%s: U = %d minus U = %d" % (LABELS[m], U, V), d))
+    for U in sorted({U for (U, _) in configs}):
+        modes = [mode for (V, mode) in sorted(configs) if V == U]
+        for i, a in enumerate(modes):
+            for b in modes[i + 1:]:
+                for m in ("comps", "transfer"):
+                    d = paired(configs[(U, a)], configs[(U, b)], m, first)
+                    out.append(comparison_row("%s, U = %d: %s minus %s" % (LABELS[m], U, a, b), d))
+    return out
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("archive")
+    p.add_argument("--from-window", type=int, default=10)
+    p.add_argument("--out")
+    a = p.parse_args(argv)
+    configs = load(a.archive)
+    if not configs:
+        sys.exit("fleet_live_table: no finished run under %s" % a.archive)
+    first = a.from_window
+    out = ["Packets per window (per 300 s), windows w >= %d, mean +- std over seeds; one run per "
+           "(configuration, seed) on the same stream." % first, ""]
+    out += methods_table(configs, first) + [""] + flown_table(configs, first) + [""] + comparisons(configs, first)
+    text = "\n".join(out) + "\n"
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
