@@ -9,6 +9,11 @@
 # learner, OUT/<cell>/references/ the hover, greedy, random and centroid runs. Resumable: a
 # finished folder (summary.json) is kept, an unfinished one resumes (uabs experiment resumes
 # pairs). UABS_BIN: the binary (default build/uabs). Each run prints its own progress and ETA.
+# A finished folder is also kept small in ARCHIVE/<cell>/<learner>.tar.xz (default
+# docs/results/tuned/runs: its summary, configuration and every pair's tasks.jsonl,
+# heldout.jsonl and done.json; not the episodes, traces, stores or initialisations), and a
+# folder that is not in OUT but in the archive is unpacked from it instead of run again:
+# the runs resume on another machine from a clone.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="${1:?usage: tuned_runs.sh OUT [CELL...]}"
@@ -19,12 +24,27 @@ UABS_BIN="${UABS_BIN:-$ROOT/build/uabs}"
 LEARNERS=(conventional-reinforce transfer-reinforce comps-reinforce conventional-ppo transfer-ppo comps-ppo)
 common=(--seeds 10 --set heldout.tasks=5)
 
-run() {  # run FOLDER ARGS...: one experiment unless it finished
+ARCHIVE="${ARCHIVE:-$ROOT/docs/results/tuned/runs}"
+
+run() {  # run FOLDER ARGS...: one experiment unless it finished (here or in the archive)
   local folder="$1"; shift
-  [ -f "$folder/summary.json" ] && { echo "tuned_runs: $folder done"; return 0; }
-  mkdir -p "$(dirname "$folder")"
-  echo "tuned_runs: $folder"
-  "$UABS_BIN" experiment "$@" --out "$folder"
+  local cell name kept
+  cell="$(basename "$(dirname "$folder")")"; name="$(basename "$folder")"; kept="$ARCHIVE/$cell/$name.tar.xz"
+  if [ ! -e "$folder" ] && [ -f "$kept" ]; then
+    mkdir -p "$(dirname "$folder")"
+    tar -xJf "$kept" -C "$(dirname "$folder")"
+    echo "tuned_runs: $folder unpacked from $kept"
+  fi
+  if [ ! -f "$folder/summary.json" ]; then
+    mkdir -p "$(dirname "$folder")"
+    echo "tuned_runs: $folder"
+    "$UABS_BIN" experiment "$@" --out "$folder"
+  fi
+  [ -f "$kept" ] && { echo "tuned_runs: $folder done"; return 0; }
+  mkdir -p "$(dirname "$kept")"
+  tar --exclude=episodes.jsonl --exclude=init --exclude=traces --exclude=store -cJf "$kept.tmp" \
+    -C "$(dirname "$folder")" "$name" && mv "$kept.tmp" "$kept"
+  echo "tuned_runs: $folder done, kept in $kept"
 }
 
 for cell in "${cells[@]}"; do
