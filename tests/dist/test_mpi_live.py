@@ -32,6 +32,8 @@ import subprocess
 import sys
 import tempfile
 
+from mpi_util import mpirun_prefix
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 CFG = os.path.join(ROOT, "sumo_scenarios", "default", "default.sumocfg")
@@ -184,16 +186,12 @@ def check_leaving(state, name):
 
 
 def main(uabs, mpirun, flag):
-    if flag != "ON":
-        print("SKIP: this build has no MPI (-DUABS_MPI=OFF)")
-        return 77
-    if mpirun == "none" or not os.access(mpirun, os.X_OK):
-        print("SKIP: mpirun not found (bash tools/install-deps.sh installs openmpi-bin)")
+    mpi = mpirun_prefix(mpirun, flag)
+    if mpi is None:
         return 77
     if subprocess.run(["sh", "-c", "command -v sumo"], capture_output=True).returncode != 0:
         print("SKIP: sumo not found")
         return 77
-    mpi = [mpirun, "--oversubscribe", "--bind-to", "none", "-np", "2"] + (["--allow-run-as-root"] if os.getuid() == 0 else [])
     with tempfile.TemporaryDirectory() as tmp:
         # learners that lag the flight are refused over ranks, naming the key
         args = live_args(os.path.join(tmp, "async"))

@@ -18,7 +18,6 @@ fleet.size = 2, synchronous learners, under a real mpirun and in serial mode (--
 import glob
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
@@ -83,13 +82,9 @@ def numbers(logs):
 
 
 def main(uabs, mpirun, flag):
-    if flag != "ON":
-        print("SKIP: this build has no MPI (-DUABS_MPI=OFF)")
+    mpi = base.mpirun_prefix(mpirun, flag)
+    if mpi is None:
         return 77
-    if mpirun == "none" or not os.access(mpirun, os.X_OK):
-        print("SKIP: mpirun not found (bash tools/install-deps.sh installs openmpi-bin)")
-        return 77
-    mpi = [mpirun, "--oversubscribe", "--bind-to", "none", "-np", "2"] + (["--allow-run-as-root"] if os.getuid() == 0 else [])
     with tempfile.TemporaryDirectory() as tmp:
         for mode in ("independent", "pooled"):
             a, b = os.path.join(tmp, "mpi-" + mode), os.path.join(tmp, "serial-" + mode)

@@ -13,6 +13,8 @@ import re
 import subprocess
 import sys
 
+from mpi_util import mpirun_prefix
+
 WINDOWS = 30
 LENGTH = 1001
 LINE = re.compile(r"^window (\d+) rank (\d+) hash ([0-9a-f]{16}) bytes (\d+)$")
@@ -31,13 +33,9 @@ def run(cmd):
 
 
 def main(probe, mpirun, flag):
-    if flag != "ON":
-        print("SKIP: this build has no MPI (-DUABS_MPI=OFF)")
+    cmd = mpirun_prefix(mpirun, flag, bind_none=False)
+    if cmd is None:
         return 77
-    if mpirun == "none" or not os.access(mpirun, os.X_OK):
-        print("SKIP: mpirun not found (bash tools/install-deps.sh installs openmpi-bin)")
-        return 77
-    cmd = [mpirun, "--oversubscribe", "-np", "2"] + (["--allow-run-as-root"] if os.getuid() == 0 else [])
     mpi = run(cmd + [probe, "--windows", str(WINDOWS)])
     serial = run([probe, "--serial", "2", "--windows", str(WINDOWS)])
     alone = run([probe, "--serial", "1", "--windows", str(WINDOWS)])
