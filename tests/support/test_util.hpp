@@ -1,8 +1,10 @@
 #pragma once
 // Helpers of the service, tasks and runner tests: scratch folders, JSON Lines checks, task files.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,10 +13,32 @@
 
 namespace uabs::test {
 
+/// The scratch folders this test process made, removed when it exits after every test
+/// passed (kept for a look when one failed, or with UABS_KEEP_TEST_DIRS set); a forked child
+/// that exits removes nothing of its parent's.
+struct ScratchFolders {
+  pid_t owner = ::getpid();
+  std::vector<std::filesystem::path> dirs;
+  ~ScratchFolders() {
+    if (::getpid() != owner || std::getenv("UABS_KEEP_TEST_DIRS") != nullptr) return;
+    if (::testing::UnitTest::GetInstance()->Failed()) return;
+    for (const auto& d : dirs) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  }
+};
+
+inline ScratchFolders& scratchFolders() {
+  static ScratchFolders folders;
+  return folders;
+}
+
 inline std::filesystem::path freshDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("uabs_service_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  scratchFolders().dirs.push_back(dir);
   return dir;
 }
 
