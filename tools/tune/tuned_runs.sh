@@ -9,11 +9,14 @@
 # learner, OUT/<cell>/references/ the hover, greedy, random and centroid runs. Resumable: a
 # finished folder (summary.json) is kept, an unfinished one resumes (uabs experiment resumes
 # pairs). UABS_BIN: the binary (default build/uabs). Each run prints its own progress and ETA.
-# A finished folder is also kept small in ARCHIVE/<cell>/<learner>.tar.xz (default
-# docs/results/tuned/runs: its summary, configuration and every pair's tasks.jsonl,
-# heldout.jsonl and done.json; not the episodes, traces, stores or initialisations), and a
-# folder that is not in OUT but in the archive is unpacked from it instead of run again:
-# the runs resume on another machine from a clone.
+# A folder is also kept small in ARCHIVE/<cell>/<learner>.tar.xz (default
+# docs/results/tuned/runs): its top-level files (configuration, summary once finished) and
+# every finished pair's done.json, tasks.jsonl and heldout.jsonl; not the episodes,
+# traces, stores or initialisations. A folder that is not in OUT but in the archive is
+# unpacked from it, and `uabs experiment` resumes it (finished pairs are kept): the runs
+# resume on another machine from a clone. `tuned_runs.sh --keep OUT` refreshes the
+# archive of every folder under OUT now (the pairs finished so far), e.g. before a
+# session ends.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="${1:?usage: tuned_runs.sh OUT [CELL...]}"
@@ -26,24 +29,44 @@ common=(--seeds 10 --set heldout.tasks=5)
 
 ARCHIVE="${ARCHIVE:-$ROOT/docs/results/tuned/runs}"
 
+keep() {  # keep FOLDER: its small files into ARCHIVE/<cell>/<learner>.tar.xz
+  local folder="$1" cell name kept files=()
+  cell="$(basename "$(dirname "$folder")")"; name="$(basename "$folder")"; kept="$ARCHIVE/$cell/$name.tar.xz"
+  [ -d "$folder" ] || return 0
+  while IFS= read -r f; do files+=("$name/${f#"$folder"/}"); done < <(
+    find "$folder" -maxdepth 1 -type f; find "$folder/heldout" -maxdepth 1 -type f -name '*.json' 2>/dev/null
+    for done_file in "$folder"/*/seed_*/done.json; do
+      [ -f "$done_file" ] || continue
+      for f in done.json tasks.jsonl heldout.jsonl; do [ -f "$(dirname "$done_file")/$f" ] && echo "$(dirname "$done_file")/$f"; done
+    done)
+  mkdir -p "$(dirname "$kept")"
+  tar -cJf "$kept.tmp" -C "$(dirname "$folder")" "${files[@]}" && mv "$kept.tmp" "$kept"
+}
+
+if [ "$out" = "--keep" ]; then
+  [ ${#cells[@]} -eq 1 ] || { echo "usage: tuned_runs.sh --keep OUT" >&2; exit 2; }
+  for folder in "${cells[0]}"/*/*/; do keep "${folder%/}"; echo "tuned_runs: kept ${folder%/}"; done
+  exit 0
+fi
+
 run() {  # run FOLDER ARGS...: one experiment unless it finished (here or in the archive)
   local folder="$1"; shift
-  local cell name kept
-  cell="$(basename "$(dirname "$folder")")"; name="$(basename "$folder")"; kept="$ARCHIVE/$cell/$name.tar.xz"
+  local kept="$ARCHIVE/$(basename "$(dirname "$folder")")/$(basename "$folder").tar.xz"
   if [ ! -e "$folder" ] && [ -f "$kept" ]; then
     mkdir -p "$(dirname "$folder")"
     tar -xJf "$kept" -C "$(dirname "$folder")"
     echo "tuned_runs: $folder unpacked from $kept"
+  fi
+  if [ -f "$folder/summary.json" ] && [ -f "$kept" ] && tar -tJf "$kept" | grep -q "/summary.json$"; then
+    echo "tuned_runs: $folder done"
+    return 0
   fi
   if [ ! -f "$folder/summary.json" ]; then
     mkdir -p "$(dirname "$folder")"
     echo "tuned_runs: $folder"
     "$UABS_BIN" experiment "$@" --out "$folder"
   fi
-  [ -f "$kept" ] && { echo "tuned_runs: $folder done"; return 0; }
-  mkdir -p "$(dirname "$kept")"
-  tar --exclude=episodes.jsonl --exclude=init --exclude=traces --exclude=store -cJf "$kept.tmp" \
-    -C "$(dirname "$folder")" "$name" && mv "$kept.tmp" "$kept"
+  keep "$folder"
   echo "tuned_runs: $folder done, kept in $kept"
 }
 
