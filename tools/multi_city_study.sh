@@ -29,7 +29,11 @@
 # and an ETA on stderr.
 # Environment: UABS_BIN (build/uabs), PRESET (urban), SET (more "--set key=value" for every
 # run), UABS_BOLOGNA_DIR (../shared/scenarios/bologna), UABS_OSM_EXTRACT
-# (../shared/scenarios/osm/badhersfeld_bbox.osm.xml.gz), NICE (15).
+# (../shared/scenarios/osm/badhersfeld_bbox.osm.xml.gz), NICE (15), ARCHIVE (none): a folder
+# that keeps every finished run's small logs (live.json, live/windows|tasks|run.jsonl,
+# live/methods.json) in OUT's layout, with study.json; a run kept there counts as finished,
+# so the study resumes on another machine from the archive, and multi_city_table.py reads
+# the archive as it reads OUT.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 usage() { echo "usage: multi_city_study.sh OUT [--seeds N] [--windows W]" >&2; exit 2; }
@@ -92,8 +96,23 @@ CFGS=("$SC/bologna/day.sumocfg" "$SC/default/day.sumocfg" "$SC/osm/osm.sumocfg")
 
 # Windows flown in a state folder (a window stopped at 0 steps by an interruption does not
 # count), or W when its simulation ended.
+ARCHIVE="${ARCHIVE:-}"
+[ -z "$ARCHIVE" ] || { mkdir -p "$ARCHIVE"; ARCHIVE="$(cd "$ARCHIVE" && pwd)"; cp "$OUT/study.json" "$ARCHIVE/study.json"; }
+
+# keep STATE: a finished run's small logs into the archive (same relative path).
+keep() {
+  [ -n "$ARCHIVE" ] || return 0
+  local state=$1 kept="$ARCHIVE/${1#"$OUT"/}" f
+  mkdir -p "$kept/live"
+  cp "$state/live.json" "$kept/"
+  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do [ -f "$state/live/$f" ] && cp "$state/live/$f" "$kept/live/"; done
+}
+
 flown() {
   local state=$1
+  if [ -n "$ARCHIVE" ] && [ ! -d "$state" ] && [ -f "$ARCHIVE/${state#"$OUT"/}/live.json" ]; then
+    echo "$WINDOWS"; return  # kept finished in the archive
+  fi
   [ -f "$state/live/run.jsonl" ] && tail -n 1 "$state/live/run.jsonl" | grep -q '"cause":"simulation_end"' && { echo "$WINDOWS"; return; }
   [ -f "$state/live/windows.jsonl" ] || { echo 0; return; }
   grep -vc '"steps":0,' "$state/live/windows.jsonl" || true
@@ -119,6 +138,7 @@ run_shared() {
     --sumocfg "${CFGS[0]},${CFGS[1]},${CFGS[2]}" --seed "$s" --windows "$left" \
     --set live.synchronous=true "${EXTRA[@]}" >>"$OUT/logs/shared_seed_$s.log" 2>&1 \
     || { echo "multi_city_study: seed $s shared failed, see $OUT/logs/shared_seed_$s.log" >&2; exit 1; }
+  for r in 0 1 2; do keep "$state/rank_$r"; done
   DONE_UNITS=$(( DONE_UNITS + 3 )) RUN_UNITS=$(( RUN_UNITS + 3 ))
 }
 
@@ -131,6 +151,7 @@ run_alone() {
     --windows "$left" --backend traci --set live.synchronous=true "${EXTRA[@]}" \
     >>"$OUT/logs/alone_seed_${s}_$city.log" 2>&1 \
     || { echo "multi_city_study: seed $s $city alone failed, see $OUT/logs/alone_seed_${s}_$city.log" >&2; exit 1; }
+  keep "$state"
   DONE_UNITS=$(( DONE_UNITS + 1 )) RUN_UNITS=$(( RUN_UNITS + 1 ))
 }
 
