@@ -141,32 +141,31 @@ void checkFleetSupport(const ExperimentConfig& config) {
       throw ConfigError(origin, "experiment.methods", "\"" + m + "\" has no fleet form");
 }
 
-/// traffic.sumo.gui.fleet_rgba at its default: a folder written before the key resumes.
-void eraseDefaultFleetColours(config::Json& j) {
-  const config::Json::json_pointer at("/scenario/sumo/traffic/sumo/gui/fleet_rgba");
-  if (j.contains(at) && j[at] == config::toJson(traffic::SumoGuiConfig{})["fleet_rgba"]) j[at.parent_pointer()].erase("fleet_rgba");
-}
-
+/// What of a resolved configuration decides a run folder's numbers: an earlier invocation's
+/// and this one's must agree on it.
 config::Json comparable(config::Json j) {
-  j["experiment"].erase("workers");
-  // Keys added later that change nothing at their defaults: a folder written before them resumes.
+  j["experiment"].erase("workers");  // how many pairs run at once
+  j.erase("live");                   // uabs live only
+  // Keys that change nothing where they do not apply.
   if (j.contains("encoder") && j["encoder"].value("kind", "") != "positions") j["encoder"].erase("max_users");
   if (!j.contains("heldout") || j["heldout"].value("tasks", 0) == 0) j.erase("heldout");
-  if (j["experiment"].value("baseline", "comps") == "comps") j["experiment"].erase("baseline");
-  j.erase("live");  // uabs live only
-  eraseDefaultFleetColours(j);
-  // The fleet at one UABS changes nothing: the fleet section, encoder.other_uabs, and the
-  // keys U had before it (task.uabs.count = 1, other_starts = []).
-  if (!j.contains("fleet") || j["fleet"] == config::toJson(FleetSettings{})) {
+  if (!j.contains("fleet") || j["fleet"] == config::toJson(FleetSettings{})) {  // one UABS
     j.erase("fleet");
     if (j.contains("encoder")) j["encoder"].erase("other_uabs");
   }
+  return j;
+}
+
+/// An earlier invocation's config.json as this build reads it (storedConfigJson), so that
+/// keys added since then stand at their defaults; the keys one UABS had before the fleet
+/// section (task.uabs.count = 1, other_starts = []) are dropped first.
+config::Json previousConfig(config::Json j, const fs::path& file) {
   if (j.contains("task") && j["task"].contains("uabs")) {
     config::Json& u = j["task"]["uabs"];
     if (u.value("count", 1) == 1) u.erase("count");
     if (u.contains("other_starts") && u["other_starts"].empty()) u.erase("other_starts");
   }
-  return j;
+  return storedConfigJson(j, file.string(), "");
 }
 
 /// One line per invocation: when, on what, built how, how long, what it did (and, for a
@@ -197,7 +196,7 @@ void checkConfigFile(const fs::path& out, const ExperimentConfig& config, Experi
   const config::Json resolved = resolvedJson(config);
   const fs::path config_file = out / "config.json";
   if (fs::exists(config_file)) {
-    const config::Json previous = config::loadJsonFile(config_file.string());
+    const config::Json previous = previousConfig(config::loadJsonFile(config_file.string()), config_file);
     if (comparable(previous) != comparable(resolved))
       throw ConfigError(config_file.string(), "",
                         "this folder holds an experiment with a different configuration; choose another --out");

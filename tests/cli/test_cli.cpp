@@ -84,8 +84,8 @@ TEST(Cli, RerunningAFinishedExperimentRedoesNothing) {
 }
 
 // A run folder written before the fleet section (task.uabs.count = 1 and other_starts = [],
-// no fleet section, no encoder.other_uabs) resumes: at one UABS they change nothing. A
-// fleet in its place does not.
+// no fleet section, no encoder.other_uabs) and before other keys resumes: at one UABS and
+// at their defaults they change nothing. A fleet in its place does not.
 TEST(Cli, AFolderWrittenBeforeTheFleetSectionResumes) {
   const fs::path out = scratch("resume-fleet");
   const std::vector<std::string> args{"experiment", "toy", "--methods", "hover", "--seeds", "1", "-K", "2", "-N", "2",
@@ -96,6 +96,8 @@ TEST(Cli, AFolderWrittenBeforeTheFleetSectionResumes) {
   config["encoder"].erase("other_uabs");
   config["task"]["uabs"]["count"] = 1;
   config["task"]["uabs"]["other_starts"] = uabs::config::Json::array();
+  config["experiment"].erase("baseline");  // any key added later stands at its default
+  config["log"].erase("save_initialisations");
   uabs::writeFileAtomic(out / "config.json", config.dump(2) + "\n");
   const auto r = runUabs(args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
