@@ -32,3 +32,7 @@ set_tests_properties(LiveTools.OsmScenario PROPERTIES LABELS sumo TIMEOUT 600 SK
 # hand-computed values: Python only, no SUMO.
 add_test(NAME LiveTools.MultiCityTable COMMAND Python3::Interpreter ${live_dir}/test_multi_city_table.py)
 set_tests_properties(LiveTools.MultiCityTable PROPERTIES LABELS unit TIMEOUT 120)
+# tools/tuned_live_table.py (issue 19's online table with tuned settings) on a synthetic
+# archive with hand-computed values: Python only, no SUMO.
+add_test(NAME LiveTools.TunedLiveTable COMMAND Python3::Interpreter ${live_dir}/test_tuned_live_table.py)
+set_tests_properties(LiveTools.TunedLiveTable PROPERTIES LABELS unit TIMEOUT 120)
