@@ -9,8 +9,8 @@ normalised to 300 s over the windows w >= --from-window (tools/live_summary.py's
 live/tasks.jsonl, every method replayed on the same windows). Printed:
   1. per configuration and method: mean +- std over the seeds, and per UABS (/ U);
   2. the deployed CoMPS fleet as flown: packets, the fraction of ground-user steps served
-     (windows.jsonl "served"; for U = 1 its "coverage", the covered fraction, which bounds
-     the served one from above), packets per UABS, separation hovers per window;
+     (windows.jsonl "served"; for U = 1 its "coverage": one UABS serves every user it
+     covers, so the two are the same), packets per UABS, separation hovers per window;
   3. paired sign-flip comparisons over the seeds both ran: each U against the next smaller
      (and U = 1) for CoMPS, transfer RL and greedy, independent learning; and at each U with
      several modes, every pair of learning modes for CoMPS and for transfer RL.
@@ -103,8 +103,8 @@ def flown_table(configs, first):
            "|---|---|---|---|---|---|---|"]
     for (U, mode), runs in sorted(configs.items()):
         f = [x for x in (flown(r, first) for r in runs.values()) if x is not None]
-        out.append("| %d | %s | %d | %s | %s%s | %s | %s |" % (
-            U, mode, len(f), fmt([x[0] for x in f]), fmt([x[1] for x in f], digits=3), " (covered)" if U == 1 else "",
+        out.append("| %d | %s | %d | %s | %s | %s | %s |" % (
+            U, mode, len(f), fmt([x[0] for x in f]), fmt([x[1] for x in f], digits=3),
             fmt([x[0] for x in f], U), fmt([x[2] for x in f])))
     return out
 
