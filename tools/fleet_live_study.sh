@@ -71,3 +71,4 @@ for r in "${runs[@]}"; do
 done
 echo "fleet_live_study: $done_runs of $total runs archived in $ARCHIVE"
 python3 "$ROOT/tools/fleet_live_table.py" "$ARCHIVE" --from-window 10 --out "$ARCHIVE/../summary.md"
+/usr/bin/python3 "$ROOT/tools/plot_fleet_live.py" "$ARCHIVE" --out "$ROOT/docs/figures/fleet_live"
