@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <spdlog/spdlog.h>
 
 #include "uabs/core/error.hpp"
@@ -245,8 +246,11 @@ void LiveLearner::learn(WindowTask& w) {
     if (abandon_) return;
   }
   std::optional<Json> exchange;  // over ranks: every method's theta^0 replaced by the ranks' average
-  if (c_.exchange != nullptr)
+  if (c_.exchange != nullptr) {
+    const auto sent = Clock::now();
     exchange = c_.fleet != nullptr ? c_.exchange->exchange(w.window, *c_.fleet) : c_.exchange->exchange(w.window, *c_.set);
+    (*exchange)["seconds"] = std::round(seconds(sent, Clock::now()) * 1e6) / 1e6;  // the call's wall time, to 1 us
+  }
   if (exchange) {
     std::lock_guard lock(mutex_);
     exchanges_[w.window] = *exchange;

@@ -42,7 +42,8 @@ class RankExchange {
   /// The learner thread, once window `window`'s learning is done: every learning method's
   /// next initialisation replaced by the average over the ranks of this window. Returns the
   /// round's record for the logs: {"window", "ranks" (averaged, in order), "theta0" {method:
-  /// hash}, "bytes_sent" (this rank, these rounds), "bytes_total", "rounds", "left"}.
+  /// hash}, "bytes_sent" (this rank, these rounds), "bytes_total", "rounds", "left"}; the
+  /// learner adds "seconds", the call's wall time.
   config::Json exchange(int window, LearnerSet& set);
   /// The same for a fleet: every kept initialisation of every learning method (independent:
   /// one per UABS, "<method>/uabs_<u>" in the record; pooled and federated: one, "<method>"),

@@ -104,6 +104,10 @@ def check_shared(state, name, windows=WINDOWS):
             x = w.get("exchange")
             if not x or x["window"] != w["window"] or x["ranks"] != [0, 1] or sorted(x["theta0"]) != sorted(SHARED):
                 fail("%s rank %d window %d: exchange %s" % (name, r, w["window"], x))
+        for t in (t for t in log["tasks"] if "learner_s" in t):  # the exchange's wall time, within the learner's
+            s = t.get("exchange", {}).get("seconds")
+            if s is None or not 0 <= s <= t["learner_s"] + 0.0005:
+                fail("%s rank %d window %d: exchange seconds %s, learner_s %s" % (name, r, t["window"], s, t["learner_s"]))
     for w in range(windows):
         a, b = logs[0]["windows"][w]["exchange"], logs[1]["windows"][w]["exchange"]
         if a["theta0"] != b["theta0"]:
