@@ -13,18 +13,11 @@
 # live.synchronous = true. The binary is $UABS_BIN (default build/uabs). Prints a Markdown
 # table (bench/dist_bench.py); no timed assertion. Needs mpirun (OpenMPI), sumo, python3.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-UABS_BIN="${UABS_BIN:-$ROOT/build/uabs}"
-export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
+BENCH=dist_bench
+. "$(dirname "${BASH_SOURCE[0]}")/live_env.sh"
 CFG="${1:-$ROOT/sumo_scenarios/default/default.sumocfg}"
-PY=/usr/bin/python3
-[ -x "$PY" ] || PY=python3
-[ -x "$UABS_BIN" ] || { echo "dist_bench: $UABS_BIN is not an executable (build uabs or set UABS_BIN)" >&2; exit 1; }
 [ -f "$CFG" ] || { echo "dist_bench: no such configuration: $CFG" >&2; exit 1; }
 command -v mpirun >/dev/null || { echo "dist_bench: mpirun is not installed" >&2; exit 1; }
-command -v sumo >/dev/null || { echo "dist_bench: sumo is not installed" >&2; exit 1; }
-COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')"
-git -C "$ROOT" diff --quiet HEAD -- src include 2>/dev/null || COMMIT="$COMMIT (+ uncommitted changes)"
 OUT="$(mktemp -d "${TMPDIR:-/tmp}/dist_bench.XXXXXX")"
 trap 'rm -rf "$OUT"' EXIT
 "$PY" "$ROOT/bench/dist_bench.py" "$UABS_BIN" "$(realpath "$CFG")" "${2:-6}" "${3:-60}" "${4:-5}" "${5:-3}" "$OUT" "$COMMIT"

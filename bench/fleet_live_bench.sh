@@ -12,16 +12,9 @@
 # $UABS_BIN (default build/uabs). Prints Markdown tables (bench/fleet_live_bench.py); a goal
 # missed is printed, not failed. Needs sumo and python3.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-UABS_BIN="${UABS_BIN:-$ROOT/build/uabs}"
-export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
+BENCH=fleet_live_bench
+. "$(dirname "${BASH_SOURCE[0]}")/live_env.sh"
 BOLOGNA="${UABS_BOLOGNA_DIR:-$ROOT/../shared/scenarios/bologna}/joined/run.sumocfg"
-PY=/usr/bin/python3
-[ -x "$PY" ] || PY=python3
-[ -x "$UABS_BIN" ] || { echo "fleet_live_bench: $UABS_BIN is not an executable (build uabs or set UABS_BIN)" >&2; exit 1; }
-command -v sumo >/dev/null || { echo "fleet_live_bench: sumo is not installed" >&2; exit 1; }
-COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')"
-git -C "$ROOT" diff --quiet HEAD -- src include 2>/dev/null || COMMIT="$COMMIT (+ uncommitted changes)"
 RUNS=("urban $ROOT/sumo_scenarios/default/default.sumocfg")
 if [ -f "$BOLOGNA" ]; then RUNS+=("urban-bologna $(realpath "$BOLOGNA")"); else echo "fleet_live_bench: $BOLOGNA is absent: Bologna skipped (tools/fetch_bologna.sh fetches it)" >&2; fi
 OUT="$(mktemp -d "${TMPDIR:-/tmp}/fleet_live_bench.XXXXXX")"
