@@ -1,6 +1,7 @@
 // The association-rule registry: the list in associations.def, looked up by name.
 
 #include "uabs/env/association.hpp"
+#include "uabs/core/registry.hpp"
 
 namespace uabs::env {
 
@@ -17,16 +18,8 @@ const std::vector<AssociationRule>& associationRegistry() {
   return all;
 }
 
-const AssociationRule* findAssociation(std::string_view name) {
-  for (const auto& r : associationRegistry())
-    if (r.name == name) return &r;
-  return nullptr;
-}
+const AssociationRule* findAssociation(std::string_view name) { return findByName(associationRegistry(), name); }
 
-std::string associationNames() {
-  std::string s;
-  for (const auto& r : associationRegistry()) s += (s.empty() ? "" : ", ") + r.name;
-  return s;
-}
+std::string associationNames() { return namesOf(associationRegistry()); }
 
 }  // namespace uabs::env

@@ -3,6 +3,7 @@
 #include "uabs/learn/method_registry.hpp"
 
 #include "uabs/core/error.hpp"
+#include "uabs/core/registry.hpp"
 
 namespace uabs::learn {
 
@@ -19,17 +20,9 @@ const std::vector<MethodInfo>& methodRegistry() {
   return all;
 }
 
-const MethodInfo* findMethod(const std::string& name) {
-  for (const auto& m : methodRegistry())
-    if (m.name == name) return &m;
-  return nullptr;
-}
+const MethodInfo* findMethod(const std::string& name) { return findByName(methodRegistry(), name); }
 
-std::string methodNames() {
-  std::string s;
-  for (const auto& m : methodRegistry()) s += (s.empty() ? "" : ", ") + m.name;
-  return s;
-}
+std::string methodNames() { return namesOf(methodRegistry()); }
 
 bool isLearner(const std::string& name) {
   const MethodInfo* m = findMethod(name);

@@ -3,6 +3,7 @@
 #include "uabs/learn/task_phase.hpp"
 
 #include "uabs/core/error.hpp"
+#include "uabs/core/registry.hpp"
 #include "uabs/learn/reinforce.hpp"
 
 namespace uabs::learn {
@@ -20,21 +21,12 @@ const std::vector<TaskPhaseInfo>& taskPhaseRegistry() {
   return all;
 }
 
-std::string taskPhaseNames() {
-  std::string s;
-  for (const auto& p : taskPhaseRegistry()) s += (s.empty() ? "" : ", ") + p.name;
-  return s;
-}
+std::string taskPhaseNames() { return namesOf(taskPhaseRegistry()); }
 
-bool isTaskPhase(const std::string& name) {
-  for (const auto& p : taskPhaseRegistry())
-    if (p.name == name) return true;
-  return false;
-}
+bool isTaskPhase(const std::string& name) { return findByName(taskPhaseRegistry(), name) != nullptr; }
 
 std::unique_ptr<TaskPhase> makeTaskPhase(const policy::MlpPolicy& policy, const ReinforceConfig& config) {
-  for (const auto& p : taskPhaseRegistry())
-    if (p.name == config.task_phase) return p.make(policy, config);
+  if (const TaskPhaseInfo* p = findByName(taskPhaseRegistry(), config.task_phase)) return p->make(policy, config);
   throw ConfigError("", "reinforce.task_phase",
                     "unknown task-phase learner \"" + config.task_phase + "\" (one of: " + taskPhaseNames() + ")");
 }

@@ -2,6 +2,7 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/radio/channel.hpp"
+#include "uabs/core/registry.hpp"
 
 namespace uabs::radio {
 
@@ -18,17 +19,9 @@ const std::vector<ChannelModelInfo>& channelModelRegistry() {
   return all;
 }
 
-const ChannelModelInfo* findChannelModel(std::string_view name) {
-  for (const auto& m : channelModelRegistry())
-    if (m.name == name) return &m;
-  return nullptr;
-}
+const ChannelModelInfo* findChannelModel(std::string_view name) { return findByName(channelModelRegistry(), name); }
 
-std::string channelModelNames() {
-  std::string s;
-  for (const auto& m : channelModelRegistry()) s += (s.empty() ? "" : ", ") + m.name;
-  return s;
-}
+std::string channelModelNames() { return namesOf(channelModelRegistry()); }
 
 std::unique_ptr<ChannelModel> makeChannelModel(const ChannelConfig& config) {
   const ChannelModelInfo* m = findChannelModel(config.model);

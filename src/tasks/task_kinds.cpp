@@ -1,4 +1,5 @@
 #include "uabs/tasks/task_kinds.hpp"
+#include "uabs/core/registry.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -54,11 +55,7 @@ void TaskKinds::add(TaskKind kind) {
     kinds_.push_back(std::move(kind));
 }
 
-const TaskKind* TaskKinds::find(const std::string& name) const {
-  for (const auto& k : kinds_)
-    if (k.name == name) return &k;
-  return nullptr;
-}
+const TaskKind* TaskKinds::find(const std::string& name) const { return findByName(kinds_, name); }
 
 std::optional<std::string> TaskKinds::kindOfFile(const std::string& name) const {
   // Longest matching suffix wins (".osm.xml.gz" before ".xml.gz").
