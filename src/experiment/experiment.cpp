@@ -11,7 +11,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
-#include "uabs/learn/fleet_references.hpp"
+#include "uabs/learn/fleet_method.hpp"
 #include "uabs/runner/fleet_task_runner.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/runner/task_runner.hpp"
@@ -137,7 +137,7 @@ void checkFleetSupport(const ExperimentConfig& config) {
   if (config.heldout.tasks > 0) throw ConfigError(origin, "heldout.tasks", "held-out curves are for one UABS; set 0");
   if (config.log.steps) throw ConfigError(origin, "log.steps", "the step log is for one UABS; set false");
   for (const auto& m : config.experiment.methods)
-    if (!learn::isLearner(m) && !learn::isFleetReference(m))
+    if (!learn::hasFleetForm(m))
       throw ConfigError(origin, "experiment.methods", "\"" + m + "\" has no fleet form");
 }
 

@@ -5,8 +5,6 @@
 #include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
-#include "uabs/learn/fleet_references.hpp"
-#include "uabs/learn/method_registry.hpp"
 #include "uabs/runner/setup.hpp"
 
 namespace uabs::live {
@@ -17,11 +15,11 @@ FleetSet::FleetSet(const runner::ExperimentConfig& config, std::uint64_t seed, i
     : Method(runner::methodSetup(config, "live", seed, input_dim, store_folder)) {
   const auto names = liveMethods(config.live);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    if (!learn::isLearner(names[k]) && !learn::isFleetReference(names[k]))
+    if (!learn::hasFleetForm(names[k]))
       throw ConfigError(k == 0 ? "live.deployed" : "live.shadows[" + std::to_string(k - 1) + "]", "",
                         "\"" + names[k] + "\" has no fleet form (fleet.size = " + std::to_string(config.fleet.size) +
                             "): a fleet flies comps, transfer, conventional, hover, random, greedy or centroid");
-    methods_.push_back(std::make_unique<learn::FleetLearner>(
+    methods_.push_back(std::make_unique<learn::FleetMethod>(
         runner::methodSetup(config, names[k], seed, input_dim, store_folder), config.fleet.learning, config.fleet.size));
   }
   loaded_ = flying(0, runner::Handover::Initialisation);
@@ -31,25 +29,20 @@ FleetSet::FleetSet(const runner::ExperimentConfig& config, std::uint64_t seed, i
 FleetFlying FleetSet::flying(int version, runner::Handover handover) const {
   FleetFlying f;
   f.version = version;
-  for (const auto& m : methods_) f.thetas.push_back(m->deployable(handover == runner::Handover::Adapted));
+  for (const auto& m : methods_) f.thetas.push_back(m->fleet().deployable(handover == runner::Handover::Adapted));
   return f;
 }
 
 std::unique_ptr<env::FleetActor> FleetSet::actor(std::size_t k, const FleetFlying& flying, bool argmax) const {
   const auto& thetas = flying.thetas.at(k);
-  return methods_[k]->makeActor(thetas.empty() ? nullptr : &thetas, argmax);
+  return at(k).makeActor(thetas.empty() ? nullptr : &thetas, argmax);
 }
 
-std::optional<Eigen::VectorXd> FleetSet::nextInitialisation() const {
-  if (methods_[0]->initialisations() == 0) return std::nullopt;
-  Eigen::VectorXd theta = methods_[0]->nextInitialisation(0);
-  if (theta.size() == 0) return std::nullopt;
-  return theta;
-}
+std::optional<Eigen::VectorXd> FleetSet::nextInitialisation() const { return methods_[0]->nextInitialisation(); }
 
 void FleetSet::saveState(const fs::path& folder) const {
   for (std::size_t k = 0; k < methods_.size(); ++k) {
-    const fs::path sub = folder / methods_[k]->method();
+    const fs::path sub = folder / methods_[k]->name();
     makeDirectories(sub);
     methods_[k]->saveState(sub);
     const auto& thetas = current_.thetas[k];
@@ -60,10 +53,10 @@ void FleetSet::saveState(const fs::path& folder) const {
 
 void FleetSet::loadState(const fs::path& folder) {
   for (std::size_t k = 0; k < methods_.size(); ++k) {
-    const fs::path sub = folder / methods_[k]->method();
+    const fs::path sub = folder / methods_[k]->name();
     if (!fs::exists(sub))
       throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
-                        "the checkpoint holds no state of method \"" + methods_[k]->method() +
+                        "the checkpoint holds no state of method \"" + methods_[k]->name() +
                             "\": this state folder was made with other live.deployed / live.shadows");
     methods_[k]->loadState(sub);
     auto& thetas = loaded_.thetas[k];
@@ -72,7 +65,7 @@ void FleetSet::loadState(const fs::path& folder) {
       if (!fs::exists(f))
         throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
                           "the checkpoint holds no policy of UABS " + std::to_string(u) + " of method \"" +
-                              methods_[k]->method() + "\" (" + f.string() + "): it was made with another fleet.size");
+                              methods_[k]->name() + "\" (" + f.string() + "): it was made with another fleet.size");
       thetas[u] = readVectorFile(f);
     }
   }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "uabs/env/fleet_episode.hpp"
-#include "uabs/learn/fleet_learner.hpp"
+#include "uabs/learn/fleet_method.hpp"
 #include "uabs/runner/experiment_config.hpp"
 
 namespace uabs::live {
@@ -28,9 +28,9 @@ class FleetSet final : public learn::Method {
            const std::filesystem::path& store_folder);
 
   std::size_t size() const noexcept { return methods_.size(); }
-  learn::FleetLearner& at(std::size_t k) { return *methods_[k]; }
-  const learn::FleetLearner& at(std::size_t k) const { return *methods_[k]; }
-  bool learns(std::size_t k) const { return methods_[k]->learns(); }
+  learn::FleetLearner& at(std::size_t k) { return methods_[k]->fleet(); }
+  const learn::FleetLearner& at(std::size_t k) const { return methods_[k]->fleet(); }
+  bool learns(std::size_t k) const { return at(k).learns(); }
 
   /// What every method's UABS fly now: theta*_{u,i} (adapted) or theta_{u,i+1}^0.
   FleetFlying flying(int version, runner::Handover handover) const;
@@ -50,7 +50,7 @@ class FleetSet final : public learn::Method {
   env::Actor& actor() override;
 
  private:
-  std::vector<std::unique_ptr<learn::FleetLearner>> methods_;
+  std::vector<std::unique_ptr<learn::FleetMethod>> methods_;  ///< each saved as one method (fleet_method.hpp)
   FleetFlying current_;  ///< saved with the checkpoint
   FleetFlying loaded_;
 };

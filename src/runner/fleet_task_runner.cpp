@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "uabs/env/fleet_env.hpp"
+#include "uabs/runner/pacer.hpp"
 
 namespace uabs::runner {
 
@@ -64,7 +65,10 @@ FleetTaskResult FleetTaskRunner::run(learn::FleetLearner& method, const tasks::T
   run.seed = seed;
   run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
   run.stop = o_.stop;
+  std::unique_ptr<Pacer> pacer;  // --realtime, as TaskRunner paces one UABS
+  if (o_.realtime > 0 && !o_.live_view) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
   if (o_.live_view) run.observer = &live_view_;
+  else if (pacer) run.observer = pacer.get();
   run.on_episode = [&](int n, const std::vector<env::Experience>& e) {
     logEpisode(n, e, learn::episodeSeeds(seed, task.index, n, task.trafficSeed(n)), result);
   };

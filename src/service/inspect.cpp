@@ -1,5 +1,7 @@
 #include "uabs/service/inspect.hpp"
 
+#include "inspect_fleet.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,10 +38,8 @@ double slope(const std::vector<double>& y) {
   return sxx > 0 ? sxy / sxx : 0.0;
 }
 
-namespace {
-
 /// Complete lines only: a running service may be in the middle of writing the last one.
-std::vector<Json> readLines(const fs::path& file, int& unparsable) {
+std::vector<Json> readJsonLines(const fs::path& file, int& unparsable) {
   std::vector<Json> out;
   std::ifstream in(file, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -56,6 +56,8 @@ std::vector<Json> readLines(const fs::path& file, int& unparsable) {
   }
   return out;
 }
+
+namespace {
 
 /// "12.3" (attempt "<seq>.<n>") -> seq 12, n 3.
 std::pair<int, int> attemptParts(const std::string& a) {
@@ -98,6 +100,26 @@ std::string csvField(const Json& v) {
 }
 
 }  // namespace
+
+void describeCheckpoint(const fs::path& state, Json& summary) {
+  try {
+    if (const auto c = currentCheckpoint(state))
+      summary["checkpoint"] = {{"version", c->version}, {"tasks_done", c->tasks_done}, {"time", c->time},
+                               {"store_files", c->store_files}, {"folder", c->folder.string()}};
+  } catch (const std::exception& e) {
+    summary["checkpoint"] = {{"error", e.what()}};
+  }
+}
+
+void formatCheckpoint(const Json& s, std::ostream& o) {
+  if (!s.contains("checkpoint")) return;
+  const auto& c = s["checkpoint"];
+  if (c.contains("error"))
+    o << "checkpoint: UNREADABLE: " << c["error"].get<std::string>() << "\n";
+  else
+    o << "checkpoint: version " << c.value("version", 0) << ", " << c.value("tasks_done", 0) << " tasks, "
+      << c.value("store_files", 0) << " stored experience sets, written " << c.value("time", "") << "\n";
+}
 
 namespace {
 
@@ -143,13 +165,7 @@ void describeState(const fs::path& state, Json& summary) {
                           {"episodes", s["config"]["experiment"].value("episodes", 0)},
                           {"generate", s.value("generate", 0)}};
   }
-  try {
-    if (const auto c = currentCheckpoint(state))
-      summary["checkpoint"] = {{"version", c->version}, {"tasks_done", c->tasks_done}, {"time", c->time},
-                               {"store_files", c->store_files}, {"folder", c->folder.string()}};
-  } catch (const std::exception& e) {
-    summary["checkpoint"] = {{"error", e.what()}};
-  }
+  describeCheckpoint(state, summary);
 }
 
 /// The attempts whose lines count: the journal's completed ones; without a journal, the
@@ -218,6 +234,7 @@ void describeTasks(const std::vector<Json>& tasks, Json& summary) {
 }  // namespace
 
 InspectData inspect(const fs::path& path) {
+  if (fs::is_directory(path) && fs::exists(path / "live.json")) return inspectLive(path);
   InspectData d;
   const InspectSources f = locate(path);
   Json summary;
@@ -228,9 +245,9 @@ InspectData inspect(const fs::path& path) {
     describeState(f.state, summary);
   }
   std::vector<Json> task_lines =
-      fs::exists(f.tasks_file) ? readLines(f.tasks_file, d.unparsable_lines) : std::vector<Json>{};
+      fs::exists(f.tasks_file) ? readJsonLines(f.tasks_file, d.unparsable_lines) : std::vector<Json>{};
   std::vector<Json> episode_lines =
-      fs::exists(f.episodes_file) ? readLines(f.episodes_file, d.unparsable_lines) : std::vector<Json>{};
+      fs::exists(f.episodes_file) ? readJsonLines(f.episodes_file, d.unparsable_lines) : std::vector<Json>{};
   const std::set<std::string> completed = countedAttempts(journal, task_lines, !f.state.empty());
   auto keep = [&](const Json& line) {
     const std::string a = line.value("attempt", "");
@@ -252,12 +269,14 @@ InspectData inspect(const fs::path& path) {
                    [](const Json& a, const Json& b) { return a.value("task", 0) < b.value("task", 0); });
   describeJournal(journal, d, summary);
   describeTasks(d.tasks, summary);
+  if (Json fleet = fleetOfTasks(d.tasks, f.state); !fleet.is_null()) summary["fleet"] = std::move(fleet);
   d.summary = std::move(summary);
   return d;
 }
 
 std::string formatSummary(const InspectData& d) {
   const Json& s = d.summary;
+  if (s.contains("live")) return formatLiveSummary(d);
   std::ostringstream o;
   char buf[400];
   o << "uabs inspect " << s.value("path", "") << "\n";
@@ -266,14 +285,7 @@ std::string formatSummary(const InspectData& d) {
     o << "service: method " << v.value("method", "") << ", seed " << v.value("seed", 0) << ", N = "
       << v.value("episodes", 0) << " episodes per task\n";
   }
-  if (s.contains("checkpoint")) {
-    const auto& c = s["checkpoint"];
-    if (c.contains("error"))
-      o << "checkpoint: UNREADABLE: " << c["error"].get<std::string>() << "\n";
-    else
-      o << "checkpoint: version " << c.value("version", 0) << ", " << c.value("tasks_done", 0) << " tasks, "
-        << c.value("store_files", 0) << " stored experience sets, written " << c.value("time", "") << "\n";
-  }
+  formatCheckpoint(s, o);
   const auto& t = s["tasks"];
   o << "tasks: " << t.value("done", 0) << " done, " << t.value("failed", 0) << " failed, " << t.value("queued", 0)
     << " queued, " << t.value("running", 0) << " running; " << s.value("aborted_attempts", 0)
@@ -318,6 +330,7 @@ std::string formatSummary(const InspectData& d) {
     line("first-episode packets", tr["first_episode_packets"], "higher");
     line("episodes to 90% of best", tr["episodes_to_90pct"], "lower");
   }
+  formatFleet(s, o);
   return o.str();
 }
 

@@ -10,11 +10,9 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
-#include "uabs/core/progress.hpp"
 #include "uabs/core/utf8.hpp"
 #include "uabs/service/checkpoint.hpp"
-#include "service_settings.hpp"
-#include "uabs/runner/task_runner.hpp"
+#include "serve_learner.hpp"
 #include "uabs/service/crash_guard.hpp"
 #include "uabs/tasks/task_notes.hpp"
 #include "uabs/service/journal.hpp"
@@ -70,7 +68,7 @@ class Service {
         task_scenario_(taskScenario(settings_.config.scenario, state_)),
         journal_(state_ / "journal.jsonl"),
         kinds_(tasks::TaskKinds::standard()),
-        encoder_(makeConfiguredEncoder(settings_.config)) {
+        learner_(settings_, o_, state_) {
     for (const char* d : {"logs", "tasks", "failed", "work", "checkpoints", "store"}) makeDirectories(state_ / d);
     makeDirectories(spool_);
     if (!serviceSettings(state_)) writeFileAtomic(state_ / "service.json", settings_.json().dump(2) + "\n");
@@ -93,8 +91,8 @@ class Service {
                    {"method", settings_.method},
                    {"spool", spool_.string()}});
     recover();
-    spdlog::info("serve: state {} spool {} method {} N={} | {} done, {} failed so far, checkpoint v{}", state_.string(),
-                 spool_.string(), settings_.method, episodesPerTask(settings_.config, Command::Serve),
+    spdlog::info("serve: state {} spool {} method {}{} N={} | {} done, {} failed so far, checkpoint v{}", state_.string(),
+                 spool_.string(), settings_.method, fleetNote(), episodesPerTask(settings_.config, Command::Serve),
                  journal_.doneCount(), journal_.failedCount(), ckpt_.version);
     tasks_log_ = JsonlWriter(state_ / "logs" / "tasks.jsonl");
     const auto started = Clock::now();
@@ -195,24 +193,18 @@ class Service {
                      escapedName(e.path().filename().string()));
       }
     }
+    learner_.rebuild();
     if (!current) {
-      buildMethod();
       ckpt_ = CheckpointInfo{};
-      writeCheckpoint(state_, *method_, ckpt_);
-    } else {
-      buildMethod();
+      writeCheckpoint(state_, learner_.method(), ckpt_);
     }
     pruneCheckpoints(state_, ckpt_.version);
   }
 
-  /// (Re)builds the learner on the current checkpoint: store restored to its files.
-  void buildMethod() {
-    method_.reset();
-    const auto current = currentCheckpoint(state_);
-    restoreStore(state_, current);
-    method_ = learn::makeMethod(
-        methodSetup(settings_.config, settings_.method, settings_.seed, encoder_->dim(), state_ / "store"));
-    if (current) loadCheckpoint(*current, *method_);
+  /// ", a fleet of U UABS (learning)" for the start line; nothing for one UABS.
+  std::string fleetNote() const {
+    const auto& f = settings_.config.fleet;
+    return f.size > 1 ? ", a fleet of " + std::to_string(f.size) + " UABS (" + config::enumName(f.learning) + ")" : "";
   }
 
   // ---- queue ----------------------------------------------------------------------------
@@ -300,64 +292,49 @@ class Service {
     return kinds_.load(c);
   }
 
-  /// Runs a loaded task's N episodes through the one task runner.
-  learn::TaskOutcome runLoaded(const tasks::TaskInstance& task, const TaskRecord& rec, const LineContext& context,
-                               const std::string& label) {
-    TaskRunnerOptions ro = taskRunnerOptions(settings_.config, Command::Serve, state_ / "logs", context);
-    if (o_.log_steps) ro.steps_file = state_ / "logs" / "steps.jsonl";
-    ro.live_view = o_.gui;
-    ro.realtime = o_.realtime;
-    std::unique_ptr<Progress> progress;
-    if (o_.progress != nullptr) progress = std::make_unique<Progress>("serve", ro.episodes, *o_.progress, 2.0);
-    ro.progress = progress.get();
-    ro.stop = o_.stop;
-    TaskRunner runner(ro);
-    spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, groundUsersJson(task).dump(), rec.source);
-    return runner.run(*method_, task, *encoder_, settings_.seed, label);
-  }
-
   /// A task stopped by a signal: journaled as aborted, it runs again from its start.
-  void journalStopped(int seq, const std::string& label, const learn::TaskOutcome& outcome) {
-    if (outcome.packets.empty()) {
+  void journalStopped(int seq, const std::string& label, const ServedTask& outcome) {
+    if (outcome.packets().empty()) {
       journal_.aborted(seq, "stopped by a signal before the first episode", "signal");
       return;
     }
-    journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets.size()) +
+    journal_.aborted(seq, "stopped by a signal after episode " + std::to_string(outcome.packets().size()) +
                               "; the task runs again from its start",
                      "signal");
-    spdlog::warn("serve: {} stopped after {} of {} episodes; it runs again on restart", label, outcome.packets.size(),
+    spdlog::warn("serve: {} stopped after {} of {} episodes; it runs again on restart", label, outcome.packets().size(),
                  episodesPerTask(settings_.config, Command::Serve));
   }
 
   /// A finished task: its initialisation and tasks.jsonl line, the checkpoint (the commit
   /// point), the journal line, its file moved to tasks/.
   void commitTask(const TaskRecord& rec, int index, const std::string& attempt, const tasks::TaskInstance& task,
-                  const LineContext& context, const learn::TaskOutcome& outcome, double wall, const std::string& label) {
+                  const LineContext& context, const ServedTask& outcome, double wall, const std::string& label) {
     const int seq = rec.seq;
-    saveInitialisation(settings_.config.log, state_, index, outcome);
-    Json line = taskLine(context, task, outcome);
+    const std::vector<double>& packets = outcome.packets();  // a fleet's: the sums over its UABS
+    outcome.saveInitialisations(settings_.config.log, state_, index);
+    Json line = outcome.line(context, task);
     line["seq"] = seq;
     line["source"] = rec.source;
     line["file"] = rec.source == "spool" ? (spool_ / rec.name).string() : std::string();
     line["G"] = groundUsersJson(task);
     line["uabs_start"] = task.params.uabs.start;
-    line["first_episode_packets"] = outcome.packets.empty() ? 0.0 : outcome.packets.front();
-    line["episodes_to_90pct"] = episodesToFraction(outcome.packets, 0.9);
+    line["first_episode_packets"] = packets.empty() ? 0.0 : packets.front();
+    line["episodes_to_90pct"] = episodesToFraction(packets, 0.9);
     line["wall_seconds"] = round3(wall);
     tasks_log_.write(line);
     tasks_log_.sync();
 
-    ckpt_ = commitCheckpoint(state_, *method_, ckpt_.version + 1, index + 1, seq, attempt);
+    ckpt_ = commitCheckpoint(state_, learner_.method(), ckpt_.version + 1, index + 1, seq, attempt);
+    const int best = outcome.bestEpisode();
     journal_.done(seq, attempt, index,
                   {{"mean_packets", round3(outcome.meanPackets())},
-                   {"best_episode", outcome.best_episode},
+                   {"best_episode", best},
                    {"wall_seconds", round3(wall)},
                    {"checkpoint", ckpt_.version}});
     if (!rec.file.empty() && fs::exists(rec.file)) moveFile(rec.file, state_ / "tasks" / seqName(seq, rec.name));
     ++result_.done;
     spdlog::info("serve: {} done: mean packets {:.1f}, best episode {} ({:.0f}), {:.1f} s; checkpoint v{}", label,
-                 outcome.meanPackets(), outcome.best_episode,
-                 outcome.packets.empty() ? 0.0 : outcome.packets[static_cast<std::size_t>(outcome.best_episode)], wall,
+                 outcome.meanPackets(), best, packets.empty() ? 0.0 : packets[static_cast<std::size_t>(best)], wall,
                  ckpt_.version);
   }
 
@@ -375,8 +352,9 @@ class Service {
       phase = Phase::Run;
       const LineContext context{settings_.method, settings_.seed, attempt};
       const std::string label = "task " + std::to_string(index) + " (" + rec.name + ", attempt " + attempt + ")";
-      const learn::TaskOutcome outcome = runLoaded(task, rec, context, label);
-      if (outcome.aborted) {
+      spdlog::info("serve: {} starts: {} G={} from {}", label, task.id, groundUsersJson(task).dump(), rec.source);
+      const ServedTask outcome = learner_.run(task, context, label);
+      if (outcome.aborted()) {
         journalStopped(seq, label, outcome);
         return;
       }
@@ -394,7 +372,7 @@ class Service {
         spdlog::warn("serve: task {} ({}): simulation failed ({}); retrying with a fresh simulation", seq, rec.name,
                      e.what());
         ++result_.retried;
-        buildMethod();
+        learner_.rebuild();
       } else {
         failTask(seq, reasonOf(rec, "simulation", e.what(), ""));
       }
@@ -427,7 +405,7 @@ class Service {
     journal_.failed(seq, reason);
     ++result_.failed;
     spdlog::error("serve: task {} ({}) failed: {}", seq, rec.name, reason.value("message", ""));
-    buildMethod();  // whatever the attempt changed in memory is dropped
+    learner_.rebuild();  // whatever the attempt changed in memory is dropped
   }
 
   const ServeOptions& o_;
@@ -440,9 +418,8 @@ class Service {
   tasks::ScenarioConfig task_scenario_;  ///< what SUMO file tasks start from (taskScenario)
   Journal journal_;
   const tasks::TaskKinds& kinds_;
-  std::unique_ptr<env::StateEncoder> encoder_;
   std::unique_ptr<tasks::TaskStream> generator_;
-  std::unique_ptr<learn::Method> method_;
+  ServeLearner learner_;  ///< one UABS's method or a fleet's (serve_learner.hpp)
   CheckpointInfo ckpt_;
   JsonlWriter tasks_log_;
   std::set<std::string> ignored_;

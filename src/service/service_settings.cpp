@@ -3,6 +3,7 @@
 #include "service_settings.hpp"
 
 #include "uabs/core/error.hpp"
+#include "uabs/learn/fleet_method.hpp"
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/runner/setup.hpp"
 #include "uabs/service/checkpoint.hpp"
@@ -27,6 +28,10 @@ Settings resolveSettings(const ServeOptions& o) {
   s.method = o.method ? *o.method : (stored ? stored->value("method", std::string("comps")) : std::string("comps"));
   if (!learn::isLearner(s.method))
     throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
+  if (s.config.fleet.size > 1 && (s.config.log.steps || o.log_steps))
+    throw ConfigError("uabs serve (fleet.size = " + std::to_string(s.config.fleet.size) + ")", "log.steps",
+                      "the step log is for one UABS; set false and drop --log-steps (episodes.jsonl has the fleet's "
+                      "per-UABS columns)");
   s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
   s.scenario = !o.scenario.empty() ? fs::absolute(o.scenario).lexically_normal().string()
                                    : (stored ? (*stored).value("scenario", "") : "");
@@ -71,6 +76,16 @@ StoredService loadStoredService(const fs::path& state) {
   return s;
 }
 
+std::unique_ptr<learn::Method> makeServiceMethod(const ExperimentConfig& config, const std::string& method,
+                                                 std::uint64_t seed, int input_dim, const fs::path& store_folder) {
+  const learn::MethodSetup setup = methodSetup(config, method, seed, input_dim, store_folder);
+  if (config.fleet.size <= 1) return learn::makeMethod(setup);
+  if (!learn::hasFleetForm(method))
+    throw ConfigError("--method", "", "\"" + method + "\" has no fleet form (fleet.size = " +
+                                          std::to_string(config.fleet.size) + ")");
+  return std::make_unique<learn::FleetMethod>(setup, config.fleet.learning, config.fleet.size);
+}
+
 std::unique_ptr<learn::Method> loadServiceMethod(const fs::path& state) {
   const StoredService s = loadStoredService(state);
   const auto ckpt = currentCheckpoint(state);
@@ -78,7 +93,7 @@ std::unique_ptr<learn::Method> loadServiceMethod(const fs::path& state) {
   verifyCheckpoint(*ckpt);
   const auto encoder = makeConfiguredEncoder(s.config);
   // Built on the checkpoint's own store (read only): the state folder is not changed.
-  auto method = learn::makeMethod(methodSetup(s.config, s.method, s.seed, encoder->dim(), ckpt->folder / "store"));
+  auto method = makeServiceMethod(s.config, s.method, s.seed, encoder->dim(), ckpt->folder / "store");
   loadCheckpoint(*ckpt, *method);
   return method;
 }

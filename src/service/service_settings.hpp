@@ -2,6 +2,8 @@
 // Internal to `uabs serve`: the settings of a state folder (service.json): resolved from
 // the options on the first start, read back and checked against them on every restart.
 
+#include <filesystem>
+#include <memory>
 #include <string>
 
 #include "uabs/service/serve.hpp"
@@ -25,7 +27,18 @@ struct Settings {
 };
 
 /// The settings of this start: the options, else what service.json holds; throws
-/// ConfigError naming the first differing key when they disagree with service.json.
+/// ConfigError naming the first differing key when they disagree with service.json, and
+/// naming log.steps when a fleet (fleet.size > 1) is asked for the step log.
 Settings resolveSettings(const ServeOptions& o);
+
+/// The service's learner on `store_folder`: the method, or with a fleet (fleet.size > 1) a
+/// learn::FleetMethod (its store per UABS in store_folder/uabs_<u>, pooled: fleet/).
+std::unique_ptr<learn::Method> makeServiceMethod(const runner::ExperimentConfig& config, const std::string& method,
+                                                 std::uint64_t seed, int input_dim,
+                                                 const std::filesystem::path& store_folder);
+inline std::unique_ptr<learn::Method> makeServiceMethod(const Settings& s, int input_dim,
+                                                        const std::filesystem::path& store_folder) {
+  return makeServiceMethod(s.config, s.method, s.seed, input_dim, store_folder);
+}
 
 }  // namespace uabs::service

@@ -1,8 +1,8 @@
 // The live loop with a fleet (fleet.size = U > 1) on scripted traffic: every window line
 // carries every UABS, the fleet's totals are the sums of its columns, separation holds,
 // each UABS flies on from where it ended, the learners' replay is the traffic that
-// happened, a restarted fleet flies on as if it had not stopped, and what a fleet cannot
-// do yet is refused. What Live.Fleet checks through SUMO.
+// happened, a restarted fleet flies on as if it had not stopped, `uabs inspect` shows every
+// UABS, and what a fleet cannot do yet is refused. What Live.Fleet checks through SUMO.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 
 #include "live_loop_support.hpp"
 #include "uabs/core/error.hpp"
+#include "uabs/service/inspect.hpp"
 
 namespace uabs::live {
 namespace {
@@ -127,6 +128,52 @@ TEST(LiveFleet, ARestartedFleetFliesOnAsIfItHadNotStopped) {
     }
   }
   EXPECT_EQ(support::checkpointTasks(parts), 4);
+}
+
+TEST(LiveFleet, InspectShowsEveryUabsAndOneUabsNoFleet) {
+  const auto state = test::freshDir("live_fleet_inspect");
+  LiveOptions o = fleetOptions(state, 2, {"live.shadows=[\"hover\"]"});
+  o.windows = 2;
+  ASSERT_EQ(runLive(o).learned_total, 2);
+  const auto windows = lines(state, "windows.jsonl");
+  ASSERT_EQ(windows.size(), 2u);
+  const auto d = service::inspect(state);
+  const json& l = d.summary["live"];
+  EXPECT_EQ(l["deployed"], "comps");
+  EXPECT_EQ(l["windows"], 2);
+  EXPECT_EQ(l["learned"], 2);
+  EXPECT_EQ(l["last_packets"], windows.back()["packets"]);
+  EXPECT_EQ(l["end_position"], windows.back()["end_position"]);
+  EXPECT_EQ(d.summary["checkpoint"]["tasks_done"], 2);
+  const json& f = d.summary["fleet"];
+  EXPECT_EQ(f["size"], 2);
+  EXPECT_EQ(f["learning"], "independent");
+  ASSERT_EQ(f["uabs"].size(), 2u);
+  for (std::size_t u = 0; u < 2; ++u) {
+    double packets = 0.0, served = 0.0;
+    for (const auto& w : windows) {
+      packets += w["uabs"][u]["packets"].get<double>() / 2.0;
+      served += w["uabs"][u]["served"].get<double>() / 2.0;
+    }
+    EXPECT_NEAR(f["uabs"][u]["mean_packets"].get<double>(), packets, 1e-3) << u;
+    EXPECT_NEAR(f["uabs"][u]["served"].get<double>(), served, 1e-3) << u;
+    EXPECT_EQ(f["uabs"][u]["last_packets"], windows.back()["uabs"][u]["packets"]) << u;
+    EXPECT_EQ(f["uabs"][u]["end_position"], windows.back()["uabs"][u]["end_position"]) << u;
+  }
+  EXPECT_NE(f["uabs"][0]["end_position"], f["uabs"][1]["end_position"]);
+  const std::string text = service::formatSummary(d);
+  EXPECT_NE(text.find("windows: 2 flown, 2 learned"), std::string::npos) << text;
+  EXPECT_NE(text.find("fleet: 2 UABS (independent)"), std::string::npos) << text;
+  EXPECT_NE(text.find("last end position"), std::string::npos) << text;
+
+  const auto one = test::freshDir("live_one_inspect");
+  LiveOptions p = fleetOptions(one, 1, {"live.shadows=[\"hover\"]"});
+  p.windows = 1;
+  ASSERT_EQ(runLive(p).learned_total, 1);
+  const auto d1 = service::inspect(one);
+  EXPECT_EQ(d1.summary["live"]["windows"], 1);
+  EXPECT_FALSE(d1.summary.contains("fleet"));
+  EXPECT_EQ(service::formatSummary(d1).find("fleet"), std::string::npos) << service::formatSummary(d1);
 }
 
 TEST(LiveFleet, TheStepLogIsRefused) {

@@ -2,6 +2,7 @@ uabs_add_test(test_service_units SOURCES test_journal.cpp test_checkpoint.cpp te
   LIBS uabs_service LABELS unit)
 uabs_add_test(test_serve SOURCES test_serve.cpp LIBS uabs_service LABELS service)
 add_dependencies(test_serve uabs)
+uabs_add_test(test_serve_fleet SOURCES test_serve_fleet.cpp LIBS uabs_service LABELS service)
 uabs_add_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS uabs_service LABELS service)
 add_dependencies(test_bad_inputs uabs)
 if(TARGET uabs_sumo)

@@ -1,5 +1,5 @@
-// `uabs serve` as a process: kill -9 in the middle of a task and restart, SIGTERM during
-// an episode, a second service on the same state folder.
+// `uabs serve` as a process: kill -9 in the middle of a task and restart (one UABS and a
+// fleet), SIGTERM during an episode, a second service on the same state folder.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 
 #include "service/process_util.hpp"
 #include "support/test_util.hpp"
+#include "uabs/core/binary_io.hpp"
 #include "uabs/service/checkpoint.hpp"
 #include "uabs/service/inspect.hpp"
 #include "uabs/service/journal.hpp"
@@ -144,6 +145,54 @@ TEST(ServeProcess, KillNineDuringTheSecondTaskThenRestartRunsEveryTaskOnce) {
     EXPECT_EQ(data.tasks[k]["returns"], ref_data.tasks[k]["returns"]) << "task " << k;
   }
   EXPECT_EQ(*checkpointInitialisation(*ckpt), *checkpointInitialisation(*currentCheckpoint(ref_state)));
+}
+
+TEST(ServeProcess, KillNineOfAFleetThenRestartRunsEveryTaskOnce) {
+  const auto root = test::freshDir("kill9_fleet");
+  const fs::path state = root / "state", spool = root / "spool";
+  const std::vector<std::string> fleet = {"--generate", "3", "--set", "fleet.size=2", "--set", "fleet.min_separation=5"};
+  auto args = [&](const fs::path& s, double realtime, bool exit_when_idle) {
+    auto a = serveArgs(s, spool, 6, realtime, exit_when_idle);
+    a.insert(a.end(), fleet.begin(), fleet.end());
+    return a;
+  };
+  // ~0.1 s per episode (20 steps at 200 x real time, paced for the fleet too): kill task 1
+  // after two of its episodes.
+  auto first = test::spawnUabs(args(state, 200.0, false), root / "run1.log");
+  const bool mid = test::waitUntil([&] { return countEpisodeLines(state, "1.1") >= 2; }, 60.0);
+  ::kill(first.pid, SIGKILL);
+  EXPECT_EQ(test::waitExit(first, 10.0), 128 + SIGKILL);
+  ASSERT_TRUE(mid) << first.output();
+  EXPECT_TRUE(journalHas(state, "done", 0));
+  EXPECT_FALSE(journalHas(state, "done", 1)) << "the second task finished before the kill";
+
+  auto second = test::spawnUabs(args(state, 0.0, true), root / "run2.log");
+  ASSERT_EQ(test::waitExit(second, 120.0), 0) << second.output();
+  std::map<int, int> done_events;
+  for (const auto& j : test::readJsonl(state / "journal.jsonl"))
+    if (j.value("event", "") == "done") ++done_events[j.value("seq", -1)];
+  EXPECT_EQ(done_events, (std::map<int, int>{{0, 1}, {1, 1}, {2, 1}}));
+  EXPECT_EQ(replayJournal(state / "journal.jsonl").at(1).completed_attempt, "1.2");
+  expectAllLogsParse(state);
+  EXPECT_EQ(countEpisodeLines(state, "1.2"), 6);
+
+  // The results equal an uninterrupted fleet's, UABS by UABS.
+  const fs::path ref_state = root / "ref_state";
+  auto ref = test::spawnUabs(args(ref_state, 0.0, true), root / "ref.log");
+  ASSERT_EQ(test::waitExit(ref, 120.0), 0) << ref.output();
+  const auto data = inspect(state), ref_data = inspect(ref_state);
+  ASSERT_EQ(data.tasks.size(), 3u);
+  ASSERT_EQ(ref_data.tasks.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(data.tasks[k]["packets"], ref_data.tasks[k]["packets"]) << "task " << k;
+    ASSERT_EQ(data.tasks[k]["uabs"].size(), 2u);
+    EXPECT_EQ(data.tasks[k]["uabs"], ref_data.tasks[k]["uabs"]) << "task " << k;
+  }
+  const auto ckpt = currentCheckpoint(state), ref_ckpt = currentCheckpoint(ref_state);
+  EXPECT_EQ(ckpt->store_files, 6);
+  for (const char* f : {"method/theta0_0.vec", "method/theta0_1.vec"})
+    EXPECT_EQ(readVectorFile(ckpt->folder / f), readVectorFile(ref_ckpt->folder / f)) << f;
+  EXPECT_NO_THROW(loadServiceMethod(state));
 }
 
 TEST(ServeProcess, SigtermDuringAnEpisodeCheckpointsAndExitsZero) {

@@ -5,7 +5,8 @@
 /// with the fleet's episode lines and progress. Its lines are the one-UABS lines with the
 /// fleet's totals in the same keys (packets = sum over the UABS) plus per-UABS columns
 /// under "uabs" (docs/logs.md, "Fleet columns"), so that the summaries and plots read a
-/// fleet's run as they read a single UABS's.
+/// fleet's run as they read a single UABS's. It paces the steps (`realtime`) and drives
+/// the live view as TaskRunner does; it writes no step log.
 
 #include <cstdint>
 #include <string>

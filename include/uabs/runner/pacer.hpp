@@ -2,16 +2,18 @@
 /// \file pacer.hpp
 /// Real-time pacing (--realtime F): step n is due n x step_s / F seconds of wall clock
 /// after the start. The one pacer of the task runner (an episode's steps, from its reset)
-/// and of the live loop (a run's steps, from the run's start, measuring lateness).
+/// and of the live loop (a run's steps, from the run's start, measuring lateness); a
+/// fleet's episode is paced the same (as a fleet observer).
 
 #include <chrono>
 #include <optional>
 
 #include "uabs/env/experience.hpp"
+#include "uabs/env/fleet_episode.hpp"
 
 namespace uabs::runner {
 
-class Pacer final : public env::StepObserver {
+class Pacer final : public env::StepObserver, public env::FleetObserver {
  public:
   using Clock = std::chrono::steady_clock;
 
@@ -27,6 +29,9 @@ class Pacer final : public env::StepObserver {
   // As a step observer: the clock starts at each episode's reset; step t is step n = t + 1.
   void onReset(const env::UabsEnv&) override { start(); }
   void onStep(const env::UabsEnv&, int t, int, int) override { (void)wait(t + 1); }
+  // The same for a fleet's episode.
+  void onReset(const env::FleetEnv&) override { start(); }
+  void onStep(const env::FleetEnv&, int t) override { (void)wait(t + 1); }
 
  private:
   double period_;  ///< wall seconds per step

@@ -3,6 +3,9 @@
 /// `uabs inspect STATE_OR_LOG`: a readable summary of a service state folder (or of a
 /// tasks.jsonl / episodes.jsonl, or a folder holding them): tasks done / failed / queued,
 /// failure reasons, packets per task, and the trend of the adaptation speed; CSV export.
+/// A fleet's (fleet.size > 1) adds per UABS its packets, coverage, served and start. A
+/// `uabs live` state folder (it has live.json): its methods, checkpoint and windows (and a
+/// fleet's per-UABS columns with their last end positions).
 ///
 /// Lines of aborted attempts are dropped: with a journal, a line counts only if its
 /// "attempt" is the attempt the journal records as completed for that task; without

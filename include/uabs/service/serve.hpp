@@ -17,6 +17,9 @@
 ///   failed/<seq>-<name>, failed/<seq>-<name>.reason.json      rejected tasks and why
 ///   work/<seq>/           derived files of a task (nets made by netconvert, ...)
 ///   init/task_<i>.vec     theta_i^0 of every task (log.save_initialisations)
+/// A fleet (fleet.size = U > 1) flies every task with U UABS through learn::FleetLearner
+/// (docs/service.md, "A fleet"): its stores are store/uabs_<u>/ (pooled: store/fleet/),
+/// its initialisations init/uabs_<u>/task_<i>.vec.
 /// Spool protocol: write a file under a name starting with "." (or ending in .tmp or
 /// .part) in the spool folder, then rename it to its final name. Files are taken in
 /// arrival order (the time of that rename, then the name); a taken file is renamed to
