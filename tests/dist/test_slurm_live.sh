@@ -43,15 +43,8 @@ local_cluster_start "$work/cluster" || fail "could not start the local cluster"
 
 job="$(sbatch --parsable --ntasks=2 --time=10 -o "$work/job.out" \
          "$ROOT/tools/slurm/mpi_job.sh" "$UABS" "${ARGS[@]}" --state "$work/job" --sumocfg "$CFG,$CFG")" || fail "sbatch"
-until=$((SECONDS + LIMIT_S))
-while :; do
-  info="$(scontrol show job "$job" 2>/dev/null || true)"
-  state="$(grep -o 'JobState=[A-Z_]*' <<<"$info" | head -1 | cut -d= -f2)"
-  case "$state" in COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE) break ;; esac
-  [ $SECONDS -lt $until ] || { scancel "$job" || true; fail "job $job still $state after $LIMIT_S s"; }
-  sleep 1
-done
-result="$state $(grep -o ' ExitCode=[0-9:]*' <<<"$info" | head -1 | cut -d= -f2)"
+result="$(local_cluster_job_end "$job" "$LIMIT_S")"
+[ "$result" = TIMEOUT-OF-TEST ] && { scancel "$job" || true; fail "job $job not ended after $LIMIT_S s"; }
 [ "$result" = "COMPLETED 0:0" ] || fail "job $job: $result"
 grep -q "2 ranks over 1 node(s) by srun" "$work/job.out" || fail "not 2 ranks"
 /usr/bin/python3 "$ROOT/tests/dist/test_mpi_live.py" --compare "$work/job" "$work/serial" 3 || fail "job against serial"

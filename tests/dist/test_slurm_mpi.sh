@@ -34,20 +34,7 @@ fail() {
 "$PROBE" --serial 2 >"$work/serial.txt" || fail "serial probe"
 local_cluster_start "$work/cluster" || fail "could not start the local cluster"
 
-# Waits for job $1 to end; prints its final state and exit code ("COMPLETED 0:0").
-wait_job() {
-  local id=$1 until=$((SECONDS + LIMIT_S)) info state
-  while :; do
-    info="$(scontrol show job "$id" 2>/dev/null || true)"
-    state="$(grep -o 'JobState=[A-Z_]*' <<<"$info" | head -1 | cut -d= -f2)"
-    case "$state" in
-      COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE)
-        echo "$state $(grep -o ' ExitCode=[0-9:]*' <<<"$info" | head -1 | cut -d= -f2)"; return 0 ;;
-    esac
-    [ $SECONDS -lt $until ] || { echo "TIMEOUT-OF-TEST"; return 0; }
-    sleep 0.5
-  done
-}
+wait_job() { local_cluster_job_end "$1" "$LIMIT_S"; }  # "COMPLETED 0:0", or TIMEOUT-OF-TEST
 
 for launcher in srun mpirun; do
   job="$(UABS_MPI_LAUNCHER=$launcher sbatch --parsable --ntasks=2 --time=5 -o "$work/$launcher.out" \

@@ -51,20 +51,7 @@ t0=$SECONDS
 local_cluster_start "$work/cluster" || fail "could not start the local cluster"
 echo "cluster up in $((SECONDS - t0)) s (slurm.conf $SLURM_CONF)"
 
-# Waits for job $1 to end; prints its final state and exit code ("COMPLETED 0:0").
-wait_job() {
-  local id=$1 until=$((SECONDS + LIMIT_S)) info state
-  while :; do
-    info="$(scontrol show job "$id" 2>/dev/null || true)"
-    state="$(grep -o 'JobState=[A-Z_]*' <<<"$info" | head -1 | cut -d= -f2)"
-    case "$state" in
-      COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE)
-        echo "$state $(grep -o ' ExitCode=[0-9:]*' <<<"$info" | head -1 | cut -d= -f2)"; return 0 ;;
-    esac
-    [ $SECONDS -lt $until ] || { echo "TIMEOUT-OF-TEST"; return 0; }
-    sleep 0.5
-  done
-}
+wait_job() { local_cluster_job_end "$1" "$LIMIT_S"; }  # "COMPLETED 0:0", or TIMEOUT-OF-TEST
 
 submit() {  # experiment.sh, printing its output; sets summary_job
   UABS_BIN="$UABS" bash "$ROOT/tools/slurm/experiment.sh" "$work/toy.json" "$work/slurm run" --time=10 >"$work/submit.out" 2>&1 \

@@ -5,6 +5,7 @@
 #   local_cluster_usable || exit 77          # prints why not (not root, no slurm-wlm/munge)
 #   local_cluster_start "$dir"               # exports SLURM_CONF; the node is idle on return
 #   ...sbatch / squeue / scontrol against it...
+#   local_cluster_job_end "$id" 120          # waits for a job: prints "COMPLETED 0:0", or TIMEOUT-OF-TEST
 #   local_cluster_stop                       # cancels its jobs, stops exactly its daemons
 #
 # Everything lives in $dir: slurm.conf for `hostname -s` (CPUs = nproc), its own munge key
@@ -134,6 +135,22 @@ CONF
 }
 
 # Cancels the jobs of this cluster, then stops its daemons (slurmd, slurmctld, munged), by pid.
+# local_cluster_job_end ID LIMIT_S: waits up to LIMIT_S s for job ID to end; prints its
+# final state and exit code ("COMPLETED 0:0"), or TIMEOUT-OF-TEST.
+local_cluster_job_end() {
+  local id=$1 until=$((SECONDS + $2)) info state
+  while :; do
+    info="$(scontrol show job "$id" 2>/dev/null || true)"
+    state="$(grep -o 'JobState=[A-Z_]*' <<<"$info" | head -1 | cut -d= -f2)"
+    case "$state" in
+      COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE)
+        echo "$state $(grep -o ' ExitCode=[0-9:]*' <<<"$info" | head -1 | cut -d= -f2)"; return 0 ;;
+    esac
+    [ $SECONDS -lt $until ] || { echo "TIMEOUT-OF-TEST"; return 0; }
+    sleep 0.5
+  done
+}
+
 local_cluster_stop() {
   [ ${#LOCAL_CLUSTER_PIDS[@]} -gt 0 ] || return 0
   if [ -n "${SLURM_CONF:-}" ] && [ -n "$LOCAL_CLUSTER_DIR" ] && [ "$SLURM_CONF" = "$LOCAL_CLUSTER_DIR/slurm.conf" ]; then
