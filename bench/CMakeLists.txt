@@ -4,5 +4,5 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cp
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE uabs_all benchmark::benchmark uabs_warnings)
+  target_link_libraries(${name} PRIVATE uabs_all benchmark::benchmark CLI11::CLI11 uabs_warnings)
 endforeach()

@@ -18,6 +18,7 @@
 // step encodes every UABS's state and asks the policy, as env::runFleetEpisode does.
 
 #include <chrono>
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -165,33 +166,17 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "bench_fleet_step: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (a == "--sumocfg") o.sumocfg = next();
-    else if (a == "--out") o.out = next();
-    else if (a == "--steps") o.steps = std::stoi(next());
-    else if (a == "--uabs") o.uabs = std::stoi(next());
-    else if (a == "--policy") o.policy = next();
-    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(std::stoul(next()));
-    else if (a == "--penetration") o.penetration = std::stod(next());
-    else if (a == "--ground-users") o.ground_users = std::stoi(next());
-    else if (a == "--print-args") o.print_args = true;
-    else {
-      std::cerr << "bench_fleet_step: unknown argument " << a << "\n";
-      return 2;
-    }
-  }
-  if (o.sumocfg.empty() || o.uabs < 0) {
-    std::cerr << "usage: bench_fleet_step --sumocfg FILE (--uabs U | --print-args) [--policy random] [--steps 300]\n";
-    return 2;
-  }
+  CLI::App app{"bench_fleet_step: the fleet loop over SUMO against U"};
+  app.add_option("--sumocfg", o.sumocfg, "the scenario")->required();
+  app.add_option("--out", o.out, "SUMO's output folder");
+  app.add_option("--steps", o.steps, "steps of the episode");
+  app.add_option("--uabs", o.uabs, "U")->check(CLI::NonNegativeNumber);
+  app.add_option("--policy", o.policy, "random or greedy");
+  app.add_option("--seed", o.seed, "SUMO's seed");
+  app.add_option("--penetration", o.penetration, "ground users among the vehicles");
+  app.add_option("--ground-users", o.ground_users, "> 0: a synthetic task of this many ground users");
+  app.add_flag("--print-args", o.print_args, "print SUMO's arguments (NUL-separated) and exit");
+  CLI11_PARSE(app, argc, argv);
   try {
     return run(o);
   } catch (const Error& e) {

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -105,32 +106,16 @@ SumoTrafficConfig configFor(const Options& o, SumoBackend backend) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::cerr << "bench_sumo_episode: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (a == "--sumocfg") o.sumocfg = next();
-    else if (a == "--out") o.out = next();
-    else if (a == "--steps") o.steps = std::stoi(next());
-    else if (a == "--only") o.only = next();
-    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(std::stoul(next()));
-    else if (a == "--penetration") o.penetration = std::stod(next());
-    else if (a == "--ground-users") o.ground_users = std::stoi(next());
-    else if (a == "--print-args") o.print_args = true;
-    else {
-      std::cerr << "bench_sumo_episode: unknown argument " << a << "\n";
-      return 2;
-    }
-  }
-  if (o.sumocfg.empty()) {
-    std::cerr << "usage: bench_sumo_episode --sumocfg FILE (--only NAME | --print-args) [--steps 300] [--out DIR]\n";
-    return 2;
-  }
+  CLI::App app{"bench_sumo_episode: one episode over SUMO, or SUMO alone"};
+  app.add_option("--sumocfg", o.sumocfg, "the scenario")->required();
+  app.add_option("--out", o.out, "SUMO's output folder");
+  app.add_option("--steps", o.steps, "steps of the episode");
+  app.add_option("--only", o.only, "which loop to time");
+  app.add_option("--seed", o.seed, "SUMO's seed");
+  app.add_option("--penetration", o.penetration, "ground users among the vehicles");
+  app.add_option("--ground-users", o.ground_users, "> 0: a synthetic task of this many ground users");
+  app.add_flag("--print-args", o.print_args, "print SUMO's arguments (NUL-separated) and exit");
+  CLI11_PARSE(app, argc, argv);
   try {
     if (o.print_args) {
       SumoTraffic s(configFor(o, SumoBackend::Embedded));
