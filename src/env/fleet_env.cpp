@@ -27,12 +27,8 @@ FleetEnv::FleetEnv(const TaskParams& params, traffic::TrafficSource& traffic)
   starts_.push_back(params_.uabs.startPosition());
   for (const auto& s : f.starts) starts_.emplace_back(s[0], s[1]);
   for (int u = 0; u < f.size; ++u) c_max_.push_back(f.cMaxOf(u, params_.c_max));
-  if (!params_.area.contains(starts_[0])) throw Error("task: the UABS start lies outside the area");
-  for (std::size_t k = 1; k < starts_.size(); ++k)
-    if (!params_.area.contains(starts_[k]))
-      throw Error("fleet.starts: the start of UABS " + std::to_string(k) + " lies outside the area");
-  if (const std::string problem = separationProblem(starts_, f.min_separation); !problem.empty())
-    throw Error("fleet.starts: " + problem);
+  if (const auto problem = startsProblem(starts_, params_.area, f.min_separation))
+    throw Error(problem->key + ": " + problem->message);
   params_.radio.resolve();
   obs_.resize(starts_.size());
   for (std::size_t k = 0; k < obs_.size(); ++k) {

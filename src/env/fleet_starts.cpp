@@ -52,4 +52,14 @@ std::string separationProblem(const std::vector<Vec2>& starts, double min_separa
   return {};
 }
 
+std::optional<StartsProblem> startsProblem(const std::vector<Vec2>& starts, const Area& area, double min_separation) {
+  for (std::size_t k = 0; k < starts.size(); ++k)
+    if (!area.contains(starts[k]))
+      return StartsProblem{k == 0 ? "task.uabs.start" : "fleet.starts[" + std::to_string(k - 1) + "]",
+                           "the start of UABS " + std::to_string(k) + " lies outside the area"};
+  if (std::string problem = separationProblem(starts, min_separation); !problem.empty())
+    return StartsProblem{"fleet.starts", std::move(problem)};
+  return std::nullopt;
+}
+
 }  // namespace uabs::env

@@ -98,11 +98,8 @@ std::vector<Vec2> fleetPositions(const env::FleetConfig& fleet, const Area& area
   std::vector<Vec2> out{first};
   if (!fleet.starts.empty()) {
     for (const auto& s : fleet.starts) out.emplace_back(s[0], s[1]);
-    for (std::size_t k = 1; k < out.size(); ++k)
-      if (!area.contains(out[k]))
-        throw ConfigError("uabs live", "fleet.starts[" + std::to_string(k - 1) + "]", "lies outside the live area");
-    if (const auto problem = env::separationProblem(out, fleet.min_separation); !problem.empty())
-      throw ConfigError("uabs live", "fleet.starts", problem);
+    if (const auto problem = env::startsProblem(out, area, fleet.min_separation))
+      throw ConfigError("uabs live (its operating area)", problem->key, problem->message);
     return out;
   }
   try {

@@ -55,11 +55,8 @@ void placeFleet(TaskInstance& t) {
     throw ConfigError("task " + t.id, "fleet.starts", "needs U - 1 = " + std::to_string(f.size - 1) + " entries");
   std::vector<Vec2> all{start0};
   for (const auto& s : f.starts) all.emplace_back(s[0], s[1]);
-  for (std::size_t k = 1; k < all.size(); ++k)
-    if (!t.params.area.contains(all[k]))
-      throw ConfigError("task " + t.id, "fleet.starts[" + std::to_string(k - 1) + "]", "lies outside the task's area");
-  if (const std::string problem = env::separationProblem(all, f.min_separation); !problem.empty())
-    throw ConfigError("task " + t.id, "fleet.starts", problem);
+  if (const auto problem = env::startsProblem(all, t.params.area, f.min_separation))
+    throw ConfigError("task " + t.id, problem->key, problem->message);
 }
 
 std::unique_ptr<TaskStream> withFleet(std::unique_ptr<TaskStream> inner) {

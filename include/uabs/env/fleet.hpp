@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,16 @@ std::vector<Vec2> drawOtherStarts(const Area& area, const Vec2& start0, int size
 /// The first pair of `starts` closer than `min_separation` ("UABS 0 and 2 start 4.1 m
 /// apart ..."), or "" when every pair is at least that far apart.
 std::string separationProblem(const std::vector<Vec2>& starts, double min_separation);
+
+/// What is wrong with a fleet's starts (UABS 0 first) in `area`, as the key to name and a
+/// message: UABS 0 outside ("task.uabs.start"), UABS k > 0 outside ("fleet.starts[k-1]"),
+/// two too close ("fleet.starts", separationProblem); nothing when they are fine. The one
+/// check of given starts, for the tasks, the live mode and the environment.
+struct StartsProblem {
+  std::string key;
+  std::string message;
+};
+std::optional<StartsProblem> startsProblem(const std::vector<Vec2>& starts, const Area& area, double min_separation);
 
 }  // namespace uabs::env
 
