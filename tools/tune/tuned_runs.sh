@@ -57,7 +57,7 @@ run() {  # run FOLDER ARGS...: one experiment unless it finished (here or in the
     tar -xJf "$kept" -C "$(dirname "$folder")"
     echo "tuned_runs: $folder unpacked from $kept"
   fi
-  if [ -f "$folder/summary.json" ] && [ -f "$kept" ] && tar -tJf "$kept" | grep -q "/summary.json$"; then
+  if [ -f "$folder/summary.json" ] && [ -f "$kept" ] && [[ "$(tar -tJf "$kept")" == *"$(basename "$folder")/summary.json"* ]]; then
     echo "tuned_runs: $folder done"
     return 0
   fi
