@@ -28,30 +28,18 @@ SEEDS="${SEEDS:-0 1 2 3 4 5 6 7 8 9}"
 WINDOWS="${WINDOWS:-50}"
 SEPARATION="${FLEET_SEPARATION:-100}"
 [ -f "$BOLOGNA" ] || { echo "fleet_live_study: Bologna joined not found at $BOLOGNA" >&2; exit 1; }
+# shellcheck source=live_runs.sh
+source "$ROOT/tools/live_runs.sh"
 mkdir -p "$OUT" "$ARCHIVE"
-[ -f "$OUT/day/day.sumocfg" ] || python3 "$ROOT/tools/make_day_scenario.py" "$BOLOGNA" --out "$OUT/day" \
-  --hours 5 --start-hour 6 --seed 1
+live_day_stream "$OUT" "$BOLOGNA"
 
-lines() { [ -f "$1" ] && wc -l < "$1" || echo 0; }
-
-# run_one U MODE SEED: one run unless archived; archives it once it has WINDOWS windows.
+# run_one U MODE SEED: one run unless kept in the archive.
 run_one() {
-  local U=$1 mode=$2 s=$3
-  local name="$U-$mode" state="$OUT/$U-$mode/seed_$s" kept="$ARCHIVE/$U-$mode/seed_$s"
-  [ "$(lines "$kept/live/windows.jsonl")" -ge "$WINDOWS" ] && return 0
-  local left=$((WINDOWS - $(lines "$state/live/windows.jsonl")))
-  local fleet=()
+  local U=$1 mode=$2 s=$3 fleet=()
   [ "$U" -gt 1 ] && fleet=(--set "fleet.size=$U" --set "fleet.min_separation=$SEPARATION" --set "fleet.learning=$mode")
-  if [ "$left" -gt 0 ]; then
-    mkdir -p "$OUT/$name"
-    # shellcheck disable=SC2086
-    "$UABS" live urban-bologna --state "$state" --sumocfg "$OUT/day/day.sumocfg" --seed "$s" --windows "$left" \
-      --set live.synchronous=true "${fleet[@]}" ${SET:-} > "$OUT/$name/seed_$s.log" 2>&1 \
-      || { echo "fleet_live_study: $name seed $s failed (see $OUT/$name/seed_$s.log)" >&2; return 1; }
-  fi
-  mkdir -p "$kept/live"
-  cp "$state/live.json" "$kept/"
-  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do cp "$state/live/$f" "$kept/live/"; done
+  # shellcheck disable=SC2086
+  live_run_kept "fleet_live_study: U = $U $mode" "$OUT/$U-$mode/seed_$s" "$ARCHIVE/$U-$mode/seed_$s" \
+    "$OUT/$U-$mode/seed_$s.log" "$WINDOWS" "$UABS" "$s" "${fleet[@]}" ${SET:-}
 }
 
 runs=()
@@ -59,7 +47,7 @@ for s in $SEEDS; do for c in $CONFIGS; do runs+=("${c%%:*} ${c#*:} $s"); done; d
 total=${#runs[@]} done_runs=0 timed=0 spent=0
 for r in "${runs[@]}"; do
   read -r U mode s <<< "$r"
-  if [ "$(lines "$ARCHIVE/$U-$mode/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
+  if [ "$(live_lines "$ARCHIVE/$U-$mode/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
     done_runs=$((done_runs + 1)); continue
   fi
   t0=$(date +%s)

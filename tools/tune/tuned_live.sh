@@ -28,27 +28,17 @@ WINDOWS="${WINDOWS:-50}"
 SPEC="$ROOT/tools/tune/urban.json"
 STUDY="$ROOT/docs/results/tune/urban"
 [ -f "$BOLOGNA" ] || { echo "tuned_live: Bologna joined not found at $BOLOGNA" >&2; exit 1; }
+# shellcheck source=../live_runs.sh
+source "$ROOT/tools/live_runs.sh"
 mkdir -p "$OUT" "$ARCHIVE"
-[ -f "$OUT/day/day.sumocfg" ] || python3 "$ROOT/tools/make_day_scenario.py" "$BOLOGNA" --out "$OUT/day" \
-  --hours 5 --start-hour 6 --seed 1
+live_day_stream "$OUT" "$BOLOGNA"
 
-lines() { [ -f "$1" ] && wc -l < "$1" || echo 0; }
-
-# run_one NAME SEED SETS...: one run unless kept; keeps it once it flew WINDOWS windows.
+# run_one NAME SEED SETS...: one run unless kept in the archive.
 run_one() {
-  local name=$1 s=$2; shift 2
-  local state="$OUT/$name/seed_$s" kept="$ARCHIVE/$name/seed_$s"
-  [ "$(lines "$kept/live/windows.jsonl")" -ge "$WINDOWS" ] && return 0
-  local left=$((WINDOWS - $(lines "$state/live/windows.jsonl")))
-  if [ "$left" -gt 0 ]; then
-    mkdir -p "$OUT/$name"
-    "$UABS" live urban-bologna --state "$state" --sumocfg "$OUT/day/day.sumocfg" --seed "$s" --windows "$left" \
-      --set live.synchronous=true "$@" > "$OUT/$name/seed_$s.log" 2>&1 \
-      || { echo "tuned_live: $name seed $s failed (see $OUT/$name/seed_$s.log)" >&2; return 1; }
-  fi
-  mkdir -p "$kept/live"
-  cp "$state/live.json" "$kept/"
-  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do cp "$state/live/$f" "$kept/live/"; done
+  local name=$1 s=$2
+  shift 2
+  live_run_kept "tuned_live: $name" "$OUT/$name/seed_$s" "$ARCHIVE/$name/seed_$s" "$OUT/$name/seed_$s.log" \
+    "$WINDOWS" "$UABS" "$s" "$@"
 }
 
 declare -A SETS
@@ -63,7 +53,7 @@ names=(references $LEARNERS)
 total=$(( ${#names[@]} * $(wc -w <<< "$SEEDS") )) done_runs=0 timed=0 spent=0
 for s in $SEEDS; do
   for name in "${names[@]}"; do
-    if [ "$(lines "$ARCHIVE/$name/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
+    if [ "$(live_lines "$ARCHIVE/$name/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
       done_runs=$((done_runs + 1)); continue
     fi
     eta="unknown"
