@@ -65,6 +65,13 @@ std::vector<Experience> FleetEpisodeStepper::finish() {
   return std::move(out_);
 }
 
+double fleetServedRatio(const std::vector<Experience>& fleet) noexcept {
+  std::int64_t served = 0;
+  for (const auto& e : fleet) served += e.served_steps;
+  const std::int64_t active = fleet.empty() ? 0 : fleet.front().vehicle_steps;
+  return active > 0 ? static_cast<double>(served) / static_cast<double>(active) : 0.0;
+}
+
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,
                                         const EpisodeSeeds& seeds, FleetObserver* observer) {
   FleetEpisodeStepper stepper(env, encoder, actor, seeds, observer);

@@ -3,7 +3,9 @@
 
 #include "uabs/learn/fleet_learner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <string>
 
 #include "comps_task_end.hpp"
@@ -202,6 +204,16 @@ int FleetLearner::stores() const noexcept { return static_cast<int>(impl_->store
 const ExperienceStore& FleetLearner::store(int k) const { return *impl_->stores.at(static_cast<std::size_t>(k)); }
 int FleetLearner::storeOf(int u) const noexcept { return impl_->storeOf(u); }
 Eigen::VectorXd FleetLearner::nextInitialisation(int u) const { return impl_->carried[impl_->learnerOf(u)]; }
+
+double FleetTaskOutcome::meanPackets() const {
+  if (fleet_packets.empty()) return 0.0;
+  return std::accumulate(fleet_packets.begin(), fleet_packets.end(), 0.0) / static_cast<double>(fleet_packets.size());
+}
+
+int FleetTaskOutcome::bestEpisode() const {
+  if (fleet_packets.empty()) return 0;
+  return static_cast<int>(std::max_element(fleet_packets.begin(), fleet_packets.end()) - fleet_packets.begin());
+}
 
 const std::string& FleetLearner::method() const noexcept { return impl_->setup.method; }
 bool FleetLearner::learns() const noexcept { return !impl_->reference; }

@@ -53,11 +53,7 @@ void FleetSet::saveState(const fs::path& folder) const {
 
 void FleetSet::loadState(const fs::path& folder) {
   for (std::size_t k = 0; k < methods_.size(); ++k) {
-    const fs::path sub = folder / methods_[k]->name();
-    if (!fs::exists(sub))
-      throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
-                        "the checkpoint holds no state of method \"" + methods_[k]->name() +
-                            "\": this state folder was made with other live.deployed / live.shadows");
+    const fs::path sub = methodStateFolder(folder, methods_[k]->name());
     methods_[k]->loadState(sub);
     auto& thetas = loaded_.thetas[k];
     for (std::size_t u = 0; u < thetas.size(); ++u) {

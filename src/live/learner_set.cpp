@@ -59,13 +59,18 @@ void LearnerSet::saveState(const fs::path& folder) const {
   }
 }
 
+fs::path methodStateFolder(const fs::path& folder, const std::string& method) {
+  const fs::path sub = folder / method;
+  if (!fs::exists(sub))
+    throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
+                      "the checkpoint holds no state of method \"" + method +
+                          "\": this state folder was made with other live.deployed / live.shadows");
+  return sub;
+}
+
 void LearnerSet::loadState(const fs::path& folder) {
   for (std::size_t k = 0; k < methods_.size(); ++k) {
-    const fs::path sub = folder / methods_[k]->name();
-    if (!fs::exists(sub))
-      throw ConfigError((folder.parent_path() / "checkpoint.json").string(), "files",
-                        "the checkpoint holds no state of method \"" + methods_[k]->name() +
-                            "\": this state folder was made with other live.deployed / live.shadows");
+    const fs::path sub = methodStateFolder(folder, methods_[k]->name());
     methods_[k]->loadState(sub);
     if (fs::exists(sub / "flying.vec")) loaded_.thetas[k] = readVectorFile(sub / "flying.vec");
   }

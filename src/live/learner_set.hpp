@@ -59,4 +59,8 @@ class LearnerSet final : public learn::Method {
 /// The methods of a live run: deployed, then shadows (checked: registered, distinct).
 std::vector<std::string> liveMethods(const runner::LiveConfig& live);
 
+/// A live checkpoint's folder of method `method` (<folder>/<method>, as the sets save it);
+/// ConfigError naming the checkpoint when it holds none (another live.deployed / shadows).
+std::filesystem::path methodStateFolder(const std::filesystem::path& folder, const std::string& method);
+
 }  // namespace uabs::live

@@ -177,15 +177,14 @@ Area operatingArea(const traffic::LiveTraffic& source, const runner::LiveConfig&
   return traffic::centredArea(source.area(), live.area_size);
 }
 
-Vec2 startPosition(const ResumePoint& resume, const Area& area) {
-  if (resume.position && area.contains(*resume.position)) return *resume.position;
-  return Vec2(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
-}
-
-/// Where UABS 0..U-1 begin the run: the resumed stream's positions, else UABS 0 at the
-/// area's centre and the others as fleet.starts says or drawn.
+/// Where UABS 0..U-1 begin the run: where the resumed stream left them, else UABS 0 at the
+/// area's centre (or where it was, when only it is known) and the others as fleet.starts
+/// says or drawn.
 std::vector<Vec2> startPositions(const ResumePoint& resume, const Area& area, const LiveSettings& s) {
-  return fleetPositions(s.config.fleet, area, startPosition(resume, area), resume.fleet, s.seed);
+  const auto& p = resume.positions;
+  const Vec2 first = !p.empty() && area.contains(p.front()) ? p.front()
+                                                            : Vec2(0.5 * (area.x_min + area.x_max), 0.5 * (area.y_min + area.y_max));
+  return fleetPositions(s.config.fleet, area, first, p, s.seed);
 }
 
 LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files, Learners& l,

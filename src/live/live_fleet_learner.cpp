@@ -2,8 +2,6 @@
 // replayed by every method's fleet, each learner's fleet adapted on it (learn::FleetLearner
 // through runner::FleetTaskRunner, as `uabs experiment` flies a fleet task), the next
 // policies checkpointed and handed over.
-#include <numeric>
-
 #include "live_learner.hpp"
 #include "uabs/env/fleet_env.hpp"
 #include "uabs/runner/run_logs.hpp"
@@ -28,18 +26,13 @@ Json LiveLearner::replayFleet(const FleetFlying& flying, const WindowTask& w, co
     const auto actor = c_.fleet->actor(k, flying, c_.config->live.argmax);
     const std::vector<env::Experience> e = env::runFleetEpisode(env, *c_.encoder, *actor, w.seeds);
     double packets = 0.0;
-    std::int64_t served = 0, users = 0;
     Json uabs = Json::array();
     for (const auto& x : e) {
       packets += x.packets();
-      served += x.served_steps;
-      users = x.vehicle_steps;
       uabs.push_back(x.packets());
     }
     methods[c_.fleet->at(k).method()] =
-        Json{{"packets", packets},
-             {"coverage", runner::round3(users > 0 ? static_cast<double>(served) / static_cast<double>(users) : 0.0)},
-             {"uabs", uabs}};
+        Json{{"packets", packets}, {"coverage", runner::round3(env::fleetServedRatio(e))}, {"uabs", uabs}};
   }
   return methods;
 }
@@ -55,9 +48,8 @@ std::optional<Json> LiveLearner::learnFleetWindow(const WindowTask& w, const tas
     const learn::FleetTaskOutcome& out = r.outcome;
     if (out.aborted) return std::nullopt;
     const auto& fleet = out.fleet_packets;
-    const double mean = fleet.empty() ? 0.0 : std::accumulate(fleet.begin(), fleet.end(), 0.0) / static_cast<double>(fleet.size());
     auto& line = methods[m.method()];
-    line["learned"] = Json{{"mean_packets", runner::round3(mean)},
+    line["learned"] = Json{{"mean_packets", runner::round3(out.meanPackets())},
                            {"last_packets", fleet.empty() ? 0.0 : fleet.back()},
                            {"seconds", runner::round3(out.seconds)},
                            {"bytes_exchanged", out.bytes_exchanged}};

@@ -254,13 +254,12 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
 ResumePoint resumePoint(const fs::path& state, int last_learned_window, const std::vector<WindowTask>& pending) {
   ResumePoint r;
   r.next_window = last_learned_window + 1;
-  auto consider = [&r](int w, double elapsed, std::optional<Vec2> pos, std::vector<Vec2> fleet) {
+  auto consider = [&r](int w, double elapsed, std::vector<Vec2> ends) {
     if (w + 1 < r.next_window) return;
-    if (w + 1 == r.next_window && !pos) return;  // a pending window already in windows.jsonl: keep its end position
+    if (w + 1 == r.next_window && ends.empty()) return;  // a pending window already in windows.jsonl: keep its ends
     r.next_window = w + 1;
     r.elapsed_s = elapsed;
-    r.position = pos;
-    r.fleet = std::move(fleet);
+    r.positions = std::move(ends);
   };
   std::ifstream in(state / "live" / "windows.jsonl");
   std::string line;
@@ -277,14 +276,12 @@ ResumePoint resumePoint(const fs::path& state, int last_learned_window, const st
       else
         ends.emplace_back(j.at("end_position").at(0).get<double>(), j.at("end_position").at(1).get<double>());
       if (ends.empty()) continue;  // not a window line of uabs live
-      const Vec2 first = ends.front();
-      if (ends.size() == 1) ends.clear();  // one UABS: its position only
-      consider(j.at("window").get<int>(), j.at("elapsed_end_s").get<double>(), first, std::move(ends));
+      consider(j.at("window").get<int>(), j.at("elapsed_end_s").get<double>(), std::move(ends));
     } catch (const Json::exception&) {
       // a line of another format or a torn last line: skip
     }
   }
-  for (const auto& w : pending) consider(w.window, w.elapsed_end_s, std::nullopt, {});
+  for (const auto& w : pending) consider(w.window, w.elapsed_end_s, {});
   return r;
 }
 

@@ -45,12 +45,11 @@ traffic::SumoTrafficConfig liveTraffic(const LiveSettings& s, const LiveOptions&
 
 /// Where a stream resumes: the window after the last one flown (from live/windows.jsonl
 /// and the `pending` windows, flown but not learned), the simulated seconds it had run,
-/// the UABS position.
+/// where every UABS ended it.
 struct ResumePoint {
   int next_window = 0;
   double elapsed_s = 0.0;
-  std::optional<Vec2> position;
-  std::vector<Vec2> fleet;  ///< a fleet's UABS 0..U-1 where the last window flown ended (windows.jsonl "uabs")
+  std::vector<Vec2> positions;  ///< UABS 0..U-1 at the end of the last window flown; empty: unknown
 };
 ResumePoint resumePoint(const std::filesystem::path& state, int last_learned_window,
                         const std::vector<WindowTask>& pending);

@@ -11,68 +11,59 @@ namespace {
 
 constexpr std::uint64_t kLiveFleetStream = 0xF1EE71FE;
 
-double ratio(std::int64_t part, std::int64_t whole) {
-  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
-}
-
-class OneUabsFlyer final : public WindowFlyer {
+/// One window's stepping: an environment and the episode stepper over it; `Finish` turns
+/// the stepper's experience into the flight's totals.
+template <class Env, class Stepper, class Finish>
+class StepperFlyer final : public WindowFlyer {
  public:
-  OneUabsFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic, const env::StateEncoder& encoder,
-               env::Actor& actor, const env::EpisodeSeeds& seeds, env::StepObserver* observer)
+  template <class Actor, class Observer>
+  StepperFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic, const env::StateEncoder& encoder, Actor& actor,
+               const env::EpisodeSeeds& seeds, Observer* observer)
       : env_(p, traffic), stepper_(env_, encoder, actor, seeds, observer) {}
   void step() override { stepper_.step(); }
   int steps() const override { return stepper_.steps(); }
   bool done() const override { return stepper_.done(); }
-  std::vector<Vec2> finish(Flight& f) override {
-    const env::Experience e = stepper_.finish();
-    f.packets = e.packets();
-    f.coverage = e.coverageRatio();
-    f.end_position = env_.uabsPosition();
-    return {f.end_position};
-  }
+  std::vector<Vec2> finish(Flight& f) override { return Finish{}(env_, stepper_.finish(), f); }
 
  private:
-  env::UabsEnv env_;
-  env::EpisodeStepper stepper_;
+  Env env_;
+  Stepper stepper_;
 };
 
-class FleetFlyer final : public WindowFlyer {
- public:
-  FleetFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic, const env::StateEncoder& encoder,
-             env::FleetActor& actor, const env::EpisodeSeeds& seeds, env::FleetObserver* observer)
-      : env_(p, traffic), stepper_(env_, encoder, actor, seeds, observer) {}
-  void step() override { stepper_.step(); }
-  int steps() const override { return stepper_.steps(); }
-  bool done() const override { return stepper_.done(); }
-  std::vector<Vec2> finish(Flight& f) override {
-    const std::vector<env::Experience> e = stepper_.finish();
+struct FinishOne {
+  std::vector<Vec2> operator()(const env::UabsEnv& env, const env::Experience& e, Flight& f) const {
+    f.packets = e.packets();
+    f.coverage = e.coverageRatio();
+    f.end_position = env.uabsPosition();
+    return {f.end_position};
+  }
+};
+
+struct FinishFleet {
+  std::vector<Vec2> operator()(const env::FleetEnv& env, const std::vector<env::Experience>& e, Flight& f) const {
     std::vector<Vec2> ends;
-    std::int64_t users = 0, served = 0;
     f.packets = 0.0;
-    for (int u = 0; u < env_.agents(); ++u) {
+    for (int u = 0; u < env.agents(); ++u) {
       const env::Experience& x = e[static_cast<std::size_t>(u)];
       UabsFlight one;
       one.packets = x.packets();
       one.coverage = x.coverageRatio();
-      one.served = ratio(x.served_steps, x.vehicle_steps);
+      one.served = x.servedRatio();
       one.start = x.trajectory.front();
-      one.end = env_.agent(u).position;
+      one.end = env.agent(u).position;
       one.separation_hovers = x.held_steps;
       f.packets += one.packets;
-      served += x.served_steps;
-      users = x.vehicle_steps;  // every UABS sees every active GUE
       ends.push_back(one.end);
       f.uabs.push_back(one);
     }
-    f.coverage = ratio(served, users);  // the fleet's: each GUE has at most one server
+    f.coverage = env::fleetServedRatio(e);  // the fleet's: each GUE has at most one server
     f.end_position = ends.front();
     return ends;
   }
-
- private:
-  env::FleetEnv env_;
-  env::FleetEpisodeStepper stepper_;
 };
+
+using OneUabsFlyer = StepperFlyer<env::UabsEnv, env::EpisodeStepper, FinishOne>;
+using FleetFlyer = StepperFlyer<env::FleetEnv, env::FleetEpisodeStepper, FinishFleet>;
 
 }  // namespace
 

@@ -12,10 +12,6 @@ namespace uabs::runner {
 
 namespace {
 
-double ratio(std::int64_t part, std::int64_t whole) {
-  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
-}
-
 config::Json rounded(const std::vector<double>& v) {
   config::Json a = config::Json::array();
   for (double x : v) a.push_back(round3(x));
@@ -26,11 +22,6 @@ double mean(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
-/// argmax_n, the first on ties (as the learners' n*).
-int bestOf(const std::vector<double>& v) {
-  return v.empty() ? 0 : static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
 }
 
 }  // namespace
@@ -84,7 +75,7 @@ void FleetTaskRunner::logEpisode(int n, const std::vector<env::Experience>& e, c
   j["task_id"] = task_id_;
   j["episode"] = n;
   double packets = 0.0, ret = 0.0;
-  std::int64_t deliverable = 0, served = 0, held = 0;
+  std::int64_t deliverable = 0, held = 0;
   config::Json uabs = config::Json::array();
   for (std::size_t u = 0; u < e.size(); ++u) {
     const env::Experience& x = e[u];
@@ -92,26 +83,25 @@ void FleetTaskRunner::logEpisode(int n, const std::vector<env::Experience>& e, c
     packets += x.packets();
     ret += r;
     deliverable += x.packets_deliverable;
-    served += x.served_steps;
     held += x.held_steps;
     result.coverage[u].push_back(x.coverageRatio());
-    result.served_by[u].push_back(ratio(x.served_steps, x.vehicle_steps));
+    result.served_by[u].push_back(x.servedRatio());
     config::Json line{{"packets", x.packets()},
                       {"return", round3(r)},
                       {"coverage", round3(x.coverageRatio())},
-                      {"served", round3(ratio(x.served_steps, x.vehicle_steps))},
+                      {"served", round3(x.servedRatio())},
                       {"packets_deliverable", x.packets_deliverable},
                       {"separation_hovers", x.held_steps}};
     if (logsTrajectory(o_.trajectories, n, o_.episodes)) line["trajectory"] = trajectoryJson(x.trajectory);
     uabs.push_back(std::move(line));
   }
-  const std::int64_t active = e.empty() ? 0 : e.front().vehicle_steps;  // every UABS links to every GUE
+  const double served = env::fleetServedRatio(e);
   result.returns.push_back(ret);
-  result.served.push_back(ratio(served, active));
+  result.served.push_back(served);
   result.held.push_back(held);
   j["packets"] = packets;
   j["return"] = round3(ret);
-  j["coverage"] = round3(ratio(served, active));  // a fleet's coverage: the GUE-steps some UABS serves
+  j["coverage"] = round3(served);  // a fleet's coverage: the GUE-steps some UABS serves
   j["packets_made"] = e.empty() ? 0 : e.front().packets_made;  // every GUE's, the same for every UABS
   j["packets_deliverable"] = deliverable;
   j["separation_hovers"] = held;
@@ -132,11 +122,11 @@ config::Json fleetTaskLine(const LineContext& context, const tasks::TaskInstance
   j["task"] = task.index;
   j["task_id"] = task.id;
   j["episodes"] = o.fleet_packets.size();
-  j["mean_packets"] = round3(mean(o.fleet_packets));
+  j["mean_packets"] = round3(o.meanPackets());
   j["packets"] = o.fleet_packets;
   j["returns"] = rounded(r.returns);
   j["coverage"] = rounded(r.served);
-  j["best_episode"] = bestOf(o.fleet_packets);
+  j["best_episode"] = o.bestEpisode();
   j["aborted"] = o.aborted;
   j["separation_hovers"] = r.held;
   j["bytes_exchanged"] = o.bytes_exchanged;

@@ -3,9 +3,6 @@
 
 #include "serve_learner.hpp"
 
-#include <algorithm>
-#include <numeric>
-
 #include "uabs/core/progress.hpp"
 #include "uabs/runner/run_logs.hpp"
 #include "uabs/runner/setup.hpp"
@@ -17,17 +14,9 @@ namespace uabs::service {
 namespace fs = std::filesystem;
 using runner::Command;
 
-int ServedTask::bestEpisode() const {
-  if (!is_fleet) return one.best_episode;
-  const auto& p = packets();
-  return p.empty() ? 0 : static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
-}
+int ServedTask::bestEpisode() const { return is_fleet ? fleet.outcome.bestEpisode() : one.best_episode; }
 
-double ServedTask::meanPackets() const {
-  if (!is_fleet) return one.meanPackets();
-  const auto& p = packets();
-  return p.empty() ? 0.0 : std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size());
-}
+double ServedTask::meanPackets() const { return is_fleet ? fleet.outcome.meanPackets() : one.meanPackets(); }
 
 config::Json ServedTask::line(const runner::LineContext& context, const tasks::TaskInstance& task) const {
   return is_fleet ? runner::fleetTaskLine(context, task, fleet) : runner::taskLine(context, task, one);

@@ -37,6 +37,10 @@ struct Experience {
   double coverageRatio() const noexcept {
     return vehicle_steps > 0 ? static_cast<double>(covered_steps) / static_cast<double>(vehicle_steps) : 0.0;
   }
+  /// Fraction of active GUE-steps this UABS served (fleets; 0 from runEpisode).
+  double servedRatio() const noexcept {
+    return vehicle_steps > 0 ? static_cast<double>(served_steps) / static_cast<double>(vehicle_steps) : 0.0;
+  }
 };
 
 /// G[t] = sum_{t'=t}^{T} gamma^{t'-t} r[t'] for every t (eq. (8)), computed backwards in

@@ -63,6 +63,11 @@ class FleetEpisodeStepper {
   int t_ = 0;
 };
 
+/// A fleet episode's served fraction: the GUE-steps some UABS served / the active GUE-steps
+/// (each GUE has at most one server, and every UABS links to every active GUE, so it is the
+/// sum of the UABS's served steps over any one's active steps): a fleet's "coverage".
+double fleetServedRatio(const std::vector<Experience>& fleet) noexcept;
+
 /// Runs one episode of T world steps; returns one Experience per UABS, in index order.
 /// `observer`, when given, sees the reset and every step.
 std::vector<Experience> runFleetEpisode(FleetEnv& env, const StateEncoder& encoder, FleetActor& actor,

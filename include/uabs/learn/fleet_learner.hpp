@@ -70,6 +70,8 @@ struct FleetTaskOutcome {
   config::Json extras = config::Json::object();  ///< CoMPS: "meta_update" per learner
   bool aborted = false;
   double seconds = 0.0;
+  double meanPackets() const;  ///< mean_n fleet_packets[n]
+  int bestEpisode() const;     ///< argmax_n fleet_packets[n], the first on ties (0 when none)
 };
 
 class FleetLearner {
