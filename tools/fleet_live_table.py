@@ -49,6 +49,8 @@ def load(archive):
 
 
 def score(run, method, first):
+    if not run["tasks"] or method not in run["tasks"][0]["methods"]:
+        return None  # a run without this method
     s = ls.scores(run, method, first)
     return statistics.fmean(s) if s else None
 
@@ -71,21 +73,14 @@ def fmt(xs, scale=1.0, digits=1):
     return "%.*f +- %.*f" % (digits, mu, digits, sd)
 
 
-def paired(a_runs, b_runs, method, first):
-    seeds = sorted(set(a_runs) & set(b_runs))
-    d = []
-    for s in seeds:
-        x, y = score(a_runs[s], method, first), score(b_runs[s], method, first)
-        if x is not None and y is not None:
-            d.append(x - y)
-    return d
-
-
-def comparison_row(label, d):
-    if not d:
-        return "| %s | - | - | - | - |" % label
-    mu, sd = ls.mean_std(d)
-    return "| %s | %+.1f | %.1f | %d/%d | %.3f |" % (label, mu, sd, sum(1 for x in d if x > 0), len(d), ls.sign_flip_p(d))
+def by_seed(runs, method, first):
+    """{seed: score} of `method` in a configuration's runs."""
+    out = {}
+    for s, run in runs.items():
+        x = score(run, method, first)
+        if x is not None:
+            out[s] = x
+    return out
 
 
 def methods_table(configs, first):
@@ -110,20 +105,21 @@ def flown_table(configs, first):
 
 
 def comparisons(configs, first):
-    out = ["| comparison (paired by seed) | mean difference | std | wins | sign-flip p |", "|---|---|---|---|---|"]
+    out = list(ls.PAIRED_HEADER)
     sizes = sorted(U for (U, mode) in configs if mode == "independent")
     for k, U in enumerate(sizes[1:], 1):
         for V in sorted({sizes[k - 1], sizes[0]}):
             for m in ("comps", "transfer", "greedy"):
-                d = paired(configs[(U, "independent")], configs[(V, "independent")], m, first)
-                out.append(comparison_row("%s: U = %d minus U = %d" % (LABELS[m], U, V), d))
+                out.append(ls.paired_row("%s: U = %d minus U = %d" % (LABELS[m], U, V),
+                                         by_seed(configs[(U, "independent")], m, first),
+                                         by_seed(configs[(V, "independent")], m, first)))
     for U in sorted({U for (U, _) in configs}):
         modes = [mode for (V, mode) in sorted(configs) if V == U]
         for i, a in enumerate(modes):
             for b in modes[i + 1:]:
                 for m in ("comps", "transfer"):
-                    d = paired(configs[(U, a)], configs[(U, b)], m, first)
-                    out.append(comparison_row("%s, U = %d: %s minus %s" % (LABELS[m], U, a, b), d))
+                    out.append(ls.paired_row("%s, U = %d: %s minus %s" % (LABELS[m], U, a, b),
+                                             by_seed(configs[(U, a)], m, first), by_seed(configs[(U, b)], m, first)))
     return out
 
 
@@ -140,11 +136,7 @@ def main(argv):
     out = ["Packets per window (per 300 s), windows w >= %d, mean +- std over seeds; one run per "
            "(configuration, seed) on the same stream." % first, ""]
     out += methods_table(configs, first) + [""] + flown_table(configs, first) + [""] + comparisons(configs, first)
-    text = "\n".join(out) + "\n"
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    print(text, end="")
+    ls.emit(out, a.out)
     return 0
 
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# What the online studies over the Bologna day stream share (sourced by
+# What the online studies over the Bologna day stream share (sourced by tools/live_study.sh,
 # tools/fleet_live_study.sh and tools/tune/tuned_live.sh):
 #
 #   live_day_stream OUT BOLOGNA_SUMOCFG   OUT/day/day.sumocfg: five hours of Bologna joined's own

@@ -21,8 +21,9 @@ JOBS="${JOBS:-2}"
 [ -f "$BOLOGNA" ] || { echo "live_study: Bologna joined not found at $BOLOGNA" >&2; exit 1; }
 mkdir -p "$OUT"
 # 5 hours from 6:00 of the default daily profile (morning peak at 8:00), seed 1: 45175 vehicles.
-[ -f "$OUT/day/day.sumocfg" ] || python3 "$ROOT/tools/make_day_scenario.py" "$BOLOGNA" --out "$OUT/day" \
-  --hours 5 --start-hour 6 --seed 1
+# shellcheck source=live_runs.sh
+source "$ROOT/tools/live_runs.sh"
+live_day_stream "$OUT" "$BOLOGNA"
 run_seed() {
   local s=$1 state="$OUT/seed_$1"
   local done_windows=0

@@ -79,6 +79,31 @@ def sign_flip_p(diffs):
     return count / 2 ** n
 
 
+def paired_row(label, a, b):
+    """A Markdown row of A - B paired by seed (a, b: {seed: score}): the seeds both have,
+    the mean difference, its std, A's wins and the exact sign-flip p."""
+    seeds = sorted(set(a) & set(b))
+    if not seeds:
+        return "| %s | 0 | - | - | - | - |" % label
+    d = [a[s] - b[s] for s in seeds]
+    mu, sd = mean_std(d)
+    return "| %s | %d | %+.1f | %.1f | %d/%d | %.3f |" % (label, len(d), mu, sd, sum(1 for x in d if x > 0), len(d),
+                                                       sign_flip_p(d))
+
+
+PAIRED_HEADER = ["| comparison (A - B, paired by seed) | seeds | mean difference | std | A wins | sign-flip p |",
+                 "|---|---|---|---|---|---|"]
+
+
+def emit(lines, out=None):
+    """Prints the table's lines and, with `out`, writes them there too."""
+    text = "\n".join(lines) + "\n"
+    if out:
+        with open(out, "w") as f:
+            f.write(text)
+    print(text, end="")
+
+
 def mean_std(xs):
     if not xs:
         return float("nan"), float("nan")

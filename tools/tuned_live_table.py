@@ -80,16 +80,6 @@ def values(runs, name, method, first):
     return out
 
 
-def paired_row(label, a, b):
-    seeds = sorted(set(a) & set(b))
-    if not seeds:
-        return "| %s | 0 | - | - | - | - |" % label
-    d = [a[s] - b[s] for s in seeds]
-    mu, sd = ls.mean_std(d)
-    return "| %s | %d | %+.1f | %.1f | %d/%d | %.3f |" % (label, len(d), mu, sd, sum(1 for x in d if x > 0), len(d),
-                                                       ls.sign_flip_p(d))
-
-
 def best_of(winners, method):
     scored = [(winners[n]["score"], n) for n in LEARNERS if n.startswith(method + "-") and n in winners]
     return max(scored)[1] if scored else None
@@ -125,21 +115,17 @@ def main(argv):
         out.append("| %s | %d | %.1f +- %.1f | %s | %s |" % (n, len(xs), mu, sd, frac,
                                                            "%.1f" % statistics.median(learner) if learner else "-"))
     winners = tune.winners(tune.read_rows(a.study))
-    out += ["", "| comparison (A - B) | seeds | mean difference | std | A wins | sign-flip p |", "|---|---|---|---|---|---|"]
+    out += [""] + ls.PAIRED_HEADER
     for c in ("comps-reinforce", "comps-ppo"):
         for t in ("transfer-reinforce", "transfer-ppo"):
-            out.append(paired_row("%s - %s" % (c, t), v[c], v[t]))
+            out.append(ls.paired_row("%s - %s" % (c, t), v[c], v[t]))
     bc, bt = best_of(winners, "comps"), best_of(winners, "transfer")
     if bc and bt:
-        out.append(paired_row("best CoMPS (%s) - best transfer (%s)" % (bc, bt), v[bc], v[bt]))
-        out.append(paired_row("best CoMPS (%s) - hover" % bc, v[bc], v["hover"]))
+        out.append(ls.paired_row("best CoMPS (%s) - best transfer (%s)" % (bc, bt), v[bc], v[bt]))
+        out.append(ls.paired_row("best CoMPS (%s) - hover" % bc, v[bc], v["hover"]))
     for n in LEARNERS:
-        out.append(paired_row("%s - hover" % n, v[n], v["hover"]))
-    text = "\n".join(out) + "\n"
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-    print(text, end="")
+        out.append(ls.paired_row("%s - hover" % n, v[n], v["hover"]))
+    ls.emit(out, a.out)
     return 0
 
 

@@ -36,3 +36,7 @@ set_tests_properties(LiveTools.MultiCityTable PROPERTIES LABELS unit TIMEOUT 120
 # archive with hand-computed values: Python only, no SUMO.
 add_test(NAME LiveTools.TunedLiveTable COMMAND Python3::Interpreter ${live_dir}/test_tuned_live_table.py)
 set_tests_properties(LiveTools.TunedLiveTable PROPERTIES LABELS unit TIMEOUT 120)
+# tools/fleet_live_table.py (issue 21's fleet study table) on a synthetic archive with
+# hand-computed values: Python only, no SUMO.
+add_test(NAME LiveTools.FleetLiveTable COMMAND Python3::Interpreter ${live_dir}/test_fleet_live_table.py)
+set_tests_properties(LiveTools.FleetLiveTable PROPERTIES LABELS unit TIMEOUT 120)
