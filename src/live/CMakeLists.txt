@@ -8,5 +8,5 @@ target_sources(uabs_live PRIVATE live_supervisor.cpp)
 # Over K ranks: MPI or virtual ranks in threads, the rounds of the shared theta^0 (live_ranks.hpp).
 target_sources(uabs_live PRIVATE live_ranks.cpp rank_exchange.cpp)
 target_link_libraries(uabs_live PUBLIC uabs_dist)
-# A fleet (fleet.size > 1): its methods, its window flight, its learner part.
-target_sources(uabs_live PRIVATE fleet_set.cpp window_flyer.cpp live_fleet_learner.cpp)
+# The methods of one UABS or a fleet (fleet.size > 1): their sets, their window flight, their learning (window_methods.hpp).
+target_sources(uabs_live PRIVATE fleet_set.cpp window_flyer.cpp one_uabs_methods.cpp fleet_methods.cpp)

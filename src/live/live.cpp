@@ -5,7 +5,6 @@
 #include <chrono>
 #include <spdlog/spdlog.h>
 
-#include "fleet_set.hpp"
 #include "learner_set.hpp"
 #include "live_learner.hpp"
 #include "live_lines.hpp"
@@ -66,8 +65,7 @@ RunFiles openRunFiles(const fs::path& state, const runner::LiveConfig& live) {
 /// learned, and where the stream resumes.
 struct Learners {
   std::unique_ptr<env::StateEncoder> encoder;
-  std::unique_ptr<LearnerSet> set;  ///< one UABS
-  std::unique_ptr<FleetSet> fleet;  ///< a fleet (fleet.size > 1) instead
+  std::unique_ptr<WindowMethods> methods;  ///< one UABS's, or a fleet's (fleet.size > 1)
   int learned = 0;        ///< windows in the checkpoint
   int last_learned = -1;  ///< the checkpoint's last window
   std::vector<WindowTask> pending;
@@ -79,15 +77,9 @@ Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
   const auto checkpoint = service::currentCheckpoint(state);
   service::restoreStore(state, checkpoint);
   l.encoder = runner::makeConfiguredEncoder(s.config);
-  learn::Method* method = nullptr;
-  if (s.config.fleet.size > 1) {
-    l.fleet = std::make_unique<FleetSet>(s.config, s.seed, l.encoder->dim(), state / "store");
-    method = l.fleet.get();
-  } else {
-    l.set = std::make_unique<LearnerSet>(s.config, s.seed, l.encoder->dim(), state / "store");
-    method = l.set.get();
-  }
-  if (checkpoint) service::loadCheckpoint(*checkpoint, *method);
+  l.methods = s.config.fleet.size > 1 ? fleetMethods(s.config, s.seed, *l.encoder, state / "store")
+                                      : oneUabsMethods(s.config, s.seed, *l.encoder, state / "store");
+  if (checkpoint) service::loadCheckpoint(*checkpoint, l.methods->state());
   l.learned = checkpoint ? checkpoint->tasks_done : 0;
   l.last_learned = checkpoint ? checkpoint->last_seq : -1;
   l.pending = pendingWindows(state / "windows", l.last_learned);
@@ -153,8 +145,7 @@ class LiveLoop {
   const traffic::LiveFacts facts_;
   const Area area_;
   env::TaskParams params_;
-  std::unique_ptr<env::Actor> actor_;             ///< one UABS
-  std::unique_ptr<env::FleetActor> fleet_actor_;  ///< a fleet
+  std::unique_ptr<DeployedPolicy> deployed_;  ///< what flies the next window
   int version_;
   std::atomic<bool> never_{false};
   std::unique_ptr<LiveLearner> learner_;
@@ -196,13 +187,9 @@ LiveLoop::LiveLoop(const LiveOptions& o, const LiveSettings& s, RunFiles& files,
       end_time_(end_time), reloads_seen_(source.reloads()) {
   params_.area = area_;
   // The deployed policy at the start, then the learner thread.
-  if (l.fleet)
-    fleet_actor_ = l.fleet->actor(0, l.fleet->loaded(), live_.argmax);
-  else
-    actor_ = l.set->actor(0, l.set->loaded(), live_.argmax);
-  LearnerContext lc{&s.config, l.set.get(), l.encoder.get(), params_, o.state, files.logs, s.seed, l.learned, l.last_learned, o.stop != nullptr ? o.stop : &never_};
-  lc.fleet = l.fleet.get();
-  lc.exchange = o.exchange;
+  deployed_ = l.methods->loadedPolicy();
+  LearnerContext lc{&s.config, l.methods.get(), params_, o.state, files.logs, l.learned, l.last_learned,
+                    o.stop != nullptr ? o.stop : &never_, o.exchange};
   learner_ = std::make_unique<LiveLearner>(lc);
   for (auto& w : l.pending) {
     w.restored = true;
@@ -232,11 +219,7 @@ LiveResult LiveLoop::run() {
 /// A failed learner ends the run; else the policy handed over since the last window flies.
 std::optional<Ending> LiveLoop::beforeWindow() {
   if (const auto f = learner_->failure()) return Ending{"learner_failed", *f, false};
-  if (fleet_actor_) {
-    if (auto a = learner_->fleetHandover(version_)) fleet_actor_ = std::move(a);
-  } else if (auto a = learner_->handover(version_)) {
-    actor_ = std::move(a);
-  }
+  if (auto policy = learner_->handover(version_)) deployed_ = std::move(policy);
   return std::nullopt;
 }
 
@@ -244,7 +227,7 @@ std::optional<Ending> LiveLoop::beforeWindow() {
 Flight LiveLoop::fly(int w) {
   env::TaskParams p = params_;
   p.uabs.start = {positions_[0].x(), positions_[0].y()};
-  if (fleet_actor_) {
+  if (positions_.size() > 1) {  // a fleet
     p.fleet.starts.clear();
     for (std::size_t u = 1; u < positions_.size(); ++u) p.fleet.starts.push_back({positions_[u].x(), positions_[u].y()});
   }
@@ -290,8 +273,8 @@ Flight LiveLoop::fly(int w) {
 /// the fleet (with its live view).
 std::unique_ptr<WindowFlyer> LiveLoop::flyer(const env::TaskParams& p, const env::EpisodeSeeds& seeds,
                                              runner::ObserverList& observers) {
-  if (fleet_actor_) return fleetFlyer(p, recorder_, *l_.encoder, *fleet_actor_, seeds, o_.gui ? &fleet_view_ : nullptr);
-  return oneUabsFlyer(p, recorder_, *l_.encoder, *actor_, seeds, observers.empty() ? nullptr : &observers);
+  const FlyerObservers to{observers.empty() ? nullptr : &observers, o_.gui ? &fleet_view_ : nullptr};
+  return deployed_->flyer(p, recorder_, *l_.encoder, seeds, to);
 }
 
 /// One live step: its latency and ground users, its pacing, then what the cut reads.

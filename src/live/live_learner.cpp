@@ -27,37 +27,7 @@ LiveLearner::LiveLearner(LearnerContext context) : c_(std::move(context)), tasks
   learned_ = c_.learned;
   last_window_ = c_.last_window;
   handover_version_ = c_.learned;
-  if (c_.fleet != nullptr) {
-    FleetFlying f = c_.fleet->loaded();
-    f.version = c_.learned;
-    fleet_history_[c_.learned] = std::move(f);
-    for (std::size_t k = 0; k < c_.fleet->size(); ++k) {
-      if (!c_.fleet->learns(k)) {
-        fleet_runners_.push_back(nullptr);
-        continue;
-      }
-      auto& m = c_.fleet->at(k);
-      runner::TaskRunnerOptions o =
-          runner::taskRunnerOptions(*c_.config, runner::Command::Live, c_.logs, {m.method(), c_.seed, ""});
-      o.stop = &abandon_;
-      fleet_runners_.push_back(std::make_unique<runner::FleetTaskRunner>(o, c_.config->reinforce.discount));
-    }
-    thread_ = std::thread([this] { loop(); });
-    return;
-  }
-  Flying f = c_.set->loaded();  // what the checkpoint flew (the set saves the same until a window is learned)
-  f.version = c_.learned;
-  history_[c_.learned] = std::move(f);
-  for (std::size_t k = 0; k < c_.set->size(); ++k) {
-    if (!c_.set->learns(k)) {
-      runners_.push_back(nullptr);
-      continue;
-    }
-    runner::TaskRunnerOptions o =
-        runner::taskRunnerOptions(*c_.config, runner::Command::Live, c_.logs, {c_.set->at(k).name(), c_.seed, ""});
-    o.stop = &abandon_;
-    runners_.push_back(std::make_unique<runner::TaskRunner>(o));
-  }
+  c_.methods->start(c_.learned, c_.logs, &abandon_);
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -91,7 +61,7 @@ int LiveLearner::push(WindowTask window) {
   return static_cast<int>(dropped.size());
 }
 
-std::unique_ptr<env::Actor> LiveLearner::handover(int& version) {
+std::unique_ptr<DeployedPolicy> LiveLearner::handover(int& version) {
   std::lock_guard lock(mutex_);
   if (!handover_ || handover_version_ <= version) return nullptr;
   version = handover_version_;
@@ -101,13 +71,6 @@ std::unique_ptr<env::Actor> LiveLearner::handover(int& version) {
 int LiveLearner::queued() const {
   std::lock_guard lock(mutex_);
   return static_cast<int>(queue_.size());
-}
-
-std::unique_ptr<env::FleetActor> LiveLearner::fleetHandover(int& version) {
-  std::lock_guard lock(mutex_);
-  if (!fleet_handover_ || handover_version_ <= version) return nullptr;
-  version = handover_version_;
-  return std::move(fleet_handover_);
 }
 
 std::optional<config::Json> LiveLearner::takeExchange(int window) {
@@ -182,62 +145,13 @@ void LiveLearner::loop() {
   }
 }
 
-const Flying& LiveLearner::flyingFor(int version) const {
-  auto it = history_.lower_bound(version);
-  if (it == history_.end()) it = std::prev(history_.end());
-  return it->second;
-}
-
-config::Json LiveLearner::replayAll(const Flying& flying, const WindowTask& w, const env::TaskParams& params) const {
-  traffic::TraceReplay traffic(w.trace);  // one replay for every method: its frames are prepared once
-  env::UabsEnv env(params, traffic);
-  Json methods = Json::object();
-  for (std::size_t k = 0; k < c_.set->size(); ++k) {
-    const auto actor = c_.set->actor(k, flying, c_.config->live.argmax);
-    const env::Experience e = env::runEpisode(env, *c_.encoder, *actor, w.seeds);
-    methods[c_.set->at(k).name()] = Json{{"packets", e.packets()}, {"coverage", runner::round3(e.coverageRatio())}};
-  }
-  return methods;
-}
-
-std::optional<Json> LiveLearner::learnWindow(const WindowTask& w, const tasks::TaskInstance& task, int& flew_version) {
-  flew_version = flyingFor(w.policy_version).version;
-  Json methods = replayAll(flyingFor(w.policy_version), w, task.params);
-  for (std::size_t k = 0; k < c_.set->size(); ++k) {
-    if (!runners_[k]) continue;
-    auto& m = c_.set->at(k);
-    const auto out = runners_[k]->run(m, task, *c_.encoder, c_.seed, m.name() + " window " + std::to_string(w.window));
-    if (out.aborted) return std::nullopt;
-    auto& line = methods[m.name()];
-    line["learned"] = Json{{"mean_packets", runner::round3(out.meanPackets())},
-                           {"last_packets", out.packets.empty() ? 0.0 : out.packets.back()},
-                           {"seconds", runner::round3(out.seconds)}};
-    for (const auto& [key, value] : out.extras.items()) line[key] = runner::roundedJson(value);
-  }
-  return methods;
-}
-
-service::CheckpointInfo LiveLearner::handOver(int i, const WindowTask& w) {
-  Flying next = c_.set->flying(i + 1, c_.config->live.handover);
-  c_.set->setFlying(next);
-  const service::CheckpointInfo info =
-      service::commitCheckpoint(c_.state, *c_.set, i + 1, i + 1, w.window, "window-" + std::to_string(w.window));
-  history_[i + 1] = next;
-  while (history_.size() > 1 && history_.begin()->first < w.policy_version) history_.erase(history_.begin());
-  auto actor = c_.set->actor(0, next, c_.config->live.argmax);
-  std::lock_guard lock(mutex_);
-  handover_ = std::move(actor);
-  handover_version_ = i + 1;
-  return info;
-}
-
 void LiveLearner::learn(WindowTask& w) {
   const auto begin = Clock::now();
   const int i = learned_.load();
   int flew_version = 0;
   const tasks::TaskInstance task =
       w.taskInstance(i, c_.params, runner::penetrationRate(*c_.config, runner::Command::Live));
-  const auto methods = c_.fleet != nullptr ? learnFleetWindow(w, task, flew_version) : learnWindow(w, task, flew_version);
+  const auto methods = c_.methods->learn(w, task, flew_version);
   if (!methods) return;  // stopping: the window stays pending
   if (c_.config->live.learner_delay_s > 0) {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -248,14 +162,20 @@ void LiveLearner::learn(WindowTask& w) {
   std::optional<Json> exchange;  // over ranks: every method's theta^0 replaced by the ranks' average
   if (c_.exchange != nullptr) {
     const auto sent = Clock::now();
-    exchange = c_.fleet != nullptr ? c_.exchange->exchange(w.window, *c_.fleet) : c_.exchange->exchange(w.window, *c_.set);
+    exchange = c_.methods->exchange(*c_.exchange, w.window);
     (*exchange)["seconds"] = std::round(seconds(sent, Clock::now()) * 1e6) / 1e6;  // the call's wall time, to 1 us
   }
   if (exchange) {
     std::lock_guard lock(mutex_);
     exchanges_[w.window] = *exchange;
   }
-  const service::CheckpointInfo info = c_.fleet != nullptr ? handOverFleet(i, w) : handOver(i, w);
+  HandedOver handed = c_.methods->handOver(i, w, c_.state);
+  const service::CheckpointInfo info = handed.checkpoint;
+  {
+    std::lock_guard lock(mutex_);
+    handover_ = std::move(handed.policy);
+    handover_version_ = i + 1;
+  }
   learned_ = i + 1;
   last_window_ = w.window;
   if (!c_.config->live.keep_traces) removeWindow(c_.state / "windows", w.window);

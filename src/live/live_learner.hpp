@@ -3,7 +3,8 @@
 // for each: replays every method's flying policy on the window (shadow evaluation, with
 // the live episode's seeds), adapts the learners for N episodes on the replayed window
 // (CoMPS also meta-updates), commits one checkpoint for all of them, then hands the
-// deployed method's new policy to the live loop. It never touches SUMO.
+// deployed method's new policy to the live loop; what it does with a window, for one UABS
+// or a fleet, is WindowMethods' (window_methods.hpp). It never touches SUMO.
 
 #include <atomic>
 #include <condition_variable>
@@ -16,31 +17,23 @@
 #include <thread>
 #include <vector>
 
-#include "fleet_set.hpp"
-#include "learner_set.hpp"
 #include "rank_exchange.hpp"
 #include "uabs/core/files.hpp"
-#include "uabs/env/state_encoder.hpp"
-#include "uabs/runner/fleet_task_runner.hpp"
-#include "uabs/service/checkpoint.hpp"
-#include "uabs/runner/task_runner.hpp"
+#include "window_methods.hpp"
 #include "window_task.hpp"
 
 namespace uabs::live {
 
 struct LearnerContext {
   const runner::ExperimentConfig* config = nullptr;
-  LearnerSet* set = nullptr;             ///< one UABS (null for a fleet)
-  const env::StateEncoder* encoder = nullptr;
+  WindowMethods* methods = nullptr;      ///< every method, for one UABS or a fleet
   env::TaskParams params;                ///< every window's task parameters (start and T set per window)
   std::filesystem::path state;
   std::filesystem::path logs;            ///< <state>/live
-  std::uint64_t seed = 0;
   int learned = 0;                       ///< windows in the checkpoint
   int last_window = -1;                  ///< the checkpoint's last window
   const std::atomic<bool>* stop = nullptr;
   RankExchange* exchange = nullptr;      ///< over ranks: theta^0 averaged after each learned window
-  FleetSet* fleet = nullptr;             ///< a fleet (fleet.size > 1) instead of `set`
 };
 
 class LiveLearner {
@@ -55,9 +48,7 @@ class LiveLearner {
   /// how many were skipped by this call.
   int push(WindowTask window);
   /// The deployed policy handed over since `version` (null if none newer); sets `version`.
-  std::unique_ptr<env::Actor> handover(int& version);
-  /// The same for a fleet.
-  std::unique_ptr<env::FleetActor> fleetHandover(int& version);
+  std::unique_ptr<DeployedPolicy> handover(int& version);
   /// Waits until the queue is empty and nothing is being learned (or the learner stopped).
   void waitIdle();
   /// Ends the thread: `drain` learns what is queued first; otherwise the window being
@@ -79,27 +70,9 @@ class LiveLearner {
  private:
   void loop();
   void learn(WindowTask& w);
-  /// Every method's policy that flew the window replayed on it, then every learner adapted
-  /// on it: the tasks line's "methods"; none when stopping (the window stays pending).
-  /// `flew_version` is the version replayed. One UABS, and a fleet (live_fleet_learner.cpp).
-  std::optional<config::Json> learnWindow(const WindowTask& w, const tasks::TaskInstance& task, int& flew_version);
-  std::optional<config::Json> learnFleetWindow(const WindowTask& w, const tasks::TaskInstance& task, int& flew_version);
-  /// Every method's flying policy replayed on the window: {packets, coverage} per method.
-  config::Json replayAll(const Flying& flying, const WindowTask& w, const env::TaskParams& params) const;
-  config::Json replayFleet(const FleetFlying& flying, const WindowTask& w, const env::TaskParams& params) const;
-  const Flying& flyingFor(int version) const;
-  const FleetFlying& fleetFlyingFor(int version) const;
-  /// After window w (task i): what every method flies next, the checkpoint (the commit
-  /// point), the deployed policy handed over.
-  service::CheckpointInfo handOver(int i, const WindowTask& w);
-  service::CheckpointInfo handOverFleet(int i, const WindowTask& w);
 
   LearnerContext c_;
-  std::vector<std::unique_ptr<runner::TaskRunner>> runners_;
-  std::vector<std::unique_ptr<runner::FleetTaskRunner>> fleet_runners_;
   JsonlWriter tasks_log_;
-  std::map<int, Flying> history_;  ///< what each method flew after v learned windows
-  std::map<int, FleetFlying> fleet_history_;  ///< the same for a fleet
   std::map<int, config::Json> exchanges_;  ///< over ranks: the rounds' records not yet logged by the loop
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -108,8 +81,7 @@ class LiveLearner {
   bool finishing_ = false;
   bool drain_ = false;
   bool stopped_ = false;  ///< the thread has returned (or is about to)
-  std::unique_ptr<env::Actor> handover_;
-  std::unique_ptr<env::FleetActor> fleet_handover_;
+  std::unique_ptr<DeployedPolicy> handover_;
   int handover_version_ = 0;
   std::atomic<int> learned_{0}, skipped_{0}, busy_with_{-1}, last_window_{-1};
   std::atomic<bool> abandon_{false};

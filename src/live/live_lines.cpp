@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <ostream>
 
+#include "live_learner.hpp"
 #include "uabs/core/build_info.hpp"
 #include "uabs/runner/run_logs.hpp"
 

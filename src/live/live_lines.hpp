@@ -4,7 +4,6 @@
 
 #include <iosfwd>
 
-#include "live_learner.hpp"
 #include "live_settings.hpp"
 #include "uabs/live/live.hpp"
 #include "uabs/traffic/live_traffic.hpp"
@@ -13,6 +12,8 @@
 #include "window_task.hpp"
 
 namespace uabs::live {
+
+class LiveLearner;  // live_learner.hpp
 
 /// One UABS of a fleet over a window (windows.jsonl's "uabs" columns).
 struct UabsFlight {

@@ -1,6 +1,8 @@
 // The live window's stepping, for one UABS or a fleet (window_flyer.hpp).
 #include "window_flyer.hpp"
 
+#include <type_traits>
+
 #include "uabs/core/error.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/env/fleet.hpp"
@@ -62,21 +64,35 @@ struct FinishFleet {
   }
 };
 
+/// The deployed policy: its actor, and the flyer that steps a window with it.
+template <class Actor, class Flyer>
+class ActorPolicy final : public DeployedPolicy {
+ public:
+  explicit ActorPolicy(std::unique_ptr<Actor> actor) : actor_(std::move(actor)) {}
+  std::unique_ptr<WindowFlyer> flyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
+                                     const env::StateEncoder& encoder, const env::EpisodeSeeds& seeds,
+                                     const FlyerObservers& observers) override {
+    if constexpr (std::is_same_v<Actor, env::FleetActor>)
+      return std::make_unique<Flyer>(p, traffic, encoder, *actor_, seeds, observers.fleet);
+    else
+      return std::make_unique<Flyer>(p, traffic, encoder, *actor_, seeds, observers.one);
+  }
+
+ private:
+  std::unique_ptr<Actor> actor_;
+};
+
 using OneUabsFlyer = StepperFlyer<env::UabsEnv, env::EpisodeStepper, FinishOne>;
 using FleetFlyer = StepperFlyer<env::FleetEnv, env::FleetEpisodeStepper, FinishFleet>;
 
 }  // namespace
 
-std::unique_ptr<WindowFlyer> oneUabsFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
-                                          const env::StateEncoder& encoder, env::Actor& actor,
-                                          const env::EpisodeSeeds& seeds, env::StepObserver* observer) {
-  return std::make_unique<OneUabsFlyer>(p, traffic, encoder, actor, seeds, observer);
+std::unique_ptr<DeployedPolicy> deployedPolicy(std::unique_ptr<env::Actor> actor) {
+  return std::make_unique<ActorPolicy<env::Actor, OneUabsFlyer>>(std::move(actor));
 }
 
-std::unique_ptr<WindowFlyer> fleetFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
-                                        const env::StateEncoder& encoder, env::FleetActor& actor,
-                                        const env::EpisodeSeeds& seeds, env::FleetObserver* observer) {
-  return std::make_unique<FleetFlyer>(p, traffic, encoder, actor, seeds, observer);
+std::unique_ptr<DeployedPolicy> deployedPolicy(std::unique_ptr<env::FleetActor> actor) {
+  return std::make_unique<ActorPolicy<env::FleetActor, FleetFlyer>>(std::move(actor));
 }
 
 std::vector<Vec2> fleetPositions(const env::FleetConfig& fleet, const Area& area, const Vec2& first,

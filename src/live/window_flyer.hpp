@@ -24,14 +24,25 @@ class WindowFlyer {
   virtual std::vector<Vec2> finish(Flight& f) = 0;
 };
 
-/// One UABS at p.uabs.start; `observer` (step log, live view) may be null.
-std::unique_ptr<WindowFlyer> oneUabsFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
-                                          const env::StateEncoder& encoder, env::Actor& actor,
-                                          const env::EpisodeSeeds& seeds, env::StepObserver* observer);
-/// The fleet of p.fleet (UABS 0 at p.uabs.start, the others at p.fleet.starts).
-std::unique_ptr<WindowFlyer> fleetFlyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
-                                        const env::StateEncoder& encoder, env::FleetActor& actor,
-                                        const env::EpisodeSeeds& seeds, env::FleetObserver* observer);
+/// Whom a window's flyer tells of its steps: one UABS's observer (the step log, the live
+/// view) or the fleet's (its live view); null: nobody.
+struct FlyerObservers {
+  env::StepObserver* one = nullptr;
+  env::FleetObserver* fleet = nullptr;
+};
+
+/// The deployed method's policy, as the live loop flies it: one UABS at p.uabs.start, or
+/// the fleet of p.fleet (UABS 0 at p.uabs.start, the others at p.fleet.starts).
+class DeployedPolicy {
+ public:
+  virtual ~DeployedPolicy() = default;
+  virtual std::unique_ptr<WindowFlyer> flyer(const env::TaskParams& p, traffic::TrafficSource& traffic,
+                                             const env::StateEncoder& encoder, const env::EpisodeSeeds& seeds,
+                                             const FlyerObservers& observers) = 0;
+};
+
+std::unique_ptr<DeployedPolicy> deployedPolicy(std::unique_ptr<env::Actor> actor);
+std::unique_ptr<DeployedPolicy> deployedPolicy(std::unique_ptr<env::FleetActor> actor);
 
 /// Where the fleet of a live run is when a window begins: UABS 0 at `first`, the others
 /// where the resumed stream left them (`resumed`, when it holds U positions in the area),
