@@ -10,6 +10,15 @@ namespace uabs::learn {
 
 bool hasFleetForm(const std::string& method) { return isLearner(method) || isFleetReference(method); }
 
+void requireFleetForm(const std::string& method, int fleet_size, const std::string& origin, const std::string& key) {
+  if (hasFleetForm(method)) return;
+  std::string forms;
+  for (const auto& m : methodRegistry())
+    if (hasFleetForm(m.name)) forms += (forms.empty() ? "" : ", ") + m.name;
+  throw ConfigError(origin, key, "\"" + method + "\" has no fleet form (fleet.size = " + std::to_string(fleet_size) +
+                                     "): a fleet flies " + forms);
+}
+
 FleetMethod::FleetMethod(const MethodSetup& setup, FleetLearning mode, int fleet_size)
     : Method(setup), fleet_(setup, mode, fleet_size) {}
 

@@ -15,10 +15,8 @@ FleetSet::FleetSet(const runner::ExperimentConfig& config, std::uint64_t seed, i
     : Method(runner::methodSetup(config, "live", seed, input_dim, store_folder)) {
   const auto names = liveMethods(config.live);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    if (!learn::hasFleetForm(names[k]))
-      throw ConfigError(k == 0 ? "live.deployed" : "live.shadows[" + std::to_string(k - 1) + "]", "",
-                        "\"" + names[k] + "\" has no fleet form (fleet.size = " + std::to_string(config.fleet.size) +
-                            "): a fleet flies comps, transfer, conventional, hover, random, greedy or centroid");
+    learn::requireFleetForm(names[k], config.fleet.size,
+                            k == 0 ? "live.deployed" : "live.shadows[" + std::to_string(k - 1) + "]", "");
     methods_.push_back(std::make_unique<learn::FleetMethod>(
         runner::methodSetup(config, names[k], seed, input_dim, store_folder), config.fleet.learning, config.fleet.size));
   }

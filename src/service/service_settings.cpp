@@ -80,9 +80,7 @@ std::unique_ptr<learn::Method> makeServiceMethod(const ExperimentConfig& config,
                                                  std::uint64_t seed, int input_dim, const fs::path& store_folder) {
   const learn::MethodSetup setup = methodSetup(config, method, seed, input_dim, store_folder);
   if (config.fleet.size <= 1) return learn::makeMethod(setup);
-  if (!learn::hasFleetForm(method))
-    throw ConfigError("--method", "", "\"" + method + "\" has no fleet form (fleet.size = " +
-                                          std::to_string(config.fleet.size) + ")");
+  learn::requireFleetForm(method, config.fleet.size, "--method", "");
   return std::make_unique<learn::FleetMethod>(setup, config.fleet.learning, config.fleet.size);
 }
 

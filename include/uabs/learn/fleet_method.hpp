@@ -17,6 +17,9 @@ namespace uabs::learn {
 /// Whether `method` flies a fleet (FleetLearner takes it): a learner (comps, transfer,
 /// conventional) or a reference with a fleet form (hover, random, greedy, centroid).
 bool hasFleetForm(const std::string& method);
+/// ConfigError(origin, key) naming the methods that have one, unless `method` has a fleet
+/// form (a fleet of `fleet_size` UABS asked for it).
+void requireFleetForm(const std::string& method, int fleet_size, const std::string& origin, const std::string& key);
 
 class FleetMethod final : public Method {
  public:
