@@ -50,7 +50,7 @@ int FleetEpisodeStepper::step() {
   env_.step(actions_);
   for (int u = 0; u < U; ++u) recordStep(out_[static_cast<std::size_t>(u)], env_.agent(u), t);
   ++t_;
-  if (observer_ != nullptr) observer_->onStep(env_, t);
+  if (observer_ != nullptr) observer_->onStep(env_, t, actions_);
   return env_.fleetReward();
 }
 

@@ -135,7 +135,6 @@ void checkFleetSupport(const ExperimentConfig& config) {
   if (config.fleet.size <= 1) return;
   const std::string origin = "experiment (fleet.size = " + std::to_string(config.fleet.size) + ")";
   if (config.heldout.tasks > 0) throw ConfigError(origin, "heldout.tasks", "held-out curves are for one UABS; set 0");
-  if (config.log.steps) throw ConfigError(origin, "log.steps", "the step log is for one UABS; set false");
   for (const auto& m : config.experiment.methods) learn::requireFleetForm(m, config.fleet.size, origin, "experiment.methods");
 }
 

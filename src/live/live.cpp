@@ -128,8 +128,6 @@ class LiveLoop {
  private:
   std::optional<Ending> beforeWindow();
   Flight fly(int w);
-  std::unique_ptr<WindowFlyer> flyer(const env::TaskParams& p, const env::EpisodeSeeds& seeds,
-                                     runner::ObserverList& observers);
   void step(WindowFlyer& flyer, CutState& state, WindowStats& stats);
   void readAfterStep(CutState& state, const WindowFlyer& flyer);
   WindowTask windowTask(int w, const env::TaskParams& p, const env::EpisodeSeeds& seeds, double sim_begin) const;
@@ -232,16 +230,23 @@ Flight LiveLoop::fly(int w) {
     for (std::size_t u = 1; u < positions_.size(); ++u) p.fleet.starts.push_back({positions_[u].x(), positions_[u].y()});
   }
   const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
-  runner::ObserverList observers;
+  runner::ObserverList observers;  // one UABS's
+  runner::FleetObserverList fleet_observers;
   if (steps_) {
     steps_->beginTask(WindowTask::identity(w, w));  // what a step line names: the window
     observers.add(steps_.get());
+    fleet_observers.add(steps_.get());
   }
-  if (o_.gui) observers.add(&view_);
+  if (o_.gui) {
+    observers.add(&view_);
+    fleet_observers.add(&fleet_view_);
+  }
   Flight f;
   f.task = windowTask(w, p, seeds, source_.simulationTime());
   const auto window_start = Clock::now();
-  const auto stepper = flyer(p, seeds, observers);
+  const FlyerObservers to{observers.empty() ? nullptr : &observers,
+                          fleet_observers.empty() ? nullptr : &fleet_observers};
+  const auto stepper = deployed_->flyer(p, recorder_, *l_.encoder, seeds, to);
   const CutRules rules{live_.min_window_steps, live_.abrupt_factor, live_.abrupt_min_users};
   CutState state;
   state.connect = s_.connect;
@@ -267,14 +272,6 @@ Flight LiveLoop::fly(int w) {
   f.learnable = f.steps >= live_.min_window_steps;
   f.wall_s = since(window_start);
   return f;
-}
-
-/// The deployed policy of the window: one UABS (with the step log and the live view) or
-/// the fleet (with its live view).
-std::unique_ptr<WindowFlyer> LiveLoop::flyer(const env::TaskParams& p, const env::EpisodeSeeds& seeds,
-                                             runner::ObserverList& observers) {
-  const FlyerObservers to{observers.empty() ? nullptr : &observers, o_.gui ? &fleet_view_ : nullptr};
-  return deployed_->flyer(p, recorder_, *l_.encoder, seeds, to);
 }
 
 /// One live step: its latency and ground users, its pacing, then what the cut reads.
@@ -380,9 +377,6 @@ LiveResult runLive(const LiveOptions& o) {
     throw ConfigError("uabs live over " + std::to_string(o.rank ? o.rank->ranks : 0) + " ranks", "live.synchronous",
                       "must be true (--set live.synchronous=true): the ranks share theta^0 at every window boundary, "
                       "so each rank's learner must finish its window before the next one flies");
-  if (s.config.fleet.size > 1 && s.config.log.steps)
-    throw ConfigError("uabs live (fleet.size = " + std::to_string(s.config.fleet.size) + ")", "log.steps",
-                      "the step log is for one UABS; set false (windows.jsonl has the fleet's per-UABS columns)");
   RunFiles files = openRunFiles(o.state, s.config.live);
   Learners l = restoreLearners(s, o.state);
   const auto source = makeSource(s, o, s.config.live.warmup_s + l.resume.elapsed_s);

@@ -30,7 +30,9 @@ FleetTaskRunner::FleetTaskRunner(TaskRunnerOptions options, double discount)
     : o_(std::move(options)),
       discount_(discount),
       episodes_(o_.episodes_file),
-      progress_(no_sink_, o_.progress, o_.context.method, o_.episodes) {}
+      progress_(no_sink_, o_.progress, o_.context.method, o_.episodes) {
+  if (o_.steps_file) steps_ = std::make_unique<StepLog>(*o_.steps_file, o_.context);
+}
 
 FleetTaskResult FleetTaskRunner::run(learn::FleetLearner& method, const tasks::TaskInstance& task,
                                      const env::StateEncoder& encoder, std::uint64_t seed, const std::string& label) {
@@ -58,8 +60,11 @@ FleetTaskResult FleetTaskRunner::run(learn::FleetLearner& method, const tasks::T
   run.stop = o_.stop;
   std::unique_ptr<Pacer> pacer;  // --realtime, as TaskRunner paces one UABS
   if (o_.realtime > 0 && !o_.live_view) pacer = std::make_unique<Pacer>(o_.realtime, task.params.step_s);
-  if (o_.live_view) run.observer = &live_view_;
-  else if (pacer) run.observer = pacer.get();
+  if (steps_) steps_->beginTask(task);
+  FleetObserverList observers;
+  observers.add(steps_.get());
+  observers.add(o_.live_view ? static_cast<env::FleetObserver*>(&live_view_) : pacer.get());
+  if (!observers.empty()) run.observer = &observers;
   run.on_episode = [&](int n, const std::vector<env::Experience>& e) {
     logEpisode(n, e, learn::episodeSeeds(seed, task.index, n, task.trafficSeed(n)), result);
   };

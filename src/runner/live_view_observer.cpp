@@ -39,7 +39,7 @@ void FleetLiveViewObserver::onReset(const env::FleetEnv& env) {
   show(env);
 }
 
-void FleetLiveViewObserver::onStep(const env::FleetEnv& env, int) { show(env); }
+void FleetLiveViewObserver::onStep(const env::FleetEnv& env, int, std::span<const int>) { show(env); }
 
 void FleetLiveViewObserver::show(const env::FleetEnv& env) {
   auto* view = env.traffic().liveView();

@@ -99,6 +99,22 @@ void StepLog::beginTask(const tasks::TaskInstance& task) {
 
 void StepLog::onReset(const env::UabsEnv&) { ++episode_; }
 
+namespace {
+
+/// A link's columns (docs/logs.md, steps.jsonl); `sinr`: a co-channel fleet's SINR too.
+void putLink(config::Json& j, const radio::LinkSample& l, bool sinr) {
+  j["distance_m"] = round3(l.distance_m);
+  j["elevation_deg"] = round3(l.elevation_deg);
+  j["p_los"] = round3(l.p_los);
+  j["los"] = l.los;
+  j["path_loss_db"] = round3(l.path_loss_db);
+  j["snr_db"] = round3(l.snr_db);
+  if (sinr) j["sinr_db"] = round3(l.sinr_db);
+  j["covered"] = l.covered;
+}
+
+}  // namespace
+
 void StepLog::onStep(const env::UabsEnv& env, int t, int action, int reward) {
   config::Json j;
   putContext(j, context_);
@@ -114,18 +130,52 @@ void StepLog::onStep(const env::UabsEnv& env, int t, int action, int reward) {
   const auto& links = env.links();
   const auto& packets = env.packets();
   for (std::size_t g = 0; g < frame.size(); ++g) {
-    const auto& l = links[g];
+    config::Json v{{"id", env.traffic().name(frame[g].id)},
+                   {"pos", pointJson(frame[g].position)},
+                   {"packet_made", packets.made[g] != 0},
+                   {"packet_received", packets.received[g] != 0}};
+    putLink(v, links[g], false);
+    vehicles.push_back(std::move(v));
+  }
+  j["vehicles"] = std::move(vehicles);
+  out_.write(j);
+}
+
+void StepLog::onReset(const env::FleetEnv&) { ++episode_; }
+
+void StepLog::onStep(const env::FleetEnv& env, int t, std::span<const int> actions) {
+  config::Json j;
+  putContext(j, context_);
+  j["task"] = task_;
+  j["episode"] = episode_;
+  j["t"] = t + 1;
+  j["reward"] = env.fleetReward();  // sum_u r_u[t]
+  j["separation_hovers"] = env.separationHovers();
+  config::Json uabs = config::Json::array();
+  for (int u = 0; u < env.agents(); ++u)
+    uabs.push_back({{"action", env::actionName(actions[static_cast<std::size_t>(u)])},
+                    {"pos", pointJson(env.agent(u).position)},
+                    {"reward", env.reward(u)},
+                    {"held", env.agent(u).held}});
+  j["uabs"] = std::move(uabs);
+  const bool sinr = env.params().fleet.channel == env::FleetChannel::CoChannel;
+  const auto& frame = env.traffic().vehicles();
+  const auto& server = env.state().server;
+  config::Json vehicles = config::Json::array();
+  for (std::size_t g = 0; g < frame.size(); ++g) {
+    const int s = server[g];
+    config::Json links = config::Json::array();
+    for (int u = 0; u < env.agents(); ++u) {
+      config::Json l;
+      putLink(l, env.agent(u).links[g], sinr);
+      links.push_back(std::move(l));
+    }
     vehicles.push_back({{"id", env.traffic().name(frame[g].id)},
                         {"pos", pointJson(frame[g].position)},
-                        {"distance_m", round3(l.distance_m)},
-                        {"elevation_deg", round3(l.elevation_deg)},
-                        {"p_los", round3(l.p_los)},
-                        {"los", l.los},
-                        {"path_loss_db", round3(l.path_loss_db)},
-                        {"snr_db", round3(l.snr_db)},
-                        {"covered", l.covered},
-                        {"packet_made", packets.made[g] != 0},
-                        {"packet_received", packets.received[g] != 0}});
+                        {"server", s},
+                        {"packet_made", env.state().made[g] != 0},
+                        {"packet_received", s >= 0 && env.agent(s).packets.received[g] != 0},
+                        {"links", std::move(links)}});
   }
   j["vehicles"] = std::move(vehicles);
   out_.write(j);

@@ -28,10 +28,6 @@ Settings resolveSettings(const ServeOptions& o) {
   s.method = o.method ? *o.method : (stored ? stored->value("method", std::string("comps")) : std::string("comps"));
   if (!learn::isLearner(s.method))
     throw ConfigError("--method", "", "the service runs a learner: comps, transfer or conventional");
-  if (s.config.fleet.size > 1 && (s.config.log.steps || o.log_steps))
-    throw ConfigError("uabs serve (fleet.size = " + std::to_string(s.config.fleet.size) + ")", "log.steps",
-                      "the step log is for one UABS; set false and drop --log-steps (episodes.jsonl has the fleet's "
-                      "per-UABS columns)");
   s.seed = o.seed ? *o.seed : (stored ? (*stored).value("seed", std::uint64_t{0}) : 0);
   s.scenario = !o.scenario.empty() ? fs::absolute(o.scenario).lexically_normal().string()
                                    : (stored ? (*stored).value("scenario", "") : "");

@@ -1,6 +1,6 @@
 // `uabs experiment` with a fleet (fleet.size > 1): the logs' fleet totals are the sums of
 // their per-UABS columns, the modes run, federated reports its bytes, a rerun resumes,
-// and what a fleet cannot do yet is refused naming its key.
+// the step log shows every UABS, and what a fleet cannot do yet is refused naming its key.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "support/fleet_steps.hpp"
 #include "support/test_util.hpp"
 #include "uabs/core/config_fields.hpp"
 
@@ -108,10 +109,32 @@ TEST(FleetExperiment, WhatAFleetCannotDoYetIsRefusedNamingItsKey) {
   const auto r = runUabs(args);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("heldout.tasks"), std::string::npos) << r.output;
-  const auto steps = runUabs({"experiment", "toy", "-K", "1", "-N", "1", "--seeds", "1", "-o", (out / "s").string(),
-                              "--methods", "hover", "--set", "fleet.size=2", "--log-steps"});
-  EXPECT_NE(steps.exit_code, 0) << steps.output;
-  EXPECT_NE(steps.output.find("log.steps"), std::string::npos) << steps.output;
+}
+
+TEST(FleetExperiment, TheStepLogShowsEveryUabsAndEveryVehiclesServer) {
+  const fs::path out = scratch("steps");
+  const auto r = runUabs({"experiment", "toy", "-K", "2", "-N", "2", "--seeds", "1", "-o", out.string(), "--methods",
+                          "greedy,comps", "--set", "fleet.size=2", "--set", "task.c_max=2", "--log-steps"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto config = nlohmann::json::parse(std::ifstream(out / "config.json"));
+  const int T = config["task"]["horizon_steps"];
+  const double separation = config["fleet"]["min_separation"];
+  for (const std::string method : {"greedy", "comps"}) {
+    const auto steps = readLines(out / method / "seed_0/steps.jsonl");
+    const auto episodes = readLines(out / method / "seed_0/episodes.jsonl");
+    ASSERT_EQ(steps.size(), episodes.size() * static_cast<std::size_t>(T)) << method << ": a line per step";
+    std::vector<double> packets(2 * episodes.size(), 0.0);  // [episode line][u], from the steps
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const auto& line = steps[k];
+      uabs::test::expectFleetStepLine(line, 2, 2, separation);
+      EXPECT_EQ(line["t"], static_cast<int>(k % T) + 1);
+      for (std::size_t u = 0; u < 2; ++u) packets[2 * (k / T) + u] += line["uabs"][u]["reward"].get<double>();
+    }
+    for (std::size_t e = 0; e < episodes.size(); ++e)
+      for (std::size_t u = 0; u < 2; ++u)
+        EXPECT_EQ(packets[2 * e + u], episodes[e]["uabs"][u]["packets"].get<double>())
+            << method << " episode line " << e << " UABS " << u << ": the steps' rewards sum to its packets";
+  }
 }
 
 }  // namespace

@@ -2,13 +2,14 @@
 // carries every UABS, the fleet's totals are the sums of its columns, separation holds,
 // each UABS flies on from where it ended, the learners' replay is the traffic that
 // happened, a restarted fleet flies on as if it had not stopped, `uabs inspect` shows every
-// UABS, and what a fleet cannot do yet is refused. What Live.Fleet checks through SUMO.
+// UABS, and the step log shows every UABS. What Live.Fleet checks through SUMO.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "live_loop_support.hpp"
+#include "support/fleet_steps.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/service/inspect.hpp"
 
@@ -176,16 +177,27 @@ TEST(LiveFleet, InspectShowsEveryUabsAndOneUabsNoFleet) {
   EXPECT_EQ(service::formatSummary(d1).find("fleet"), std::string::npos) << service::formatSummary(d1);
 }
 
-TEST(LiveFleet, TheStepLogIsRefused) {
-  const auto state = test::freshDir("live_fleet_refused");
-  LiveOptions o = fleetOptions(state, 2, {"log.steps=true"});
-  o.windows = 1;
-  try {
-    runLive(o);
-    FAIL() << "a fleet's step log ran";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("log.steps"), std::string::npos) << e.what();
+TEST(LiveFleet, TheStepLogShowsEveryUabsOfEveryLiveStep) {
+  const auto state = test::freshDir("live_fleet_steps");
+  LiveOptions o = fleetOptions(state, 2, {"log.steps=true", "task.c_max=3"});
+  o.windows = 2;
+  ASSERT_EQ(runLive(o).learned_total, 2);
+  const auto windows = lines(state, "windows.jsonl");
+  const auto steps = lines(state, "steps.jsonl");
+  ASSERT_EQ(windows.size(), 2u);
+  std::size_t k = 0;
+  for (const auto& w : windows) {
+    double packets = 0.0;
+    for (int t = 1; t <= w["steps"].get<int>(); ++t, ++k) {
+      ASSERT_LT(k, steps.size());
+      EXPECT_EQ(steps[k]["task"], w["window"]) << "a live step line names its window";
+      EXPECT_EQ(steps[k]["t"], t);
+      test::expectFleetStepLine(steps[k], 2, 3, 8.0);
+      packets += steps[k]["reward"].get<double>();
+    }
+    EXPECT_EQ(packets, w["packets"].get<double>()) << "the live steps' rewards sum to the window's packets";
   }
+  EXPECT_EQ(k, steps.size()) << "one line per live step, none for the learners' episodes";
 }
 
 }  // namespace

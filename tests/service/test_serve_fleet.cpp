@@ -8,7 +8,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
+#include "support/fleet_steps.hpp"
 #include "support/test_util.hpp"
 #include "uabs/core/binary_io.hpp"
 #include "uabs/core/error.hpp"
@@ -190,22 +192,26 @@ TEST(ServeFleet, ASpoolTaskFileGetsItsFleetToo) {
   EXPECT_GE(distance(lines[0]["uabs"][0]["start"], lines[0]["uabs"][1]["start"]), 10.0 - 1e-9);
 }
 
-TEST(ServeFleet, TheStepLogIsRefusedNamingItsKey) {
-  for (bool flag : {true, false}) {
-    const auto state = test::freshDir("serve_fleet_steps");
-    auto o = fleetBatch(state, "comps", 1);
-    if (flag)
-      o.log_steps = true;
-    else
-      o.overrides.push_back("log.steps=true");
-    try {
-      runService(o);
-      FAIL() << "a fleet's step log ran";
-    } catch (const ConfigError& e) {
-      EXPECT_EQ(e.key(), "log.steps") << e.what();
-    }
-    EXPECT_FALSE(fs::exists(state / "service.json"));
+TEST(ServeFleet, TheStepLogShowsEveryUabsOfEveryEpisode) {
+  const auto state = test::freshDir("serve_fleet_steps");
+  auto o = fleetBatch(state, "comps", 1, {"task.c_max=2"});
+  o.log_steps = true;
+  EXPECT_EQ(runService(o).done, 1);
+  const auto steps = test::readJsonl(state / "logs" / "steps.jsonl");
+  const auto task = taskLines(state).at(0);
+  const auto config = json::parse(std::ifstream(state / "service.json"))["config"];
+  const int T = config["task"]["horizon_steps"];
+  ASSERT_EQ(steps.size(), 4u * static_cast<std::size_t>(T)) << "N = 4 episodes of T steps";
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    test::expectFleetStepLine(steps[k], 2, 2, 10.0);
+    EXPECT_EQ(steps[k]["episode"], static_cast<int>(k) / T);
   }
+  double packets = 0.0;  // episode 0's, from its steps
+  for (int t = 0; t < T; ++t) packets += steps[static_cast<std::size_t>(t)]["reward"].get<double>();
+  EXPECT_EQ(packets, task["packets"][0].get<double>());
+}
+
+TEST(ServeFleet, AReferenceMethodIsRefused) {
   const auto state = test::freshDir("serve_fleet_reference");
   try {
     runService(fleetBatch(state, "greedy", 1));

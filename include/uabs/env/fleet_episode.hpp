@@ -9,6 +9,7 @@
 /// cover (eq. (1)), served or not. For U = 1 the experience is runEpisode's (tested).
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 #include "uabs/core/rng.hpp"
@@ -32,8 +33,8 @@ class FleetObserver {
  public:
   virtual ~FleetObserver() = default;
   virtual void onReset(const FleetEnv& env) = 0;
-  /// After step t (the world is at t + 1).
-  virtual void onStep(const FleetEnv& env, int t) = 0;
+  /// After step t (the world is at t + 1); actions[u] = a_u[t].
+  virtual void onStep(const FleetEnv& env, int t, std::span<const int> actions) = 0;
 };
 
 /// One fleet episode step by step (the live mode flies a window so, cutting it where it

@@ -9,6 +9,7 @@
 /// the live view as TaskRunner does; it writes no step log.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,7 @@ class FleetTaskRunner {
   } no_sink_;  ///< ProgressSink's inner sink: the fleet's lines are written here
   ProgressSink progress_;
   FleetLiveViewObserver live_view_;
+  std::unique_ptr<StepLog> steps_;  ///< log.steps
   int task_ = 0;
   std::string task_id_;
   config::Json sumo_;

@@ -31,7 +31,7 @@ class LiveViewObserver final : public env::StepObserver {
 class FleetLiveViewObserver final : public env::FleetObserver {
  public:
   void onReset(const env::FleetEnv& env) override;
-  void onStep(const env::FleetEnv& env, int t) override;
+  void onStep(const env::FleetEnv& env, int t, std::span<const int> actions) override;
 
  private:
   void show(const env::FleetEnv& env);

@@ -31,7 +31,7 @@ class Pacer final : public env::StepObserver, public env::FleetObserver {
   void onStep(const env::UabsEnv&, int t, int, int) override { (void)wait(t + 1); }
   // The same for a fleet's episode.
   void onReset(const env::FleetEnv&) override { start(); }
-  void onStep(const env::FleetEnv&, int t) override { (void)wait(t + 1); }
+  void onStep(const env::FleetEnv&, int t, std::span<const int>) override { (void)wait(t + 1); }
 
  private:
   double period_;  ///< wall seconds per step

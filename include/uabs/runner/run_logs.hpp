@@ -14,6 +14,7 @@
 #include "uabs/core/files.hpp"
 #include "uabs/core/progress.hpp"
 #include "uabs/env/experience.hpp"
+#include "uabs/env/fleet_episode.hpp"
 #include "uabs/tasks/task.hpp"
 #include "uabs/learn/method.hpp"
 #include "uabs/runner/experiment_config.hpp"
@@ -83,19 +84,41 @@ class ProgressSink final : public learn::EpisodeSink {
   bool timed_ = false;
 };
 
-/// steps.jsonl.
-class StepLog final : public env::StepObserver {
+/// steps.jsonl, a line per step (docs/logs.md): one UABS's action, position and reward and
+/// every vehicle's link to it; for a fleet (fleet.size > 1) the same per UABS under "uabs",
+/// and every vehicle's server and its link to each UABS.
+class StepLog final : public env::StepObserver, public env::FleetObserver {
  public:
   StepLog(const std::filesystem::path& file, LineContext context);
   void beginTask(const tasks::TaskInstance& task);
   void onReset(const env::UabsEnv& env) override;
   void onStep(const env::UabsEnv& env, int t, int action, int reward) override;
+  void onReset(const env::FleetEnv& env) override;
+  void onStep(const env::FleetEnv& env, int t, std::span<const int> actions) override;
 
  private:
   JsonlWriter out_;
   LineContext context_;
   int task_ = 0;
   int episode_ = -1;
+};
+
+/// A fleet's observers as one (step log and live view or pacer together).
+class FleetObserverList final : public env::FleetObserver {
+ public:
+  void add(env::FleetObserver* o) {
+    if (o != nullptr) list_.push_back(o);
+  }
+  bool empty() const noexcept { return list_.empty(); }
+  void onReset(const env::FleetEnv& env) override {
+    for (auto* o : list_) o->onReset(env);
+  }
+  void onStep(const env::FleetEnv& env, int t, std::span<const int> actions) override {
+    for (auto* o : list_) o->onStep(env, t, actions);
+  }
+
+ private:
+  std::vector<env::FleetObserver*> list_;
 };
 
 /// Several observers as one (step log and live view together).
