@@ -130,11 +130,10 @@ void StepLog::onStep(const env::UabsEnv& env, int t, int action, int reward) {
   const auto& links = env.links();
   const auto& packets = env.packets();
   for (std::size_t g = 0; g < frame.size(); ++g) {
-    config::Json v{{"id", env.traffic().name(frame[g].id)},
-                   {"pos", pointJson(frame[g].position)},
-                   {"packet_made", packets.made[g] != 0},
-                   {"packet_received", packets.received[g] != 0}};
+    config::Json v{{"id", env.traffic().name(frame[g].id)}, {"pos", pointJson(frame[g].position)}};
     putLink(v, links[g], false);
+    v["packet_made"] = packets.made[g] != 0;
+    v["packet_received"] = packets.received[g] != 0;
     vehicles.push_back(std::move(v));
   }
   j["vehicles"] = std::move(vehicles);
