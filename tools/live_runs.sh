@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# What the online studies over the Bologna day stream share (sourced by tools/live_study.sh,
-# tools/fleet_live_study.sh and tools/tune/tuned_live.sh):
+# What the online studies share (sourced by tools/live_study.sh, tools/fleet_live_study.sh,
+# tools/tune/tuned_live.sh over the Bologna day stream, and tools/multi_city_study.sh):
 #
 #   live_day_stream OUT BOLOGNA_SUMOCFG   OUT/day/day.sumocfg: five hours of Bologna joined's own
 #                                         demand from 6:00 (tools/make_day_scenario.py, seed 1),
@@ -10,8 +10,9 @@
 #                                         one `uabs live urban-bologna` run in STATE for the
 #                                         windows it still lacks (synchronous, --seed SEED,
 #                                         ARGS as more options), unless KEPT holds WINDOWS of
-#                                         its windows already; then its small logs (live.json,
-#                                         live/windows|tasks|run.jsonl, methods.json) into KEPT
+#                                         its windows already; then its small logs into KEPT
+#   live_keep STATE KEPT                  a run's small logs (live.json, live/windows|tasks|
+#                                         run.jsonl, live/methods.json) into KEPT
 
 live_day_stream() {
   local root
@@ -23,7 +24,7 @@ live_day_stream() {
 live_lines() { [ -f "$1" ] && wc -l < "$1" || echo 0; }
 
 live_run_kept() {
-  local name=$1 state=$2 kept=$3 log=$4 windows=$5 uabs=$6 seed=$7 f
+  local name=$1 state=$2 kept=$3 log=$4 windows=$5 uabs=$6 seed=$7
   shift 7
   [ "$(live_lines "$kept/live/windows.jsonl")" -ge "$windows" ] && return 0
   local left=$((windows - $(live_lines "$state/live/windows.jsonl")))
@@ -33,7 +34,14 @@ live_run_kept() {
       --seed "$seed" --windows "$left" --set live.synchronous=true "$@" > "$log" 2>&1 \
       || { echo "$name seed $seed failed (see $log)" >&2; return 1; }
   fi
-  mkdir -p "$kept/live"
-  cp "$state/live.json" "$kept/"
-  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do cp "$state/live/$f" "$kept/live/"; done
+  live_keep "$state" "$kept"
+}
+
+live_keep() {
+  local f
+  mkdir -p "$2/live"
+  cp "$1/live.json" "$2/"
+  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do
+    if [ -f "$1/live/$f" ]; then cp "$1/live/$f" "$2/live/"; fi
+  done
 }

@@ -99,13 +99,13 @@ CFGS=("$SC/bologna/day.sumocfg" "$SC/default/day.sumocfg" "$SC/osm/osm.sumocfg")
 ARCHIVE="${ARCHIVE:-}"
 [ -z "$ARCHIVE" ] || { mkdir -p "$ARCHIVE"; ARCHIVE="$(cd "$ARCHIVE" && pwd)"; cp "$OUT/study.json" "$ARCHIVE/study.json"; }
 
-# keep STATE: a finished run's small logs into the archive (same relative path).
+# keep STATE: a finished run's small logs into the archive (same relative path; a run
+# kept there already is left as it is).
+# shellcheck source=live_runs.sh
+source "$ROOT/tools/live_runs.sh"
 keep() {
   [ -n "$ARCHIVE" ] || return 0
-  local state=$1 kept="$ARCHIVE/${1#"$OUT"/}" f
-  mkdir -p "$kept/live"
-  cp "$state/live.json" "$kept/"
-  for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do [ -f "$state/live/$f" ] && cp "$state/live/$f" "$kept/live/"; done
+  [ -f "$ARCHIVE/${1#"$OUT"/}/live.json" ] || [ ! -f "$1/live.json" ] || live_keep "$1" "$ARCHIVE/${1#"$OUT"/}"
 }
 
 flown() {
@@ -132,7 +132,10 @@ run_shared() {
   for r in 0 1 2; do  # the rank with the fewest windows decides (a rank that ran ahead flies a few more)
     n=$(flown "$state/rank_$r"); [ $(( WINDOWS - n )) -le "$left" ] || left=$(( WINDOWS - n ))
   done
-  if [ "$left" -le 0 ]; then DONE_UNITS=$(( DONE_UNITS + 3 )); progress "seed $s shared: finished before"; return; fi
+  if [ "$left" -le 0 ]; then
+    for r in 0 1 2; do keep "$state/rank_$r"; done  # finished in OUT before the archive was asked for
+    DONE_UNITS=$(( DONE_UNITS + 3 )); progress "seed $s shared: finished before"; return
+  fi
   progress "seed $s shared: $left windows to fly"
   nice -n "$NICE" "$UABS" live "$PRESET" --state "$state" --ranks 3 \
     --sumocfg "${CFGS[0]},${CFGS[1]},${CFGS[2]}" --seed "$s" --windows "$left" \
@@ -145,7 +148,10 @@ run_shared() {
 run_alone() {
   local s=$1 r=$2 city=${CITIES[$2]} state="$OUT/alone/seed_$1/${CITIES[$2]}" n left
   n=$(flown "$state"); left=$(( WINDOWS - n ))
-  if [ "$left" -le 0 ]; then DONE_UNITS=$(( DONE_UNITS + 1 )); progress "seed $s $city alone: finished before"; return; fi
+  if [ "$left" -le 0 ]; then
+    keep "$state"
+    DONE_UNITS=$(( DONE_UNITS + 1 )); progress "seed $s $city alone: finished before"; return
+  fi
   progress "seed $s $city alone (seed $(( s + r ))): $left windows to fly"
   nice -n "$NICE" "$UABS" live "$PRESET" --state "$state" --sumocfg "${CFGS[$r]}" --seed $(( s + r )) \
     --windows "$left" --backend traci --set live.synchronous=true "${EXTRA[@]}" \
