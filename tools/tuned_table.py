@@ -5,7 +5,10 @@
 
 OUT/<cell>/ is what tools/tune/tuned_runs.sh writes: OUT/<cell>/<learner>/ a `uabs experiment`
 run folder per tuned learner (conventional|transfer|comps x reinforce|ppo, each one method
-with its own tuned settings) and OUT/<cell>/references/ (hover, greedy, random, centroid).
+with its own tuned settings), OUT/<cell>/references/ (hover, greedy, random, centroid) and,
+where it ran (the urban cell), OUT/<cell>/paper/: conventional, transfer and CoMPS with the
+paper's own settings (preset urban-paper), shown as rows "<method> (urban-paper)" beside
+the tuned learners, and compared with the tuned ones.
 The folders of one cell are different runs, so this script pairs them by seed itself; it
 first checks that the same seed ran the same tasks in every folder (each pair's tasks.jsonl:
 task index, task_id and description, the scenario file by its name; heldout.jsonl: the
@@ -43,12 +46,13 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import tune  # noqa: E402  (the study's winners)
-from live_summary import sign_flip_p  # noqa: E402
+from live_summary import mean_std as mean_std_list, sign_flip_p  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 LEARNERS = ["conventional-reinforce", "transfer-reinforce", "comps-reinforce",
             "conventional-ppo", "transfer-ppo", "comps-ppo"]
 REFERENCES = ["hover", "greedy", "random", "centroid"]
+PAPER = ["conventional", "transfer", "comps"]  # OUT/<cell>/paper/, preset urban-paper
 SHORT = {"reinforce.learning_rate": "eta", "reinforce.returns": "returns", "reinforce.optimizer.kind": "opt",
          "reinforce.optimizer.max_gradient_norm": "clip", "reinforce.entropy_bonus": "entropy",
          "encoder.kind": "enc", "comps.inner_learning_rate": "inner_eta", "comps.inner_step": "inner",
@@ -207,8 +211,7 @@ def check_same_tasks(folders):
 
 
 def mean_std(v):
-    v = list(v)
-    return statistics.fmean(v), (statistics.stdev(v) if len(v) > 1 else 0.0)
+    return mean_std_list(list(v))
 
 
 def paired(a, b):
@@ -240,8 +243,11 @@ class Cell:
         self.path, self.label = path, os.path.basename(os.path.normpath(path))
         self.folders = {n: load_folder(os.path.join(path, n), [n.split("-")[0]]) for n in LEARNERS}
         self.refs = load_folder(os.path.join(path, "references"), REFERENCES)
-        every = list(self.folders.values()) + [self.refs]
-        names = {f["config"].get("name") for f in every if "config" in f}
+        paper = os.path.join(path, "paper")
+        self.paper = load_folder(paper, PAPER) if os.path.isdir(paper) else None
+        self.rows = LEARNERS + ([f"{m} (urban-paper)" for m in PAPER] if self.paper else [])
+        every = list(self.folders.values()) + [self.refs] + ([self.paper] if self.paper else [])
+        names = {f["config"].get("name") for f in every if "config" in f and f is not self.paper}
         if len(names) > 1:
             fail(f"{path}: the folders run different presets {sorted(names)}")
         self.preset = names.pop() if names else self.label
@@ -276,8 +282,16 @@ class Cell:
                 fail(f"{f['path']}: ran {k} = {ran.get(k)!r}, the study's winner (trial {w['trial']} of "
                      f"{self.study}) has {v!r}: the folder is not the tuned run (re-run tuned_runs.sh)")
 
+    def folder(self, name):
+        """A row's folder and method: a reference, a tuned learner or a paper row."""
+        if name in REFERENCES:
+            return self.refs, name
+        if name.endswith(" (urban-paper)"):
+            return self.paper, name.split(" ")[0]
+        return self.folders[name], name.split("-")[0]
+
     def values(self, name):
-        f, m = (self.refs, name) if name in REFERENCES else (self.folders[name], name.split("-")[0])
+        f, m = self.folder(name)
         return stream_values(f, m, self.skip) if f["state"] == "done" else None
 
     def best(self, method):
@@ -323,11 +337,12 @@ def table_learners(c):
     greedy = c.values("greedy")
     out = ["| learner | seeds | packets/episode, %s | fraction of greedy | tuning score (seeds 100-102) | tuned settings |" % c.tasks_note(),
            "|---|---|---|---|---|---|"]
-    for name in LEARNERS + REFERENCES:
-        f = c.refs if name in REFERENCES else c.folders[name]
+    for name in c.rows + REFERENCES:
+        f = c.folder(name)[0]
         w = c.winners.get(name)
-        score = "%.1f (trial %d)" % (w["score"], w["trial"]) if w else ("-" if name in REFERENCES else "no scored trial")
-        sets = "preset" if name in REFERENCES else c.settings(name)
+        fixed = name in REFERENCES or name not in LEARNERS
+        score = "%.1f (trial %d)" % (w["score"], w["trial"]) if w else ("-" if fixed else "no scored trial")
+        sets = "preset" if fixed else c.settings(name)
         v = c.values(name)
         if v is None:
             out.append(f"| {name} | {not_run(f)} | | | {score} | {sets} |")
@@ -362,6 +377,15 @@ def table_paired(c):
         out.append(comparison_row(f"best CoMPS ({bc}) - hover", v[bc], v["hover"], (bc, "references")))
     for a in LEARNERS:
         out.append(comparison_row(f"{a} - hover", v[a], v["hover"], (a, "references")))
+    if c.paper:  # the paper's settings against the tuned ones, and against each other
+        pv = {m: c.values(f"{m} (urban-paper)") for m in PAPER}
+        for m in PAPER:
+            if c.best(m):
+                out.append(comparison_row(f"best {m} ({c.best(m)}) - {m} (urban-paper)", v[c.best(m)], pv[m],
+                                          (c.best(m), "paper")))
+        out.append(comparison_row("comps (urban-paper) - transfer (urban-paper)", pv["comps"], pv["transfer"],
+                                  ("paper", "paper")))
+        out.append(comparison_row("comps (urban-paper) - hover", pv["comps"], v["hover"], ("paper", "references")))
     out.append("")
     out.append("(packets/episode over %s; exact two-sided sign-flip p over the 2^seeds sign patterns; "
                "best: of a learner's REINFORCE and PPO task phases the one whose study winner scored higher on "
@@ -379,12 +403,12 @@ def table_heldout(c):
     after = heldout_after(c)
     if after is None:
         return ["(no held-out evaluation in a finished learner folder)"]
-    h = {n: heldout_values(f, n.split("-")[0], after) if f["state"] == "done" else None for n, f in c.folders.items()}
+    h = {n: heldout_values(*c.folder(n), after) if c.folder(n)[0]["state"] == "done" else None for n in c.rows}
     ns = sorted({n for v in h.values() if v for n in v})
     out = ["| learner (after task %d) | %s |" % (after, " | ".join(f"n = {n}" for n in ns)), "|---|" + "---|" * len(ns)]
-    for name, f in c.folders.items():
+    for name in c.rows:
         if h[name] is None:
-            out.append(f"| {name} | {not_run(f)} |" + " |" * (len(ns) - 1))
+            out.append(f"| {name} | {not_run(c.folder(name)[0])} |" + " |" * (len(ns) - 1))
         else:
             out.append("| %s | %s |" % (name, " | ".join(pm(h[name][n]) if n in h[name] else "-" for n in ns)))
     out += ["", "| CoMPS - transfer, held out (after task %d) | %s |" % (after, " | ".join(f"n = {n}" for n in ns)),
@@ -415,8 +439,8 @@ def table_cpu(c):
     def cell(row, key):
         return "%.1f" % row[key] if row.get(key) is not None else "-"
 
-    for name in LEARNERS + REFERENCES:
-        f, m = (c.refs, name) if name in REFERENCES else (c.folders[name], name.split("-")[0])
+    for name in c.rows + REFERENCES:
+        f, m = c.folder(name)
         if f["state"] != "done":
             out.append(f"| {name} | {not_run(f)} | | | |")
             continue

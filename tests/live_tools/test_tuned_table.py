@@ -38,7 +38,8 @@ def per_task(method_or_learner, seed):
         return [5.0, 26.0, 26.0] if seed < 9 else [5.0, 24.0, 24.0]
     return {"transfer-reinforce": [0.0, 20.0, 20.0], "transfer-ppo": [100.0, 20.0, 30.0],
             "conventional-reinforce": [0.0, 1.0, 1.0], "hover": [0.0, 10.0, 10.0], "greedy": [0.0, 50.0, 50.0],
-            "random": [0.0, 12.0, 12.0], "centroid": [0.0, 40.0, 40.0]}[method_or_learner]
+            "random": [0.0, 12.0, 12.0], "centroid": [0.0, 40.0, 40.0], "paper-comps": [0.0, 14.0, 14.0],
+            "paper-transfer": [0.0, 18.0, 18.0], "paper-conventional": [0.0, 2.0, 2.0]}[method_or_learner]
 
 
 def heldout(learner, seed):
@@ -56,9 +57,9 @@ def write(path, obj, lines=False):
             json.dump(obj, f, indent=1)
 
 
-def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True):
+def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True, preset="toy"):
     folder = os.path.join(cell, name)
-    config = {"name": "toy", "experiment": {"tasks": 3, "episodes": 2, "seeds": SEEDS, "methods": methods},
+    config = {"name": preset, "experiment": {"tasks": 3, "episodes": 2, "seeds": SEEDS, "methods": methods},
               "heldout": {"tasks": 2, "after": [0, 2], "episodes": [0, 5]}}
     for k, v in learner_keys.items():
         node = config
@@ -69,7 +70,7 @@ def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True):
     summary = {"name": "toy", "tasks": 3, "episodes": 2, "skip_tasks": 1, "methods": {}, "paired": {},
                "heldout": {"tasks": 2, "rows": [], "paired": []}}
     for m in methods:
-        key = name if name != "references" else m
+        key = {"references": m, "paper": "paper-" + m}.get(name, name)
         for s in seeds_done:
             pair = os.path.join(folder, m, f"seed_{s}")
             write(os.path.join(pair, "tasks.jsonl"), [
@@ -193,6 +194,19 @@ class TunedTable(unittest.TestCase):
         r = run(self.top, self.cell)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("transfer-ppo: ran reinforce.task_phase = 'reinforce'", r.stderr)
+
+    def test_the_paper_rows_beside_the_tuned_ones(self):
+        self.assertNotIn("(urban-paper)", self.table())  # a cell without the paper's folder
+        make_folder(self.cell, "paper", ["conventional", "transfer", "comps"], {}, SEEDS, preset="urban-paper")
+        out = self.table()
+        self.assertEqual(row(out, "comps (urban-paper)")[1:5], ["10", "14.0 +- 0.0", "0.280", "-"])
+        self.assertEqual(row(out, "comps (urban-paper)")[5], "preset")
+        self.assertEqual(row(out, "best comps (comps-reinforce) - comps (urban-paper)")[1:],
+                         ["10", "+11.8", "0.6", "10/10", "0.002"])
+        self.assertEqual(row(out, "comps (urban-paper) - transfer (urban-paper)")[1:],
+                         ["10", "-4.0", "0.0", "0/10", "0.002"])
+        held = [line for line in out.splitlines() if line.startswith("| comps (urban-paper) | 297.0 +- 0.0 | 25.0 +- 0.0 |")]
+        self.assertEqual(len(held), 1, out)
 
     def test_a_broken_summary_names_its_folder(self):
         with open(os.path.join(self.cell, "transfer-reinforce", "summary.json"), "w") as f:
