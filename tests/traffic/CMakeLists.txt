@@ -8,6 +8,8 @@ target_include_directories(test_sumo_scenario PRIVATE ${PROJECT_SOURCE_DIR}/src/
 
 uabs_add_test(test_sumo_default SOURCES test_sumo_default.cpp LIBS uabs_sumo GTest::gmock LABELS sumo)
 target_include_directories(test_sumo_default PRIVATE ${PROJECT_SOURCE_DIR}/src/traffic/sumo)
+uabs_add_test(test_sumo_faults SOURCES test_sumo_faults.cpp LIBS uabs_sumo GTest::gmock LABELS sumo)
+target_include_directories(test_sumo_faults PRIVATE ${PROJECT_SOURCE_DIR}/src/traffic/sumo)
 uabs_add_test(test_sumo_bologna SOURCES test_sumo_bologna.cpp LIBS uabs_sumo uabs_radio GTest::gmock LABELS sumo)
 uabs_add_test(test_sumo_gui SOURCES test_sumo_gui.cpp LIBS uabs_sumo uabs_radio GTest::gmock LABELS sumo)
 target_include_directories(test_sumo_gui PRIVATE ${PROJECT_SOURCE_DIR}/src/traffic/sumo)
