@@ -6,9 +6,11 @@
 # The toy cell takes the toy study's winners, the three urban cells the urban study's (the
 # settings are tuned on seeds 100-102 of the synthetic urban preset only; no cell's seeds 0-9
 # are seen by the tuning). OUT/<cell>/<learner>/ is a `uabs experiment` run folder per
-# learner, OUT/<cell>/references/ the hover, greedy, random and centroid runs. Resumable: a
-# finished folder (summary.json) is kept, an unfinished one resumes (uabs experiment resumes
-# pairs). UABS_BIN: the binary (default build/uabs). Each run prints its own progress and ETA.
+# learner, OUT/<cell>/references/ the hover, greedy, random and centroid runs, and for the
+# urban cell OUT/urban/paper/: conventional, transfer and CoMPS with the paper's own settings
+# (preset urban-paper, the same tasks; tools/tuned_table.py shows them beside the tuned
+# learners). Resumable: a finished folder (summary.json) is kept, an unfinished one resumes
+# (uabs experiment resumes pairs). UABS_BIN: the binary (default build/uabs). Each run prints its own progress and ETA.
 # A folder is also kept small in ARCHIVE/<cell>/<learner>.tar.xz (default
 # docs/results/tuned/runs): its top-level files (configuration, summary once finished) and
 # every finished pair's done.json, tasks.jsonl and heldout.jsonl; not the episodes,
@@ -85,6 +87,7 @@ for cell in "${cells[@]}"; do
     run "$out/$cell/$learner" "$cell" --methods "$method" "${common[@]}" "${sets[@]}"
   done
   run "$out/$cell/references" "$cell" --methods hover greedy random centroid "${common[@]}"
+  [ "$cell" != urban ] || run "$out/$cell/paper" urban-paper --methods comps transfer conventional "${common[@]}"
 done
 echo "tuned_runs: every cell done"
 echo "tuned_runs: the tables: python3 $ROOT/tools/tuned_table.py$(printf ' %q' "${cells[@]/#/$out/}")"
