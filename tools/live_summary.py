@@ -105,6 +105,8 @@ def emit(lines, out=None):
 
 
 def mean_std(xs):
+    """Mean and sample std of any iterable of numbers (nan, nan when empty; std 0 for one)."""
+    xs = list(xs)
     if not xs:
         return float("nan"), float("nan")
     return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else 0.0)

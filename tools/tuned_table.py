@@ -46,7 +46,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import tune  # noqa: E402  (the study's winners)
-from live_summary import mean_std as mean_std_list, sign_flip_p  # noqa: E402
+from live_summary import mean_std, sign_flip_p  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 LEARNERS = ["conventional-reinforce", "transfer-reinforce", "comps-reinforce",
@@ -208,10 +208,6 @@ def check_same_tasks(folders):
                          "the folders of one cell must share their tasks seed by seed")
                 if held and h0 and held != h0:
                     fail(f"{where} and {w0} ran different held-out tasks on seed {seed}: {held} against {h0}")
-
-
-def mean_std(v):
-    return mean_std_list(list(v))
 
 
 def paired(a, b):

@@ -24,8 +24,7 @@ FleetEnv::FleetEnv(const TaskParams& params, traffic::TrafficSource& traffic)
   if (rule == nullptr)
     throw Error("fleet.association: unknown rule \"" + f.association + "\" (one of: " + associationNames() + ")");
   associate_ = rule->associate;
-  starts_.push_back(params_.uabs.startPosition());
-  for (const auto& s : f.starts) starts_.emplace_back(s[0], s[1]);
+  starts_ = params_.fleetStarts();
   for (int u = 0; u < f.size; ++u) c_max_.push_back(f.cMaxOf(u, params_.c_max));
   if (const auto problem = startsProblem(starts_, params_.area, f.min_separation))
     throw Error(problem->key + ": " + problem->message);

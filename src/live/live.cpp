@@ -224,11 +224,7 @@ std::optional<Ending> LiveLoop::beforeWindow() {
 /// One window's flight: the deployed policy steps the recorder until the window's cut.
 Flight LiveLoop::fly(int w) {
   env::TaskParams p = params_;
-  p.uabs.start = {positions_[0].x(), positions_[0].y()};
-  if (positions_.size() > 1) {  // a fleet
-    p.fleet.starts.clear();
-    for (std::size_t u = 1; u < positions_.size(); ++u) p.fleet.starts.push_back({positions_[u].x(), positions_[u].y()});
-  }
+  p.setFleetStarts(positions_);  // where the UABS are now
   const auto seeds = liveSeeds(s_.seed, w, facts_.seed);
   runner::ObserverList observers;  // one UABS's
   runner::FleetObserverList fleet_observers;

@@ -76,11 +76,9 @@ tasks::TaskInstance WindowTask::taskInstance(int i, const env::TaskParams& param
   task.penetration_rate = penetration_rate;
   task.params = params;
   task.params.horizon_steps = trace->steps();
-  task.params.uabs.start = {start.x(), start.y()};
-  if (!others.empty()) {  // a fleet: where its UABS 1..U-1 began the window
-    task.params.fleet.starts.clear();
-    for (const auto& p : others) task.params.fleet.starts.push_back({p.x(), p.y()});
-  }
+  std::vector<Vec2> all{start};  // where the window's UABS 0..U-1 began
+  all.insert(all.end(), others.begin(), others.end());
+  task.params.setFleetStarts(all);
   task.traffic = std::make_shared<traffic::TraceReplayFactory>(trace);
   task.fixed_traffic = true;
   task.traffic_seed = sumo_seed;

@@ -136,10 +136,9 @@ config::Json fleetTaskLine(const LineContext& context, const tasks::TaskInstance
   j["separation_hovers"] = r.held;
   j["bytes_exchanged"] = o.bytes_exchanged;
   config::Json uabs = config::Json::array();
+  const std::vector<Vec2> starts = task.params.fleetStarts();
   for (std::size_t u = 0; u < o.packets.size(); ++u) {
-    const Vec2 start = u == 0 ? task.params.uabs.startPosition()
-                              : Vec2(task.params.fleet.starts[u - 1][0], task.params.fleet.starts[u - 1][1]);
-    uabs.push_back({{"start", pointJson(start)},
+    uabs.push_back({{"start", pointJson(starts.at(u))},
                     {"mean_packets", round3(mean(o.packets[u]))},
                     {"packets", o.packets[u]},
                     {"best_episode", o.best_episode.empty() ? 0 : o.best_episode[u]},

@@ -53,9 +53,7 @@ void placeFleet(TaskInstance& t) {
   }
   if (f.starts.size() + 1 != static_cast<std::size_t>(f.size))
     throw ConfigError("task " + t.id, "fleet.starts", "needs U - 1 = " + std::to_string(f.size - 1) + " entries");
-  std::vector<Vec2> all{start0};
-  for (const auto& s : f.starts) all.emplace_back(s[0], s[1]);
-  if (const auto problem = env::startsProblem(all, t.params.area, f.min_separation))
+  if (const auto problem = env::startsProblem(t.params.fleetStarts(), t.params.area, f.min_separation))
     throw ConfigError("task " + t.id, problem->key, problem->message);
 }
 

@@ -19,6 +19,10 @@ set_tests_properties(${live_tests} PROPERTIES LABELS sumo TIMEOUT 300 SKIP_RETUR
 # run folders with hand-computed values: Python only, no SUMO.
 add_test(NAME LiveTools.TunedTable COMMAND Python3::Interpreter ${live_dir}/test_tuned_table.py)
 set_tests_properties(LiveTools.TunedTable PROPERTIES LABELS unit TIMEOUT 120)
+# tools/plot_heldout.py (the held-out figures; issue 19's rows of several tuned runs) on synthetic
+# run folders with hand-computed lines: Python only, no SUMO.
+add_test(NAME LiveTools.PlotHeldout COMMAND Python3::Interpreter ${live_dir}/test_plot_heldout.py)
+set_tests_properties(LiveTools.PlotHeldout PROPERTIES LABELS unit TIMEOUT 120)
 # tools/plot_results.py on a fleet (issue 21): a two-UABS toy run of the binary, one trajectory per
 # UABS in traffic.sumo.gui.fleet_rgba's colours, per-UABS packet lines; one UABS as before. No SUMO.
 add_test(NAME LiveTools.FleetFigures COMMAND Python3::Interpreter ${live_dir}/test_fleet_figures.py $<TARGET_FILE:uabs>)

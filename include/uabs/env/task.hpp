@@ -70,6 +70,21 @@ struct TaskParams {
   /// runner::taskParams copies in; the tasks layer fills `fleet.starts` per task.
   FleetConfig fleet;
 
+  /// p_u[0] of UABS 0..U-1: UABS 0 at uabs.start, UABS 1..U-1 at fleet.starts (the one
+  /// home of that order; the fleet's starts before tasks::placeFleet has drawn them are
+  /// UABS 0's alone).
+  std::vector<Vec2> fleetStarts() const {
+    std::vector<Vec2> all{uabs.startPosition()};
+    for (const auto& s : fleet.starts) all.emplace_back(s[0], s[1]);
+    return all;
+  }
+  /// The inverse: UABS 0 to uabs.start, UABS 1..U-1 to fleet.starts (one UABS: []).
+  void setFleetStarts(const std::vector<Vec2>& all) {
+    uabs.start = {all.at(0).x(), all.at(0).y()};
+    fleet.starts.clear();
+    for (std::size_t u = 1; u < all.size(); ++u) fleet.starts.push_back({all[u].x(), all[u].y()});
+  }
+
   template <class V>
   void fields(V& v) {
     using namespace uabs::config;
