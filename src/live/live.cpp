@@ -209,6 +209,10 @@ LiveResult LiveLoop::run() {
       return end({"windows", "flew live.windows = " + std::to_string(live_.windows) + " windows", true});
     if (auto ending = beforeWindow()) return end(*ending);
     Flight f = fly(w);
+    // Stopped before its first step, the window flew nothing: it is not recorded, so its
+    // index (and the seeds derived from it) stays for the restart, which flies on as if
+    // no stop had come between the windows.
+    if (f.steps == 0 && f.cut.name == "stopped") return end(*f.cut.ending);
     commit(f);
     if (f.cut.ending) return end(*f.cut.ending);
   }

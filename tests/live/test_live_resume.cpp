@@ -92,6 +92,54 @@ TEST(LiveResume, AStoppedStreamResumesWhereItStoppedAndLearnsItsPendingWindowFir
   EXPECT_TRUE(fs::is_empty(state / "windows"));
 }
 
+/// The windows' lines without what depends on the wall clock or on where a restart began
+/// (the learner's lag, the run's fast-forward sumo.warmup_s), for comparing two streams
+/// window by window.
+std::vector<json> flownWindows(const fs::path& state) {
+  std::vector<json> out;
+  for (auto w : lines(state, "windows.jsonl")) {
+    for (const char* key : {"lag", "wall_s", "step_latency_ms", "late_steps", "waited_s"}) w.erase(key);
+    w["sumo"].erase("warmup_s");
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+TEST(LiveResume, AStopBetweenWindowsRecordsNoEmptyWindowAndTheRestartFliesAsIfUninterrupted) {
+  const std::vector<std::string> sync{"live.synchronous=true"};
+  const auto reference = test::freshDir("live_resume_ref");
+  for (int run = 0; run < 2; ++run) {
+    LiveOptions o = options(reference, 60, sync);
+    o.windows = 3;
+    ASSERT_EQ(runLive(o).end, "windows");
+  }
+  const auto state = test::freshDir("live_resume_between");
+  LiveOptions first = options(state, 60, sync);
+  first.windows = 3;
+  ASSERT_EQ(runLive(first).learned_total, 3);
+  // Restarted: 180 s fast-forwarded, window 3 flown whole, the stop raised on its last step.
+  std::atomic<bool> stop{false};
+  LiveOptions second = options(state, 60, sync, [&stop](int step) {
+    if (step == 240) stop = true;
+  });
+  second.stop = &stop;
+  const LiveResult stopped = runLive(second);
+  EXPECT_EQ(stopped.end, "stopped");
+  EXPECT_EQ(stopped.windows_flown, 1);  // window 3, and no window 4 of zero steps
+  auto windows = lines(state, "windows.jsonl");
+  ASSERT_EQ(windows.size(), 4u);
+  EXPECT_EQ(windows[3]["cut"], "length");
+  EXPECT_EQ(windows[3]["steps"], 60);
+  LiveOptions third = options(state, 60, sync);
+  third.windows = 2;
+  ASSERT_EQ(runLive(third).end, "windows");
+  const auto got = flownWindows(state), want = flownWindows(reference);
+  ASSERT_EQ(got.size(), 6u);
+  ASSERT_EQ(want.size(), 6u);
+  for (std::size_t w = 0; w < 6; ++w) EXPECT_EQ(got[w], want[w]) << "window " << w;
+  EXPECT_EQ(checkpointTasks(state), 6);
+}
+
 TEST(LiveLag, ASlowLearnerNeitherSlowsTheLoopNorLearnsMoreThanItsBacklog) {
   const auto state = test::freshDir("live_lag");
   constexpr int kWindows = 6, kBacklog = 1;
