@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Issue 19's online table: every learner at its tuned settings over the Bologna day stream.
 
-    python3 tools/tuned_live_table.py ARCHIVE [--from-window 10] [--out summary.md]
+    python3 tools/tuned_live_table.py ARCHIVE [--from-window 10] [--max-users G] [--out summary.md]
         [--study docs/results/tune/urban]
 
 ARCHIVE is what tools/tune/tuned_live.sh keeps: ARCHIVE/<learner>/seed_<s>/ one `uabs live`
@@ -10,7 +10,8 @@ reinforce|ppo), ARCHIVE/references/seed_<s>/ hover deployed with greedy, random 
 centroid replayed. Runs of one seed must have flown the same windows (window index, steps,
 SUMO clock, ground users): the script checks it and stops naming the two runs otherwise.
 Per run, the score is the deployed method's packets per window normalised to 300 s over
-the windows w >= --from-window (tools/live_summary.py). Printed: per learner and reference
+the windows w >= --from-window (tools/live_summary.py); --max-users G keeps only the windows
+whose mean number of ground users is at most G (30: the paper's range, where C_max rarely binds). Printed: per learner and reference
 mean +- std over seeds and the fraction of greedy (ratio of means over the seeds both
 ran); paired by seed: each CoMPS minus each transfer RL, the best CoMPS minus the best
 transfer RL (best of a learner's two task phases by the tuning score on seeds 100-102,
@@ -89,6 +90,7 @@ def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("archive")
     p.add_argument("--from-window", type=int, default=10)
+    p.add_argument("--max-users", type=float, help="only the windows with at most G ground users on average")
     p.add_argument("--out")
     p.add_argument("--study", default=os.path.join(HERE, "..", "docs", "results", "tune", "urban"))
     a = p.parse_args(argv)
@@ -96,12 +98,14 @@ def main(argv):
     if not runs:
         fail("no run under %s" % a.archive)
     check_same_windows(runs)
+    ls.MAX_USERS[0] = a.max_users
     first = a.from_window
     v = {n: values(runs, n, n.split("-")[0], first) for n in LEARNERS}
     v.update({r: values(runs, "references", r, first) for r in REFERENCES})
     greedy = v["greedy"]
-    out = ["Packets per window (per 300 s), windows w >= %d; mean +- std over seeds; every learner deployed in a run "
-           "of its own at its tuned settings, the references in one run; paired by seed." % first, "",
+    users = "" if a.max_users is None else " with at most %g ground users on average" % a.max_users
+    out = ["Packets per window (per 300 s), windows w >= %d%s; mean +- std over seeds; every learner deployed in a run "
+           "of its own at its tuned settings, the references in one run; paired by seed." % (first, users), "",
            "| method | seeds | packets/window | fraction of greedy | learner s/window (median) |", "|---|---|---|---|---|"]
     for n in LEARNERS + REFERENCES:
         xs = v[n]
