@@ -4,6 +4,7 @@ Bologna (../shared/scenarios/bologna, or $UABS_BOLOGNA_DIR) is used through a on
 day scenario made by tools/make_day_scenario.py in a temporary folder: the same demand,
 without the detectors and output options of its run.sumocfg (nothing is written next to it).
 """
+import json
 import os
 import signal
 import socket
@@ -78,3 +79,22 @@ def wait_for_lines(path, n, timeout):
             return True
         time.sleep(0.1)
     return False
+
+
+def plot_python():
+    """A python3 with matplotlib (this one, else /usr/bin/python3 as the README runs the tools), or None."""
+    for exe in (sys.executable, "/usr/bin/python3"):
+        if os.access(exe, os.X_OK) and subprocess.run([exe, "-c", "import matplotlib"], stdout=subprocess.DEVNULL,
+                                                      stderr=subprocess.DEVNULL).returncode == 0:
+            return exe
+    return None
+
+
+def write_json(path, obj, lines=False):
+    """`obj` as JSON at `path` (its folders made), or one JSON line per element with lines=True."""
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        if lines:
+            f.writelines(json.dumps(o) + "\n" for o in obj)
+        else:
+            json.dump(obj, f, indent=1)

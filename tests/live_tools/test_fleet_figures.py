@@ -20,6 +20,8 @@ import sys
 import tempfile
 import unittest
 
+from live_util import plot_python
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOL = os.path.join(ROOT, "tools", "plot_results.py")
 UABS = None
@@ -31,13 +33,6 @@ PLOT_PYTHON = None
 DEFAULT_SUMOCFG = os.path.join(ROOT, "sumo_scenarios", "default", "default.sumocfg")
 
 
-def plot_python():
-    """A python3 with matplotlib (this one, else /usr/bin/python3 as the README runs the tool), or None."""
-    for exe in (sys.executable, "/usr/bin/python3"):
-        if os.access(exe, os.X_OK) and subprocess.run([exe, "-c", "import matplotlib"], stdout=subprocess.DEVNULL,
-                                                      stderr=subprocess.DEVNULL).returncode == 0:
-            return exe
-    return None
 
 
 def run(cmd):

@@ -24,43 +24,27 @@ import sys
 import tempfile
 import unittest
 
+from live_util import plot_python, write_json
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOL = os.path.join(ROOT, "tools", "plot_heldout.py")
 
 
-def plot_python():
-    """A python3 with matplotlib (this one, else /usr/bin/python3 as the README runs the tool), or None."""
-    for exe in (sys.executable, "/usr/bin/python3"):
-        if os.access(exe, os.X_OK) and subprocess.run([exe, "-c", "import matplotlib"], stdout=subprocess.DEVNULL,
-                                                      stderr=subprocess.DEVNULL).returncode == 0:
-            return exe
-    return None
-
-
-def write(path, obj, lines=False):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        if lines:
-            f.writelines(json.dumps(o) + "\n" for o in obj)
-        else:
-            json.dump(obj, f)
-
-
 def make_run(folder, method, label, colour, phase, packets, seeds_done, after=(0, 3)):
-    write(os.path.join(folder, "config.json"), {
+    write_json(os.path.join(folder, "config.json"), {
         "experiment": {"seeds": [0, 1, 2]}, "reinforce": {"task_phase": phase},
         "heldout": {"tasks": 2, "after": list(after), "episodes": [0, 2]}})
-    write(os.path.join(folder, "methods.json"), [
+    write_json(os.path.join(folder, "methods.json"), [
         {"name": method, "label": label, "colour": colour, "learns": True},
         {"name": "hover", "label": "hover", "colour": "tab:gray", "learns": False}])
     for s in (0, 1, 2):
         pair = os.path.join(folder, method, "seed_%d" % s)
-        write(os.path.join(pair, "heldout.jsonl"), [
+        write_json(os.path.join(pair, "heldout.jsonl"), [
             {"method": method, "seed": s, "after_task": a, "heldout_task": h, "episodes_n": n,
              "packets": packets(s, a, n, h)} for a in after for n in (0, 2) for h in (0, 1)], lines=True)
         if s in seeds_done:
-            write(os.path.join(pair, "done.json"), {})
-        write(os.path.join(folder, "hover", "seed_%d" % s, "heldout.jsonl"), [], lines=True)
+            write_json(os.path.join(pair, "done.json"), {})
+        write_json(os.path.join(folder, "hover", "seed_%d" % s, "heldout.jsonl"), [], lines=True)
 
 
 class PlotHeldout(unittest.TestCase):

@@ -24,6 +24,8 @@ import sys
 import tempfile
 import unittest
 
+from live_util import write_json
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOL = os.path.join(ROOT, "tools", "tuned_table.py")
 SEEDS = list(range(10))
@@ -48,13 +50,6 @@ def heldout(learner, seed):
     return [(a, n, h, (late[h] if (a, n) == (2, 5) else 99.0 * (a + 1))) for a in (0, 2) for n in (0, 5) for h in (0, 1)]
 
 
-def write(path, obj, lines=False):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        if lines:
-            f.writelines(json.dumps(o) + "\n" for o in obj)
-        else:
-            json.dump(obj, f, indent=1)
 
 
 def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True, preset="toy"):
@@ -66,22 +61,22 @@ def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True, pr
         for p in k.split(".")[:-1]:
             node = node.setdefault(p, {})
         node[k.split(".")[-1]] = v
-    write(os.path.join(folder, "config.json"), config)
+    write_json(os.path.join(folder, "config.json"), config)
     summary = {"name": "toy", "tasks": 3, "episodes": 2, "skip_tasks": 1, "methods": {}, "paired": {},
                "heldout": {"tasks": 2, "rows": [], "paired": []}}
     for m in methods:
         key = {"references": m, "paper": "paper-" + m}.get(name, name)
         for s in seeds_done:
             pair = os.path.join(folder, m, f"seed_{s}")
-            write(os.path.join(pair, "tasks.jsonl"), [
+            write_json(os.path.join(pair, "tasks.jsonl"), [
                 {"method": m, "seed": s, "task": i, "task_id": "toy-%s" % ("clockwise", "counterclockwise")[i % 2],
                  "episodes": 2, "mean_packets": v, "packets": [v, v], "best_episode": 0,
                  "description": {"kind": "toy", "direction": "clockwise", "G": 3, "p_msg": 1.0}}
                 for i, v in enumerate(per_task(key, s))], lines=True)
-            write(os.path.join(pair, "heldout.jsonl"), [
+            write_json(os.path.join(pair, "heldout.jsonl"), [
                 {"method": m, "seed": s, "after_task": a, "heldout_task": h, "heldout_id": "toy-h%d" % h,
                  "episodes_n": n, "packets": p} for a, n, h, p in heldout(key, s)], lines=True)
-            write(os.path.join(pair, "done.json"), {"method": m, "seed": s, "seconds": 2.0, "cpu_seconds": 1.5})
+            write_json(os.path.join(pair, "done.json"), {"method": m, "seed": s, "seconds": 2.0, "cpu_seconds": 1.5})
         late = [sum(per_task(key, s)[1:]) / 2 for s in seeds_done]
         summary["methods"][m] = {"seeds": len(seeds_done), "tasks_from_skip": {"mean": round(sum(late) / len(late), 3), "std": 0.0},
                                  "wall_seconds_per_pair": 2.0, "cpu_seconds_per_pair": 12.5 if m == "comps" else 1.5,
@@ -89,7 +84,7 @@ def make_folder(cell, name, methods, learner_keys, seeds_done, finished=True, pr
         summary["heldout"]["rows"] += [{"method": m, "after_task": a, "episodes_n": n, "seeds": 10, "mean": 0, "std": 0}
                                        for a in (0, 2) for n in (0, 5)]
     if finished:
-        write(os.path.join(folder, "summary.json"), summary)
+        write_json(os.path.join(folder, "summary.json"), summary)
 
 
 def make_cell(top):
@@ -103,7 +98,7 @@ def make_cell(top):
     rows = [{"learner": n, "trial": 3, "score": sc,
              "keys": {"reinforce.learning_rate": ETA.get(n, 0.1), "reinforce.task_phase": n.split("-")[1]}}
             for n, sc in SCORES.items()]
-    write(os.path.join(top, "studies", "toy", "trials.jsonl"), rows, lines=True)
+    write_json(os.path.join(top, "studies", "toy", "trials.jsonl"), rows, lines=True)
     return cell
 
 
@@ -169,7 +164,7 @@ class TunedTable(unittest.TestCase):
         with open(path) as f:
             lines = [json.loads(x) for x in f]
         lines[2]["task_id"] = "toy-something-else"
-        write(path, lines, lines=True)
+        write_json(path, lines, lines=True)
         r = run(self.top, self.cell)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("ran different tasks on seed 3", r.stderr)
@@ -180,7 +175,7 @@ class TunedTable(unittest.TestCase):
         with open(path) as f:
             c = json.load(f)
         c["reinforce"]["learning_rate"] = 0.5
-        write(path, c)
+        write_json(path, c)
         r = run(self.top, self.cell)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("transfer-ppo: ran reinforce.learning_rate = 0.5", r.stderr)
@@ -190,7 +185,7 @@ class TunedTable(unittest.TestCase):
         with open(path) as f:
             c = json.load(f)
         c["reinforce"]["task_phase"] = "reinforce"
-        write(path, c)
+        write_json(path, c)
         r = run(self.top, self.cell)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("transfer-ppo: ran reinforce.task_phase = 'reinforce'", r.stderr)
