@@ -23,6 +23,9 @@ set_tests_properties(LiveTools.TunedTable PROPERTIES LABELS unit TIMEOUT 120)
 # run folders with hand-computed lines: Python only, no SUMO.
 add_test(NAME LiveTools.PlotHeldout COMMAND Python3::Interpreter ${live_dir}/test_plot_heldout.py)
 set_tests_properties(LiveTools.PlotHeldout PROPERTIES LABELS unit TIMEOUT 120)
+# tools/tune/plot_trials.py (every trial of a tuning study) on a synthetic trials.jsonl: Python only.
+add_test(NAME LiveTools.PlotTrials COMMAND Python3::Interpreter ${live_dir}/test_plot_trials.py)
+set_tests_properties(LiveTools.PlotTrials PROPERTIES LABELS unit TIMEOUT 120)
 # tools/plot_results.py on a fleet (issue 21): a two-UABS toy run of the binary, one trajectory per
 # UABS in traffic.sumo.gui.fleet_rgba's colours, per-UABS packet lines; one UABS as before. No SUMO.
 add_test(NAME LiveTools.FleetFigures COMMAND Python3::Interpreter ${live_dir}/test_fleet_figures.py $<TARGET_FILE:uabs>)
