@@ -44,18 +44,21 @@ run_one() {
 
 runs=()
 for s in $SEEDS; do for c in $CONFIGS; do runs+=("${c%%:*} ${c#*:} $s"); done; done
-total=${#runs[@]} done_runs=0 timed=0 spent=0
+is_kept() { [ "$(live_lines "$ARCHIVE/$1/seed_$2/live/windows.jsonl")" -ge "$WINDOWS" ]; }
+left=()  # the configurations of the runs still to fly, in order; the kept runs' wall times give the ETA
 for r in "${runs[@]}"; do
   read -r U mode s <<< "$r"
-  if [ "$(live_lines "$ARCHIVE/$U-$mode/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
-    done_runs=$((done_runs + 1)); continue
-  fi
-  t0=$(date +%s)
-  eta="unknown"
-  [ "$timed" -gt 0 ] && eta="$(( (spent / timed) * (total - done_runs) / 60 )) min"
-  echo "fleet_live_study: [$done_runs/$total] U = $U $mode seed $s (ETA of the rest: $eta)"
+  if is_kept "$U-$mode" "$s"; then live_eta_add "$U-$mode" "$(live_wall "$ARCHIVE/$U-$mode/seed_$s")"
+  else left+=("$U-$mode"); fi
+done
+total=${#runs[@]} done_runs=$((${#runs[@]} - ${#left[@]}))
+for r in "${runs[@]}"; do
+  read -r U mode s <<< "$r"
+  is_kept "$U-$mode" "$s" && continue
+  echo "fleet_live_study: [$done_runs/$total] U = $U $mode seed $s (ETA of the rest: $(live_eta "${left[@]}"))"
   run_one "$U" "$mode" "$s"
-  spent=$((spent + $(date +%s) - t0)); timed=$((timed + 1)); done_runs=$((done_runs + 1))
+  live_eta_add "$U-$mode" "$(live_wall "$ARCHIVE/$U-$mode/seed_$s")"
+  left=("${left[@]:1}"); done_runs=$((done_runs + 1))
 done
 echo "fleet_live_study: $done_runs of $total runs archived in $ARCHIVE"
 python3 "$ROOT/tools/fleet_live_table.py" "$ARCHIVE" --from-window 10 --out "$ARCHIVE/../summary.md"

@@ -13,6 +13,13 @@
 #                                         its windows already; then its small logs into KEPT
 #   live_keep STATE KEPT                  a run's small logs (live.json, live/windows|tasks|
 #                                         run.jsonl, live/methods.json) into KEPT
+#   live_wall KEPT                        the wall seconds a kept run took over all its restarts:
+#                                         its windows' flights and its learner's windows
+#                                         (windows.jsonl wall_s, tasks.jsonl learner_s; a run
+#                                         killed by a signal has no end line), 0 when unknown
+#   live_eta_add KIND SECONDS             one finished run of KIND (a configuration, a learner)
+#   live_eta KIND...                      the ETA of runs of these kinds: each at its kind's
+#                                         mean so far, else at the mean over every kind
 
 live_day_stream() {
   local root
@@ -44,4 +51,39 @@ live_keep() {
   for f in windows.jsonl tasks.jsonl run.jsonl methods.json; do
     if [ -f "$1/live/$f" ]; then cp "$1/live/$f" "$2/live/"; fi
   done
+}
+
+live_wall() {
+  python3 -c '
+import json, sys
+t = 0.0
+for name, key in (("windows.jsonl", "wall_s"), ("tasks.jsonl", "learner_s")):
+    try:
+        lines = open(sys.argv[1] + "/live/" + name).readlines()
+    except OSError:
+        continue
+    for line in lines:
+        try:
+            j = json.loads(line)
+            t += float(j.get(key, 0) or 0)
+        except (ValueError, TypeError, AttributeError):
+            continue
+print(int(t))' "$1" 2>/dev/null || echo 0
+}
+
+declare -gA LIVE_ETA_S=() LIVE_ETA_N=()
+live_eta_add() {
+  [ "${2:-0}" -gt 0 ] || return 0
+  LIVE_ETA_S[$1]=$(( ${LIVE_ETA_S[$1]:-0} + $2 )); LIVE_ETA_N[$1]=$(( ${LIVE_ETA_N[$1]:-0} + 1 ))
+}
+
+live_eta() {
+  local k s=0 n=0 total=0
+  for k in "${!LIVE_ETA_S[@]}"; do s=$((s + LIVE_ETA_S[$k])); n=$((n + LIVE_ETA_N[$k])); done
+  [ "$n" -gt 0 ] || { echo unknown; return; }
+  for k in "$@"; do
+    if [ "${LIVE_ETA_N[$k]:-0}" -gt 0 ]; then total=$((total + LIVE_ETA_S[$k] / LIVE_ETA_N[$k]))
+    else total=$((total + s / n)); fi
+  done
+  echo "$((total / 60)) min, from $n finished runs"
 }

@@ -50,23 +50,27 @@ for learner in $LEARNERS; do
   SETS[$learner]="$sets"
 done
 names=(references $LEARNERS)
-total=$(( ${#names[@]} * $(wc -w <<< "$SEEDS") )) done_runs=0 timed=0 spent=0
+is_kept() { [ "$(live_lines "$ARCHIVE/$1/seed_$2/live/windows.jsonl")" -ge "$WINDOWS" ]; }
+left=()  # the learners of the runs still to fly, in order; the kept runs' wall times give the ETA
 for s in $SEEDS; do
   for name in "${names[@]}"; do
-    if [ "$(live_lines "$ARCHIVE/$name/seed_$s/live/windows.jsonl")" -ge "$WINDOWS" ]; then
-      done_runs=$((done_runs + 1)); continue
-    fi
-    eta="unknown"
-    [ "$timed" -gt 0 ] && eta="$(( spent / timed * (total - done_runs) / 60 )) min"
-    echo "tuned_live: [$done_runs/$total] $name seed $s (ETA of the rest: $eta)"
-    t0=$(date +%s)
+    if is_kept "$name" "$s"; then live_eta_add "$name" "$(live_wall "$ARCHIVE/$name/seed_$s")"
+    else left+=("$name"); fi
+  done
+done
+total=$(( ${#names[@]} * $(wc -w <<< "$SEEDS") )) done_runs=$((total - ${#left[@]}))
+for s in $SEEDS; do
+  for name in "${names[@]}"; do
+    is_kept "$name" "$s" && continue
+    echo "tuned_live: [$done_runs/$total] $name seed $s (ETA of the rest: $(live_eta "${left[@]}"))"
     if [ "$name" = references ]; then
       run_one references "$s" --set live.deployed=hover --set 'live.shadows=["greedy","random","centroid"]'
     else
       # shellcheck disable=SC2086
       run_one "$name" "$s" ${SETS[$name]}
     fi
-    spent=$((spent + $(date +%s) - t0)); timed=$((timed + 1)); done_runs=$((done_runs + 1))
+    live_eta_add "$name" "$(live_wall "$ARCHIVE/$name/seed_$s")"
+    left=("${left[@]:1}"); done_runs=$((done_runs + 1))
   done
 done
 echo "tuned_live: $done_runs of $total runs kept in $ARCHIVE"
