@@ -110,23 +110,33 @@ bool runPair(const ExperimentConfig& config, const tasks::TaskStream& stream, co
 
 /// runPair for a fleet (fleet.size > 1): every method through learn::FleetLearner (the
 /// learners as fleet.learning says, the references in their fleet forms) on the same tasks.
-bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const Pair& pair,
-                  const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
+bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& stream, const HeldoutEvaluation* heldout,
+                  const Pair& pair, const fs::path& folder, Progress* progress, const std::atomic<bool>* stop) {
   const PairRecord record(folder);
+  double heldout_cpu = 0.0;
   const auto encoder = makeConfiguredEncoder(config);
   const learn::MethodSetup setup = methodSetup(config, pair.method, pair.seed, encoder->dim(), folder / "store");
   learn::FleetLearner method(setup, config.fleet.learning, config.fleet.size);
   const TaskRunnerOptions o = pairOptions(config, pair, folder, progress, stop);
   FleetTaskRunner runner(o, setup.discount);
   JsonlWriter tasks(folder / "tasks.jsonl");
+  JsonlWriter heldout_log;
+  if (heldout != nullptr) heldout_log = JsonlWriter(folder / "heldout.jsonl");
   for (int i = 0; i < stream.size(); ++i) {
     const tasks::TaskInstance task = stream.task(i);
     const FleetTaskResult result = runner.run(method, task, *encoder, pair.seed, taskLabel(pair, i, stream.size()));
     if (result.outcome.aborted) return false;
     saveFleetInitialisations(config.log, folder, i, result.outcome);
     tasks.write(fleetTaskLine(o.context, task, result));
+    if (heldout != nullptr) {
+      const double before = threadCpuSeconds();
+      heldout->afterFleetTask(i, method, setup, pair.seed, *encoder, heldout_log);  // touches no learner state
+      heldout_cpu += threadCpuSeconds() - before;
+    }
   }
-  record.finish(config, pair, 0.0, {{"fleet_size", config.fleet.size}});
+  config::Json extra{{"fleet_size", config.fleet.size}};
+  if (heldout != nullptr) extra["heldout_cpu_seconds"] = round3(heldout_cpu);
+  record.finish(config, pair, heldout_cpu, extra);
   return true;
 }
 
@@ -134,7 +144,6 @@ bool runFleetPair(const ExperimentConfig& config, const tasks::TaskStream& strea
 void checkFleetSupport(const ExperimentConfig& config) {
   if (config.fleet.size <= 1) return;
   const std::string origin = "experiment (fleet.size = " + std::to_string(config.fleet.size) + ")";
-  if (config.heldout.tasks > 0) throw ConfigError(origin, "heldout.tasks", "held-out curves are for one UABS; set 0");
   for (const auto& m : config.experiment.methods) learn::requireFleetForm(m, config.fleet.size, origin, "experiment.methods");
 }
 
@@ -282,7 +291,7 @@ bool runPairs(const ExperimentConfig& config, const tasks::TaskStream& stream, c
       }
       try {
         const fs::path folder = pairFolder(out, pair.method, pair.seed);
-        const bool done = config.fleet.size > 1 ? runFleetPair(config, stream, pair, folder, progress, stop)
+        const bool done = config.fleet.size > 1 ? runFleetPair(config, stream, heldout, pair, folder, progress, stop)
                                                 : runPair(config, stream, heldout, pair, folder, progress, stop);
         std::lock_guard<std::mutex> lock(mutex);
         if (done)

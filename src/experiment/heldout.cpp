@@ -8,6 +8,7 @@
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
+#include "uabs/env/fleet_env.hpp"
 #include "uabs/env/uabs_env.hpp"
 #include "uabs/learn/adaptation.hpp"
 #include "uabs/learn/method_registry.hpp"
@@ -21,6 +22,25 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int kHeldoutIndexBase = 1000000;  // seeds of held-out task h: those of "task" kHeldoutIndexBase + h
+
+/// Calls adapt(h, task, run) for every held-out task h, `run` (TaskRun or FleetTaskRun) on
+/// the task's own environment (UabsEnv or FleetEnv) with the seeds of "task"
+/// kHeldoutIndexBase + h.
+template <class Env, class Run, class F>
+void eachHeldoutTask(const tasks::TaskStream& stream, std::uint64_t seed, const env::StateEncoder& encoder, F&& adapt) {
+  for (int h = 0; h < stream.size(); ++h) {
+    const tasks::TaskInstance task = stream.task(h);
+    const auto traffic = task.traffic->make();
+    Env env(task.params, *traffic);
+    Run run;
+    run.index = kHeldoutIndexBase + h;
+    run.env = &env;
+    run.encoder = &encoder;
+    run.seed = seed;
+    run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
+    adapt(h, task, run);
+  }
+}
 }
 
 HeldoutEvaluation::HeldoutEvaluation(HeldoutConfig config, std::string name, fs::path folder,
@@ -75,26 +95,37 @@ void HeldoutEvaluation::afterTask(int i, const learn::Method& method, std::uint6
     const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
     theta0 = learn::freshInitialisation(policy, setup.seed, i + 1);
   }
-  for (int h = 0; h < stream_->size(); ++h) {
-    const tasks::TaskInstance task = stream_->task(h);
-    const auto traffic = task.traffic->make();
-    env::UabsEnv env(task.params, *traffic);
-    learn::TaskRun run;
-    run.index = kHeldoutIndexBase + h;
-    run.env = &env;
-    run.encoder = &encoder;
-    run.seed = seed;
-    run.traffic_seed = [&task](int n) { return task.trafficSeed(n); };
-    const std::vector<double> packets = learn::adaptAndEvaluate(setup, theta0, run, config_.episodes);
-    for (std::size_t k = 0; k < packets.size(); ++k)
-      log.write(config::Json{{"method", method.name()},
-                             {"seed", seed},
-                             {"after_task", i},
-                             {"heldout_task", h},
-                             {"heldout_id", task.id},
-                             {"episodes_n", config_.episodes[k]},
-                             {"packets", packets[k]}});
-  }
+  eachHeldoutTask<env::UabsEnv, learn::TaskRun>(
+      *stream_, seed, encoder, [&](int h, const tasks::TaskInstance& task, const learn::TaskRun& run) {
+        const std::vector<double> packets = learn::adaptAndEvaluate(setup, theta0, run, config_.episodes);
+        for (std::size_t k = 0; k < packets.size(); ++k) log.write(line(method.name(), seed, i, h, task.id, k, packets[k]));
+      });
+}
+
+void HeldoutEvaluation::afterFleetTask(int i, const learn::FleetLearner& fleet, const learn::MethodSetup& setup,
+                                       std::uint64_t seed, const env::StateEncoder& encoder, JsonlWriter& log) const {
+  if (!fleet.learns()) return;
+  if (std::find(config_.after.begin(), config_.after.end(), i) == config_.after.end()) return;
+  const std::vector<Eigen::VectorXd> thetas0 = fleet.deployable(false);  // theta_{u,i+1}^0
+  eachHeldoutTask<env::FleetEnv, learn::FleetTaskRun>(
+      *stream_, seed, encoder, [&](int h, const tasks::TaskInstance& task, const learn::FleetTaskRun& run) {
+        const auto per_uabs = learn::adaptFleetAndEvaluate(setup, thetas0, run, config_.episodes);
+        for (std::size_t k = 0; k < per_uabs.size(); ++k) {
+          double fleet_packets = 0.0;
+          for (const double p : per_uabs[k]) fleet_packets += p;
+          config::Json j = line(fleet.method(), seed, i, h, task.id, k, fleet_packets);
+          j["uabs"] = per_uabs[k];
+          log.write(j);
+        }
+      });
+}
+
+config::Json HeldoutEvaluation::line(const std::string& method, std::uint64_t seed, int i, int h,
+                                     const std::string& id, std::size_t k, double packets) const {
+  return config::Json{{"method", method},      {"seed", seed},
+                      {"after_task", i},       {"heldout_task", h},
+                      {"heldout_id", id},      {"episodes_n", config_.episodes[k]},
+                      {"packets", packets}};
 }
 
 }  // namespace uabs::experiment

@@ -7,6 +7,12 @@ namespace uabs::learn {
 PolicyActor::PolicyActor(const policy::MlpPolicy& policy, const Eigen::VectorXd& theta, bool argmax)
     : policy_(policy), theta_(theta), argmax_(argmax), probs_(policy.numActions()) {}
 
+env::ActionChoice FleetPolicyActor::act(const Eigen::VectorXd& x, const env::FleetEnv&, int agent, Rng& rng) {
+  double p = 0.0;
+  const int a = policy_.sample(thetas_[static_cast<std::size_t>(agent)], x, rng, &p);
+  return {a, p};
+}
+
 env::ActionChoice PolicyActor::act(const Eigen::VectorXd& features, const env::UabsEnv&, Rng& rng) {
   if (!argmax_) {
     double p = 0.0;

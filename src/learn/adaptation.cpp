@@ -3,10 +3,14 @@
 
 #include "uabs/learn/adaptation.hpp"
 
+#include <memory>
+
 #include "uabs/core/error.hpp"
+#include "uabs/env/fleet_env.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/learn/actors.hpp"
 #include "uabs/learn/reinforce.hpp"
+#include "uabs/learn/task_phase.hpp"
 
 namespace uabs::learn {
 
@@ -38,6 +42,36 @@ std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::Vect
     }
     const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
     packets.push_back(env::runEpisode(*run.env, *run.encoder, actor, seeds).packets());
+  }
+  return packets;
+}
+
+std::vector<std::vector<double>> adaptFleetAndEvaluate(const MethodSetup& setup,
+                                                       const std::vector<Eigen::VectorXd>& thetas0,
+                                                       const FleetTaskRun& run, const std::vector<int>& checkpoints) {
+  if (run.env == nullptr || static_cast<std::size_t>(run.env->agents()) != thetas0.size())
+    throw Error("adaptFleetAndEvaluate: one initialisation per UABS of the environment");
+  const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
+  std::vector<std::unique_ptr<TaskPhase>> phases;  // each UABS its own, as FleetLearner's
+  for (std::size_t u = 0; u < thetas0.size(); ++u) {
+    phases.push_back(makeTaskPhase(policy, setup.section<ReinforceConfig>("reinforce")));
+    phases.back()->beginTask();
+  }
+  std::vector<Eigen::VectorXd> thetas = thetas0;
+  FleetPolicyActor actor(policy, thetas);
+  std::vector<std::vector<double>> packets;
+  int done = 0;
+  for (const int n : checkpoints) {
+    if (n < done) throw Error("adaptFleetAndEvaluate: checkpoints must be ascending and >= 0");
+    for (; done < n; ++done) {
+      const auto seeds = episodeSeeds(run.seed, run.index, done, run.traffic_seed(done));
+      const auto e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds);
+      for (std::size_t u = 0; u < thetas.size(); ++u) phases[u]->update(thetas[u], e[u]);  // eqs. (8)-(9), or PPO
+    }
+    const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
+    std::vector<double> per_uabs;
+    for (const auto& e : env::runFleetEpisode(*run.env, *run.encoder, actor, seeds)) per_uabs.push_back(e.packets());
+    packets.push_back(std::move(per_uabs));
   }
   return packets;
 }

@@ -13,6 +13,7 @@
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/learn/actors.hpp"
 #include "uabs/learn/adaptation.hpp"
 #include "uabs/learn/comps.hpp"
 #include "uabs/learn/fleet_references.hpp"
@@ -32,22 +33,6 @@ enum class Keeps { Nothing, Adapted, Meta };  // conventional and the references
 std::uint64_t memberSeed(std::uint64_t seed, int u) {
   return u == 0 ? seed : deriveSeed(seed, kMemberStream + static_cast<std::uint64_t>(u));
 }
-
-/// a_u ~ pi_{theta_u}(.|s_u): each UABS with its own parameters, as PolicyActor draws.
-class FleetPolicyActor final : public env::FleetActor {
- public:
-  FleetPolicyActor(const policy::MlpPolicy& policy, const std::vector<Eigen::VectorXd>& thetas)
-      : policy_(policy), thetas_(thetas) {}
-  env::ActionChoice act(const Eigen::VectorXd& x, const env::FleetEnv&, int agent, Rng& rng) override {
-    double p = 0.0;
-    const int a = policy_.sample(thetas_[static_cast<std::size_t>(agent)], x, rng, &p);
-    return {a, p};
-  }
-
- private:
-  const policy::MlpPolicy& policy_;
-  const std::vector<Eigen::VectorXd>& thetas_;
-};
 
 /// pi_{theta_u} with its own copy of the network and of every theta_u (makeActor).
 class OwnedFleetPolicyActor final : public env::FleetActor {

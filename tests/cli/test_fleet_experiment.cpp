@@ -1,6 +1,6 @@
 // `uabs experiment` with a fleet (fleet.size > 1): the logs' fleet totals are the sums of
 // their per-UABS columns, the modes run, federated reports its bytes, a rerun resumes,
-// the step log shows every UABS, and what a fleet cannot do yet is refused naming its key.
+// the step log shows every UABS, and held-out curves carry every UABS.
 
 #include <gtest/gtest.h>
 
@@ -102,13 +102,42 @@ TEST(FleetExperiment, FederatedReportsItsBytesAndPooledOneMetaUpdate) {
   EXPECT_EQ(pt[0]["bytes_exchanged"], 0);
 }
 
-TEST(FleetExperiment, WhatAFleetCannotDoYetIsRefusedNamingItsKey) {
-  const fs::path out = scratch("refused");
-  auto args = fleetRun(out, "comps", "independent", 2);
-  args.insert(args.end(), {"--set", "heldout.tasks=2"});
+/// tasks.jsonl without its timings, for comparing two runs' streams.
+std::vector<nlohmann::json> streamOf(const fs::path& file) {
+  auto lines = readLines(file);
+  for (auto& l : lines) {
+    l.erase("seconds");
+    if (l.contains("meta_update"))
+      for (auto& m : l["meta_update"]) m.erase("seconds");
+  }
+  return lines;
+}
+
+TEST(FleetExperiment, HeldOutCurvesCarryEveryUabsAndChangeNoStreamNumber) {
+  const fs::path plain = scratch("heldout_plain"), held = scratch("heldout");
+  ASSERT_EQ(runUabs(fleetRun(plain, "comps,conventional,hover", "pooled", 2)).exit_code, 0);
+  auto args = fleetRun(held, "comps,conventional,hover", "pooled", 2);
+  args.insert(args.end(), {"--set", "heldout.tasks=2", "--set", "heldout.after=[0,2]", "--set", "heldout.episodes=[0,2]"});
   const auto r = runUabs(args);
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("heldout.tasks"), std::string::npos) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string method : {"comps", "conventional"}) {
+    SCOPED_TRACE(method);
+    EXPECT_EQ(streamOf(held / method / "seed_0/tasks.jsonl"), streamOf(plain / method / "seed_0/tasks.jsonl"))
+        << "the held-out evaluation touches no learner state";
+    const auto lines = readLines(held / method / "seed_0/heldout.jsonl");
+    ASSERT_EQ(lines.size(), 8u) << "2 positions x 2 held-out tasks x 2 checkpoints";
+    for (const auto& l : lines) {
+      ASSERT_EQ(l["uabs"].size(), 2u);
+      EXPECT_EQ(l["packets"].get<double>(), l["uabs"][0].get<double>() + l["uabs"][1].get<double>());
+    }
+  }
+  const auto hover = readLines(held / "hover/seed_0/heldout.jsonl");
+  EXPECT_TRUE(hover.empty()) << "a reference learns nothing to adapt";
+  const auto tasks = nlohmann::json::parse(std::ifstream(held / "heldout/tasks.json"));
+  ASSERT_EQ(tasks.size(), 2u);
+  for (const auto& t : tasks) EXPECT_TRUE(t.contains("fleet_starts")) << t.dump();
+  const auto summary = nlohmann::json::parse(std::ifstream(held / "summary.json"));
+  EXPECT_TRUE(summary.contains("heldout")) << "summarised as a single UABS's";
 }
 
 TEST(FleetExperiment, TheStepLogShowsEveryUabsAndEveryVehiclesServer) {

@@ -1,7 +1,8 @@
 // Fleet learning (fleet_learner.hpp): with one UABS every mode is the one-UABS learner
 // exactly; federated never writes one UABS's experience into another's store; pooled puts
 // every UABS's episodes into one store and one initialisation serves all; independent
-// keeps one learner per UABS.
+// keeps one learner per UABS; a fleet's held-out adaptation with one UABS is the one-UABS
+// adaptation.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,6 +12,7 @@
 #include "support/toy_fixture.hpp"
 #include "uabs/core/error.hpp"
 #include "uabs/env/fleet_env.hpp"
+#include "uabs/learn/adaptation.hpp"
 #include "uabs/learn/fleet_learner.hpp"
 #include "uabs/learn/method_registry.hpp"
 #include "uabs/traffic/scripted_traffic.hpp"
@@ -94,6 +96,29 @@ TEST(FleetLearner, EveryModeWithOneUabsIsTheOneUabsLearner) {
         }
       }
     }
+}
+
+TEST(FleetLearner, OneUabsHeldOutAdaptationIsTheOneUabsAdaptation) {
+  const Fixture f;
+  for (const char* phase : {"reinforce", "ppo"}) {
+    SCOPED_TRACE(phase);
+    learn::MethodSetup setup = f.setup("transfer", scratch(std::string("adapt_") + phase));
+    setup.settings["reinforce"] = {{"task_phase", phase}};
+    const policy::MlpPolicy policy(setup.input_dim, env::kNumActions, setup.policy);
+    const Eigen::VectorXd theta = learn::freshInitialisation(policy, 3, 0);
+    traffic::ScriptedTraffic ta(f.gues(1)), tb(f.gues(1));
+    env::UabsEnv e(f.params, ta);
+    env::FleetEnv fe(f.params, tb);
+    const std::vector<int> checkpoints{0, 1, 3};
+    const auto one = learn::adaptAndEvaluate(setup, theta, f.run(5, e, 0), checkpoints);
+    const auto fleet = learn::adaptFleetAndEvaluate(setup, {theta}, f.fleetRun(5, fe, 0), checkpoints);
+    ASSERT_EQ(fleet.size(), checkpoints.size());
+    for (std::size_t k = 0; k < checkpoints.size(); ++k) {
+      ASSERT_EQ(fleet[k].size(), 1u);
+      EXPECT_EQ(fleet[k][0], one[k]) << "checkpoint n = " << checkpoints[k];
+    }
+    EXPECT_NE(one.front(), one.back()) << "the adaptation moved the policy (else the test shows nothing)";
+  }
 }
 
 /// Runs `tasks` tasks of N episodes on two UABS; returns every episode's experiences

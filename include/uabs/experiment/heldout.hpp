@@ -18,7 +18,7 @@
 /// and the stream's logs are never touched. The episode seeds depend on (seed, h, n) only,
 /// the same for every method and every i, so methods compare paired.
 /// Lines in <pair>/heldout.jsonl: {method, seed, after_task, heldout_task, heldout_id,
-/// episodes_n, packets}.
+/// episodes_n, packets} (a fleet's also "uabs": [packets of UABS u], whose sum is packets).
 
 #include <atomic>
 #include <filesystem>
@@ -27,6 +27,7 @@
 
 #include "uabs/core/files.hpp"
 #include "uabs/env/state_encoder.hpp"
+#include "uabs/learn/fleet_learner.hpp"
 #include "uabs/learn/method.hpp"
 #include "uabs/runner/experiment_config.hpp"
 #include "uabs/tasks/task.hpp"
@@ -47,12 +48,21 @@ class HeldoutEvaluation {
   /// learns, evaluates its next initialisation on every held-out task into `log`.
   void afterTask(int i, const learn::Method& method, std::uint64_t seed, const env::StateEncoder& encoder,
                  JsonlWriter& log) const;
+  /// The same for a fleet (fleet.size > 1): every UABS u from the fleet learner's
+  /// theta_{u,i+1}^0 (FleetLearner::deployable(false)), adapting on its own experience
+  /// (learn::adaptFleetAndEvaluate) on the held-out tasks, which have fleet starts of their
+  /// own; a line's packets are the fleet's, and "uabs" has each UABS's.
+  void afterFleetTask(int i, const learn::FleetLearner& fleet, const learn::MethodSetup& setup, std::uint64_t seed,
+                      const env::StateEncoder& encoder, JsonlWriter& log) const;
 
   const tasks::TaskStream& tasks() const noexcept { return *stream_; }
 
  private:
   HeldoutEvaluation(runner::HeldoutConfig config, std::string name, std::filesystem::path folder,
                     std::unique_ptr<tasks::TaskStream> stream);
+  /// One line of heldout.jsonl: after stream task i, held-out task h, checkpoint k.
+  config::Json line(const std::string& method, std::uint64_t seed, int i, int h, const std::string& id, std::size_t k,
+                    double packets) const;
   runner::HeldoutConfig config_;
   std::string name_;
   std::filesystem::path folder_;

@@ -11,7 +11,10 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "uabs/env/experience.hpp"
+#include "uabs/env/fleet_episode.hpp"
 #include "uabs/policy/mlp.hpp"
 
 namespace uabs::learn {
@@ -27,6 +30,19 @@ class PolicyActor final : public env::Actor {
   const Eigen::VectorXd& theta_;
   bool argmax_;
   Eigen::VectorXd probs_;
+};
+
+/// A fleet's a_u ~ pi_{theta_u}(.|s_u): each UABS with its own parameters, as PolicyActor
+/// draws; `thetas` is read at every step, so updates to it between episodes are flown.
+class FleetPolicyActor final : public env::FleetActor {
+ public:
+  FleetPolicyActor(const policy::MlpPolicy& policy, const std::vector<Eigen::VectorXd>& thetas)
+      : policy_(policy), thetas_(thetas) {}
+  env::ActionChoice act(const Eigen::VectorXd& x, const env::FleetEnv& env, int agent, Rng& rng) override;
+
+ private:
+  const policy::MlpPolicy& policy_;
+  const std::vector<Eigen::VectorXd>& thetas_;
 };
 
 class HoverActor final : public env::Actor {

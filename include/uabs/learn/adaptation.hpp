@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "uabs/learn/fleet_learner.hpp"
 #include "uabs/learn/method.hpp"
 
 namespace uabs::learn {
@@ -24,5 +25,15 @@ Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64
 /// shares the traffic of adaptation episode n but has its own action and packet seeds.
 std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::VectorXd& theta0, const TaskRun& run,
                                      const std::vector<int>& checkpoints);
+
+/// adaptAndEvaluate for a fleet: UABS u starts from thetas0[u] and, after every fleet
+/// episode on `run` (run.env, run.encoder, run.seed, run.index, run.traffic_seed), adapts
+/// by its own task phase on its own experience, as within a task of learn::FleetLearner
+/// in every fleet.learning mode. Returns, per checkpoint, UABS u's packets in the
+/// evaluation episode (the fleet's are their sum). The same episode seeds as
+/// adaptAndEvaluate, so with U = 1 the two give the same numbers.
+std::vector<std::vector<double>> adaptFleetAndEvaluate(const MethodSetup& setup,
+                                                       const std::vector<Eigen::VectorXd>& thetas0,
+                                                       const FleetTaskRun& run, const std::vector<int>& checkpoints);
 
 }  // namespace uabs::learn
