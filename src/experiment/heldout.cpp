@@ -4,6 +4,7 @@
 #include "uabs/experiment/heldout.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <ostream>
 
 #include "uabs/core/error.hpp"
@@ -111,8 +112,7 @@ void HeldoutEvaluation::afterFleetTask(int i, const learn::FleetLearner& fleet, 
       *stream_, seed, encoder, [&](int h, const tasks::TaskInstance& task, const learn::FleetTaskRun& run) {
         const auto per_uabs = learn::adaptFleetAndEvaluate(setup, thetas0, run, config_.episodes);
         for (std::size_t k = 0; k < per_uabs.size(); ++k) {
-          double fleet_packets = 0.0;
-          for (const double p : per_uabs[k]) fleet_packets += p;
+          const double fleet_packets = std::accumulate(per_uabs[k].begin(), per_uabs[k].end(), 0.0);
           config::Json j = line(fleet.method(), seed, i, h, task.id, k, fleet_packets);
           j["uabs"] = per_uabs[k];
           log.write(j);

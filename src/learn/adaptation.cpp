@@ -4,10 +4,11 @@
 #include "uabs/learn/adaptation.hpp"
 
 #include <memory>
+#include <string>
 
 #include "uabs/core/error.hpp"
-#include "uabs/env/fleet_env.hpp"
 #include "uabs/core/rng.hpp"
+#include "uabs/env/fleet_env.hpp"
 #include "uabs/learn/actors.hpp"
 #include "uabs/learn/reinforce.hpp"
 #include "uabs/learn/task_phase.hpp"
@@ -17,6 +18,23 @@ namespace uabs::learn {
 namespace {
 constexpr std::uint64_t kInitStream = 0x1417;
 constexpr int kEvaluationEpisodes = 1 << 20;  // evaluation n uses the seeds of episode kEvaluationEpisodes + n
+
+/// The checkpoint loop of both adaptations, the one home of their episode seeds: for each
+/// n of `checkpoints` (ascending, >= 0), `adapt(seeds)` plays and learns the adaptation
+/// episodes not yet played (0..n-1), then `evaluate(seeds)` plays evaluation n, whose
+/// result is kept. Run: TaskRun or FleetTaskRun.
+template <class Result, class Run, class Adapt, class Evaluate>
+std::vector<Result> atCheckpoints(const Run& run, const std::vector<int>& checkpoints, const char* who, Adapt&& adapt,
+                                  Evaluate&& evaluate) {
+  std::vector<Result> out;
+  int done = 0;
+  for (const int n : checkpoints) {
+    if (n < done) throw Error(std::string(who) + ": checkpoints must be ascending and >= 0");
+    for (; done < n; ++done) adapt(episodeSeeds(run.seed, run.index, done, run.traffic_seed(done)));
+    out.push_back(evaluate(episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n))));
+  }
+  return out;
+}
 }  // namespace
 
 Eigen::VectorXd freshInitialisation(const policy::MlpPolicy& policy, std::uint64_t seed, int task) {
@@ -31,19 +49,12 @@ std::vector<double> adaptAndEvaluate(const MethodSetup& setup, const Eigen::Vect
   phase->beginTask();
   Eigen::VectorXd theta = theta0;
   PolicyActor actor(policy, theta);
-  std::vector<double> packets;
-  int done = 0;
-  for (const int n : checkpoints) {
-    if (n < done) throw Error("adaptAndEvaluate: checkpoints must be ascending and >= 0");
-    for (; done < n; ++done) {
-      const auto seeds = episodeSeeds(run.seed, run.index, done, run.traffic_seed(done));
-      const env::Experience e = env::runEpisode(*run.env, *run.encoder, actor, seeds);
-      phase->update(theta, e);  // eqs. (8)-(9), or PPO
-    }
-    const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
-    packets.push_back(env::runEpisode(*run.env, *run.encoder, actor, seeds).packets());
-  }
-  return packets;
+  return atCheckpoints<double>(
+      run, checkpoints, "adaptAndEvaluate",
+      [&](const env::EpisodeSeeds& seeds) {
+        phase->update(theta, env::runEpisode(*run.env, *run.encoder, actor, seeds));  // eqs. (8)-(9), or PPO
+      },
+      [&](const env::EpisodeSeeds& seeds) { return env::runEpisode(*run.env, *run.encoder, actor, seeds).packets(); });
 }
 
 std::vector<std::vector<double>> adaptFleetAndEvaluate(const MethodSetup& setup,
@@ -59,21 +70,17 @@ std::vector<std::vector<double>> adaptFleetAndEvaluate(const MethodSetup& setup,
   }
   std::vector<Eigen::VectorXd> thetas = thetas0;
   FleetPolicyActor actor(policy, thetas);
-  std::vector<std::vector<double>> packets;
-  int done = 0;
-  for (const int n : checkpoints) {
-    if (n < done) throw Error("adaptFleetAndEvaluate: checkpoints must be ascending and >= 0");
-    for (; done < n; ++done) {
-      const auto seeds = episodeSeeds(run.seed, run.index, done, run.traffic_seed(done));
-      const auto e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds);
-      for (std::size_t u = 0; u < thetas.size(); ++u) phases[u]->update(thetas[u], e[u]);  // eqs. (8)-(9), or PPO
-    }
-    const auto seeds = episodeSeeds(run.seed, run.index, kEvaluationEpisodes + n, run.traffic_seed(n));
-    std::vector<double> per_uabs;
-    for (const auto& e : env::runFleetEpisode(*run.env, *run.encoder, actor, seeds)) per_uabs.push_back(e.packets());
-    packets.push_back(std::move(per_uabs));
-  }
-  return packets;
+  return atCheckpoints<std::vector<double>>(
+      run, checkpoints, "adaptFleetAndEvaluate",
+      [&](const env::EpisodeSeeds& seeds) {
+        const auto e = env::runFleetEpisode(*run.env, *run.encoder, actor, seeds);
+        for (std::size_t u = 0; u < thetas.size(); ++u) phases[u]->update(thetas[u], e[u]);  // eqs. (8)-(9), or PPO
+      },
+      [&](const env::EpisodeSeeds& seeds) {
+        std::vector<double> per_uabs;
+        for (const auto& e : env::runFleetEpisode(*run.env, *run.encoder, actor, seeds)) per_uabs.push_back(e.packets());
+        return per_uabs;
+      });
 }
 
 }  // namespace uabs::learn
