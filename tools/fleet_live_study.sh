@@ -44,7 +44,7 @@ run_one() {
 
 runs=()
 for s in $SEEDS; do for c in $CONFIGS; do runs+=("${c%%:*} ${c#*:} $s"); done; done
-is_kept() { [ "$(live_lines "$ARCHIVE/$1/seed_$2/live/windows.jsonl")" -ge "$WINDOWS" ]; }
+is_kept() { live_is_kept "$ARCHIVE/$1/seed_$2" "$WINDOWS"; }
 left=()  # the configurations of the runs still to fly, in order; the kept runs' wall times give the ETA
 for r in "${runs[@]}"; do
   read -r U mode s <<< "$r"

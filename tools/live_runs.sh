@@ -6,6 +6,7 @@
 #                                         demand from 6:00 (tools/make_day_scenario.py, seed 1),
 #                                         the stream of tools/live_study.sh; made once
 #   live_lines FILE                       its lines (0 when absent)
+#   live_is_kept KEPT WINDOWS             whether KEPT holds WINDOWS windows of a run already
 #   live_run_kept NAME STATE KEPT LOG WINDOWS UABS SEED ARGS...
 #                                         one `uabs live urban-bologna` run in STATE for the
 #                                         windows it still lacks (synchronous, --seed SEED,
@@ -30,10 +31,12 @@ live_day_stream() {
 
 live_lines() { [ -f "$1" ] && wc -l < "$1" || echo 0; }
 
+live_is_kept() { [ "$(live_lines "$1/live/windows.jsonl")" -ge "$2" ]; }
+
 live_run_kept() {
   local name=$1 state=$2 kept=$3 log=$4 windows=$5 uabs=$6 seed=$7
   shift 7
-  [ "$(live_lines "$kept/live/windows.jsonl")" -ge "$windows" ] && return 0
+  live_is_kept "$kept" "$windows" && return 0
   local left=$((windows - $(live_lines "$state/live/windows.jsonl")))
   if [ "$left" -gt 0 ]; then
     mkdir -p "$(dirname "$log")"

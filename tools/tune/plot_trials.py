@@ -6,8 +6,8 @@
 STUDY is a study folder with trials.jsonl (docs/results/tune/<space>). Each scored trial is
 a point: x its eta (reinforce.learning_rate, log scale), y its score (mean packets per
 episode over tasks i >= 10 on the tuning seeds); colour its optimizer (reinforce.optimizer.kind),
-marker its returns (reinforce.returns: raw or normalized); the learner's winner (best
-score, as tools/tune.py chooses it) is ringed. --dump writes the plotted points as
+marker its returns (reinforce.returns: raw or normalized); the learner's winner
+(tools/tune.py's winners) is ringed. --dump writes the plotted points as
 {learner: [[eta, score, optimizer, returns, trial], ...]} and the winners as
 {"winners": {learner: trial}}.
 """
@@ -21,6 +21,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import tune  # noqa: E402  (the study's winners)
 
 COLOURS = {"sgd": "tab:blue", "adam": "tab:red"}
 MARKERS = {"raw": "o", "normalized": "s"}
@@ -37,9 +40,10 @@ def read_trials(study):
                 continue
             try:
                 r = json.loads(line)
+                r["score"] = float(r["score"])
                 rows.append((r["learner"], int(r["trial"]), float(r["keys"]["reinforce.learning_rate"]),
-                             float(r["score"]), r["keys"].get("reinforce.optimizer.kind", "sgd"),
-                             r["keys"].get("reinforce.returns", "raw")))
+                             r["score"], r["keys"].get("reinforce.optimizer.kind", "sgd"),
+                             r["keys"].get("reinforce.returns", "raw"), r))
             except (ValueError, KeyError, TypeError) as e:
                 sys.exit("plot_trials.py: %s line %d: %s" % (path, n, e))
     return [r for r in rows if math.isfinite(r[3])]
@@ -59,11 +63,12 @@ def main():
     cols = 3
     fig, axes = plt.subplots(math.ceil(len(learners) / cols), cols, figsize=(4.2 * cols, 3.2 * math.ceil(len(learners) / cols)),
                              squeeze=False, sharey=True)
+    best_of = tune.winners([r[6] for r in rows])
     dump = {"winners": {}}
     for k, learner in enumerate(learners):
         ax = axes[k // cols][k % cols]
         mine = [r for r in rows if r[0] == learner]
-        best = max(mine, key=lambda r: r[3])
+        best = next(r for r in mine if r[6] is best_of[learner])
         dump["winners"][learner] = best[1]
         dump[learner] = [[r[2], r[3], r[4], r[5], r[1]] for r in mine]
         for opt in sorted({r[4] for r in mine}):

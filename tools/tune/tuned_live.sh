@@ -50,7 +50,7 @@ for learner in $LEARNERS; do
   SETS[$learner]="$sets"
 done
 names=(references $LEARNERS)
-is_kept() { [ "$(live_lines "$ARCHIVE/$1/seed_$2/live/windows.jsonl")" -ge "$WINDOWS" ]; }
+is_kept() { live_is_kept "$ARCHIVE/$1/seed_$2" "$WINDOWS"; }
 left=()  # the learners of the runs still to fly, in order; the kept runs' wall times give the ETA
 for s in $SEEDS; do
   for name in "${names[@]}"; do
