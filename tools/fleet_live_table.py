@@ -12,8 +12,9 @@ live/tasks.jsonl, every method replayed on the same windows). Printed:
      (windows.jsonl "served"; for U = 1 its "coverage": one UABS serves every user it
      covers, so the two are the same), packets per UABS, separation hovers per window;
   3. paired sign-flip comparisons over the seeds both ran: each U against the next smaller
-     (and U = 1) for CoMPS, transfer RL and greedy, independent learning; and at each U with
-     several modes, every pair of learning modes for CoMPS and for transfer RL.
+     (and U = 1) for CoMPS, transfer RL and greedy, independent learning; every other
+     learning mode against U = 1 for CoMPS and transfer RL; and at each U with several
+     modes, every pair of learning modes for CoMPS and for transfer RL.
 Only seeds present in both configurations of a comparison are paired; a configuration
 with fewer seeds than the others says so.
 """
@@ -113,6 +114,14 @@ def comparisons(configs, first):
                 out.append(ls.paired_row("%s: U = %d minus U = %d" % (LABELS[m], U, V),
                                          by_seed(configs[(U, "independent")], m, first),
                                          by_seed(configs[(V, "independent")], m, first)))
+    base = sizes[0] if sizes else None
+    for (U, mode) in sorted(configs):  # the other learning modes against the smallest fleet
+        if mode == "independent" or base is None or U == base:
+            continue
+        for m in ("comps", "transfer"):
+            out.append(ls.paired_row("%s: U = %d %s minus U = %d" % (LABELS[m], U, mode, base),
+                                     by_seed(configs[(U, mode)], m, first),
+                                     by_seed(configs[(base, "independent")], m, first)))
     for U in sorted({U for (U, _) in configs}):
         modes = [mode for (V, mode) in sorted(configs) if V == U]
         for i, a in enumerate(modes):

@@ -8,7 +8,9 @@ window, served fraction 0.25 (its coverage); U = 2 (independent): CoMPS 180 + 3 
 - CoMPS per UABS at U = 2: (180 + 181.5) / 2 ... the mean over seeds 181.5, per UABS 90.8;
 - CoMPS U = 2 minus U = 1: +80, +82 -> mean +81.0, std 1.4, 2/2, sign-flip p = 2/4 = 0.500;
 - greedy U = 2 minus U = 1: +90 on both seeds -> +90.0, std 0.0, 2/2, p = 0.500;
-- the flown table: U = 2 served 0.500, separation hovers 4.0 per window.
+- the flown table: U = 2 served 0.500, separation hovers 4.0 per window;
+- U = 2 pooled: CoMPS 170 + s -> against U = 1 +70 on both seeds (+70.0, std 0.0, 2/2, p 0.500),
+  independent minus pooled +10, +12 -> +11.0, std 1.4.
 """
 import json
 import os
@@ -57,6 +59,7 @@ def main():
         for s in (0, 1):
             write_run(os.path.join(tmp, "1-independent", "seed_%d" % s), s, 100.0 + s, 110.0, 0.25)
             write_run(os.path.join(tmp, "2-independent", "seed_%d" % s), s, 180.0 + 3 * s, 200.0, 0.5, hovers=4)
+            write_run(os.path.join(tmp, "2-pooled", "seed_%d" % s), s, 170.0 + s, 195.0, 0.5, hovers=4)
         p = subprocess.run([sys.executable, TOOL, tmp], capture_output=True, text=True)
         if p.returncode != 0:
             fail("the tool failed:\n" + p.stdout + p.stderr)
@@ -65,6 +68,10 @@ def main():
             fail("CoMPS U = 2 - U = 1: %s" % row(out, "CoMPS: U = 2 minus U = 1"))
         if row(out, "greedy: U = 2 minus U = 1")[1:] != ["2", "+90.0", "0.0", "2/2", "0.500"]:
             fail("greedy U = 2 - U = 1: %s" % row(out, "greedy: U = 2 minus U = 1"))
+        if row(out, "CoMPS: U = 2 pooled minus U = 1")[1:] != ["2", "+70.0", "0.0", "2/2", "0.500"]:
+            fail("CoMPS U = 2 pooled - U = 1: %s" % row(out, "CoMPS: U = 2 pooled minus U = 1"))
+        if row(out, "CoMPS, U = 2: independent minus pooled")[1:] != ["2", "+11.0", "1.4", "2/2", "0.500"]:
+            fail("CoMPS U = 2 independent - pooled: %s" % row(out, "CoMPS, U = 2: independent minus pooled"))
         flown = [l for l in out.splitlines() if l.startswith("| 2 | independent | 2 | 181.5")]
         if len(flown) != 1 or "0.500 +- 0.000" not in flown[0] or "90.8 +- 1.1" not in flown[0] or "4.0 +- 0.0" not in flown[0]:
             fail("the flown U = 2 row: %s\n%s" % (flown, out))
