@@ -14,7 +14,8 @@ live/tasks.jsonl, every method replayed on the same windows). Printed:
   3. paired sign-flip comparisons over the seeds both ran: each U against the next smaller
      (and U = 1) for CoMPS, transfer RL and greedy, independent learning; every other
      learning mode against U = 1 for CoMPS and transfer RL; and at each U with several
-     modes, every pair of learning modes for CoMPS and for transfer RL.
+     modes, every pair of learning modes for CoMPS and for transfer RL;
+  4. inside each configuration, CoMPS against transfer RL, hover, greedy and centroid.
 Only seeds present in both configurations of a comparison are paired; a configuration
 with fewer seeds than the others says so.
 """
@@ -132,6 +133,16 @@ def comparisons(configs, first):
     return out
 
 
+def within(configs, first):
+    """CoMPS against transfer RL and the references inside each configuration (the same windows)."""
+    out = list(ls.PAIRED_HEADER)
+    for (U, mode), runs in sorted(configs.items()):
+        for m in ("transfer", "hover", "greedy", "centroid"):
+            out.append(ls.paired_row("U = %d %s: CoMPS minus %s" % (U, mode, LABELS[m]),
+                                     by_seed(runs, "comps", first), by_seed(runs, m, first)))
+    return out
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("archive")
@@ -145,6 +156,7 @@ def main(argv):
     out = ["Packets per window (per 300 s), windows w >= %d, mean +- std over seeds; one run per "
            "(configuration, seed) on the same stream." % first, ""]
     out += methods_table(configs, first) + [""] + flown_table(configs, first) + [""] + comparisons(configs, first)
+    out += [""] + within(configs, first)
     ls.emit(out, a.out)
     return 0
 

@@ -10,7 +10,8 @@ window, served fraction 0.25 (its coverage); U = 2 (independent): CoMPS 180 + 3 
 - greedy U = 2 minus U = 1: +90 on both seeds -> +90.0, std 0.0, 2/2, p = 0.500;
 - the flown table: U = 2 served 0.500, separation hovers 4.0 per window;
 - U = 2 pooled: CoMPS 170 + s -> against U = 1 +70 on both seeds (+70.0, std 0.0, 2/2, p 0.500),
-  independent minus pooled +10, +12 -> +11.0, std 1.4.
+  independent minus pooled +10, +12 -> +11.0, std 1.4;
+- inside U = 2 independent, CoMPS minus greedy: -20, -17 -> -18.5, std 2.1, 0/2, p 0.500.
 """
 import json
 import os
@@ -72,6 +73,8 @@ def main():
             fail("CoMPS U = 2 pooled - U = 1: %s" % row(out, "CoMPS: U = 2 pooled minus U = 1"))
         if row(out, "CoMPS, U = 2: independent minus pooled")[1:] != ["2", "+11.0", "1.4", "2/2", "0.500"]:
             fail("CoMPS U = 2 independent - pooled: %s" % row(out, "CoMPS, U = 2: independent minus pooled"))
+        if row(out, "U = 2 independent: CoMPS minus greedy")[1:] != ["2", "-18.5", "2.1", "0/2", "0.500"]:
+            fail("U = 2 CoMPS - greedy: %s" % row(out, "U = 2 independent: CoMPS minus greedy"))
         flown = [l for l in out.splitlines() if l.startswith("| 2 | independent | 2 | 181.5")]
         if len(flown) != 1 or "0.500 +- 0.000" not in flown[0] or "90.8 +- 1.1" not in flown[0] or "4.0 +- 0.0" not in flown[0]:
             fail("the flown U = 2 row: %s\n%s" % (flown, out))
