@@ -11,9 +11,14 @@
 #                                         one `uabs live urban-bologna` run in STATE for the
 #                                         windows it still lacks (synchronous, --seed SEED,
 #                                         ARGS as more options), unless KEPT holds WINDOWS of
-#                                         its windows already; then its small logs into KEPT
+#                                         its windows already; then its small logs into KEPT,
+#                                         and once KEPT holds them all, live_prune STATE
 #   live_keep STATE KEPT                  a run's small logs (live.json, live/windows|tasks|
 #                                         run.jsonl, live/methods.json) into KEPT
+#   live_prune STATE                      a finished run's learner state (checkpoint.json,
+#                                         checkpoints/, store/: GBs for a fleet) removed, unless
+#                                         LIVE_KEEP_STATE=1; `uabs live` refuses to go on with
+#                                         such a folder (a longer run starts a new one)
 #   live_wall KEPT                        the wall seconds a kept run took over all its restarts:
 #                                         its windows' flights and its learner's windows
 #                                         (windows.jsonl wall_s, tasks.jsonl learner_s; a run
@@ -36,7 +41,7 @@ live_is_kept() { [ "$(live_lines "$1/live/windows.jsonl")" -ge "$2" ]; }
 live_run_kept() {
   local name=$1 state=$2 kept=$3 log=$4 windows=$5 uabs=$6 seed=$7
   shift 7
-  live_is_kept "$kept" "$windows" && return 0
+  if live_is_kept "$kept" "$windows"; then live_prune "$state"; return 0; fi
   local left=$((windows - $(live_lines "$state/live/windows.jsonl")))
   if [ "$left" -gt 0 ]; then
     mkdir -p "$(dirname "$log")"
@@ -45,6 +50,12 @@ live_run_kept() {
       || { echo "$name seed $seed failed (see $log)" >&2; return 1; }
   fi
   live_keep "$state" "$kept"
+  if live_is_kept "$kept" "$windows"; then live_prune "$state"; fi
+}
+
+live_prune() {
+  [ "${LIVE_KEEP_STATE:-0}" = 1 ] && return 0
+  rm -rf "$1/checkpoint.json" "$1/checkpoints" "$1/store"
 }
 
 live_keep() {

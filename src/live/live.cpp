@@ -3,6 +3,7 @@
 #include "uabs/live/live.hpp"
 
 #include <chrono>
+#include <fstream>
 #include <spdlog/spdlog.h>
 
 #include "learner_set.hpp"
@@ -72,9 +73,27 @@ struct Learners {
   ResumePoint resume;
 };
 
+/// The windows live/tasks.jsonl records as learned (a skipped window has no learner state).
+int learnedInLog(const fs::path& state) {
+  int n = 0;
+  std::ifstream in(state / "live" / "tasks.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const Json j = Json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("window") && !j.value("skipped", false)) ++n;
+  }
+  return n;
+}
+
 Learners restoreLearners(const LiveSettings& s, const fs::path& state) {
   Learners l;
   const auto checkpoint = service::currentCheckpoint(state);
+  // Learned windows without their learner state (checkpoint.json removed, e.g. to save
+  // disk): going on would start the learners over under the same stream name.
+  if (const int learned = checkpoint ? 0 : learnedInLog(state); learned > 0)
+    throw ConfigError((state / "checkpoint.json").string(), "",
+                      "missing, but live/tasks.jsonl records " + std::to_string(learned) +
+                          " learned windows: the learners' state is gone, and going on would start them "
+                          "over; begin a new state folder");
   service::restoreStore(state, checkpoint);
   l.encoder = runner::makeConfiguredEncoder(s.config);
   l.methods = s.config.fleet.size > 1 ? fleetMethods(s.config, s.seed, *l.encoder, state / "store")

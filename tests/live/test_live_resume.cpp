@@ -10,6 +10,7 @@
 #include <set>
 
 #include "live_loop_support.hpp"
+#include "uabs/core/error.hpp"
 
 namespace uabs::live {
 namespace {
@@ -138,6 +139,25 @@ TEST(LiveResume, AStopBetweenWindowsRecordsNoEmptyWindowAndTheRestartFliesAsIfUn
   ASSERT_EQ(want.size(), 6u);
   for (std::size_t w = 0; w < 6; ++w) EXPECT_EQ(got[w], want[w]) << "window " << w;
   EXPECT_EQ(checkpointTasks(state), 6);
+}
+
+TEST(LiveResume, AStateWhoseLearnerStateWasRemovedIsRefusedNotStartedOver) {
+  const auto state = test::freshDir("live_resume_pruned");
+  LiveOptions first = options(state, 60, {"live.synchronous=true"});
+  first.windows = 2;
+  ASSERT_EQ(runLive(first).learned_total, 2);
+  for (const char* learner_state : {"checkpoint.json", "checkpoints", "store"}) fs::remove_all(state / learner_state);
+  LiveOptions again = options(state, 60, {"live.synchronous=true"});
+  again.windows = 1;
+  try {
+    runLive(again);
+    FAIL() << "a stream with 2 learned windows and no learner state went on";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), (state / "checkpoint.json").string());
+    EXPECT_NE(std::string(e.what()).find("records 2 learned windows"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(lines(state, "windows.jsonl").size(), 2u);  // nothing flown, nothing recorded lost
+  EXPECT_EQ(lines(state, "tasks.jsonl").size(), 2u);
 }
 
 TEST(LiveLag, ASlowLearnerNeitherSlowsTheLoopNorLearnsMoreThanItsBacklog) {

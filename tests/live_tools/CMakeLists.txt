@@ -47,3 +47,7 @@ set_tests_properties(LiveTools.TunedLiveTable PROPERTIES LABELS unit TIMEOUT 120
 # hand-computed values: Python only, no SUMO.
 add_test(NAME LiveTools.FleetLiveTable COMMAND Python3::Interpreter ${live_dir}/test_fleet_live_table.py)
 set_tests_properties(LiveTools.FleetLiveTable PROPERTIES LABELS unit TIMEOUT 120)
+# tools/live_runs.sh's live_run_kept: a finished run kept, then its learner state pruned
+# (a stand-in for `uabs live`: no SUMO).
+add_test(NAME LiveTools.LiveRuns COMMAND Python3::Interpreter ${live_dir}/test_live_runs.py)
+set_tests_properties(LiveTools.LiveRuns PROPERTIES LABELS unit TIMEOUT 120)
