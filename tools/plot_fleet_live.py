@@ -6,7 +6,7 @@
 Left: the deployed CoMPS fleet's packets per window (per 300 s) against the window index, one
 line per configuration (U, fleet.learning), the mean over the seeds it ran. Right: packets
 per window over the windows w >= --from-window against U, mean +- std over seeds, for
-CoMPS, transfer RL, greedy and hover (independent learning; the other modes as markers
+CoMPS, transfer RL, greedy, hover and centroid (independent learning; the other modes as markers
 beside U). Writes OUT.png and OUT.json (the plotted numbers).
 """
 import argparse
@@ -25,7 +25,7 @@ import fleet_live_table as flt  # noqa: E402
 import live_summary as ls  # noqa: E402
 
 METHODS = [("comps", "CoMPS", "C3", "-"), ("transfer", "transfer RL", "C0", "-"), ("greedy", "greedy", "C2", "--"),
-           ("hover", "hover", "C7", "--")]
+           ("hover", "hover", "C7", "--"), ("centroid", "centroid", "C1", ":")]
 MODE_MARKERS = {"independent": "o", "pooled": "s", "federated": "^"}
 
 
