@@ -37,6 +37,7 @@ Json startLine(const LiveSettings& s, int learned, int last_learned, const Resum
               {"sumocfg", s.sumocfg},
               {"connect", s.connect ? Json(s.host + ":" + std::to_string(s.port)) : Json(nullptr)},
               {"seed", s.seed},
+              {"build", buildInfo()},
               {"scenario", s.scenario},
               {"changed", changedJson(s)},
               {"resumed", {{"learned", learned}, {"last_learned_window", last_learned}, {"next_window", resume.next_window},

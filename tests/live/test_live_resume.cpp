@@ -10,6 +10,7 @@
 #include <set>
 
 #include "live_loop_support.hpp"
+#include "uabs/core/build_info.hpp"
 #include "uabs/core/error.hpp"
 
 namespace uabs::live {
@@ -70,6 +71,7 @@ TEST(LiveResume, AStoppedStreamResumesWhereItStoppedAndLearnsItsPendingWindowFir
   EXPECT_TRUE(fs::exists(state / "windows" / "window-000003.json"));
   auto runs = lines(state, "run.jsonl");
   ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[2]["build"]["git"], buildInfo()["git"].get<std::string>());  // every start names its build
   EXPECT_EQ(runs[2]["resumed"], json({{"learned", 3}, {"last_learned_window", 2}, {"next_window", 3},
                                       {"elapsed_s", 180.0}, {"pending_windows", 0}}));
 
