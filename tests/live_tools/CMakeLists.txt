@@ -51,3 +51,6 @@ set_tests_properties(LiveTools.FleetLiveTable PROPERTIES LABELS unit TIMEOUT 120
 # (a stand-in for `uabs live`: no SUMO).
 add_test(NAME LiveTools.LiveRuns COMMAND Python3::Interpreter ${live_dir}/test_live_runs.py)
 set_tests_properties(LiveTools.LiveRuns PROPERTIES LABELS unit TIMEOUT 120)
+# tools/live_compare.py (a re-flown live run against a kept one) on synthetic folders.
+add_test(NAME LiveTools.LiveCompare COMMAND Python3::Interpreter ${live_dir}/test_live_compare.py)
+set_tests_properties(LiveTools.LiveCompare PROPERTIES LABELS unit TIMEOUT 120)
