@@ -45,11 +45,11 @@ run_one() {
 runs=()
 for s in $SEEDS; do for c in $CONFIGS; do runs+=("${c%%:*} ${c#*:} $s"); done; done
 is_kept() { live_is_kept "$ARCHIVE/$1/seed_$2" "$WINDOWS"; }
-left=()  # the configurations of the runs still to fly, in order; the kept runs' wall times give the ETA
+live_eta_archive "$ARCHIVE" "$WINDOWS"  # every kept run's wall time gives the ETA
+left=()  # the configurations of the runs still to fly, in order
 for r in "${runs[@]}"; do
   read -r U mode s <<< "$r"
-  if is_kept "$U-$mode" "$s"; then live_eta_add "$U-$mode" "$(live_wall "$ARCHIVE/$U-$mode/seed_$s")"
-  else left+=("$U-$mode"); fi
+  is_kept "$U-$mode" "$s" || left+=("$U-$mode")
 done
 total=${#runs[@]} done_runs=$((${#runs[@]} - ${#left[@]}))
 for r in "${runs[@]}"; do

@@ -24,6 +24,8 @@
 #                                         (windows.jsonl wall_s, tasks.jsonl learner_s; a run
 #                                         killed by a signal has no end line), 0 when unknown
 #   live_eta_add KIND SECONDS             one finished run of KIND (a configuration, a learner)
+#   live_eta_archive ARCHIVE WINDOWS      every run kept in ARCHIVE/<KIND>/seed_<s>/, whichever
+#                                         seeds this process flies (another process's included)
 #   live_eta KIND...                      the ETA of runs of these kinds: each at its kind's
 #                                         mean so far, else at the mean over every kind
 
@@ -89,6 +91,13 @@ declare -gA LIVE_ETA_S=() LIVE_ETA_N=()
 live_eta_add() {
   [ "${2:-0}" -gt 0 ] || return 0
   LIVE_ETA_S[$1]=$(( ${LIVE_ETA_S[$1]:-0} + $2 )); LIVE_ETA_N[$1]=$(( ${LIVE_ETA_N[$1]:-0} + 1 ))
+}
+
+live_eta_archive() {
+  local kept
+  for kept in "$1"/*/seed_*; do
+    if live_is_kept "$kept" "$2"; then live_eta_add "$(basename "$(dirname "$kept")")" "$(live_wall "$kept")"; fi
+  done
 }
 
 live_eta() {

@@ -7,7 +7,10 @@ writes a learner state, as the real one does).
   checkpoint.json, checkpoints/ and store/ removed; its logs stay;
 - LIVE_KEEP_STATE=1: a finished run keeps its learner state;
 - a run already kept: not flown again, and its learner state is pruned then;
-- a run that fails: nothing kept, nothing pruned.
+- a run that fails: nothing kept, nothing pruned;
+- live_eta_archive: kind A kept twice (wall 60 s + learner 60 s, and 240 s) and kind B once
+  (600 s), a run of A with fewer windows left out: an A and a B to fly take
+  (120 + 240) / 2 + 600 = 780 s = 13 min, "from 3 finished runs".
 """
 import os
 import subprocess
@@ -44,6 +47,22 @@ def learner_state(state):
     return [f for f in LEARNER_STATE if os.path.exists(os.path.join(state, f))]
 
 
+def eta_archive(tmp):
+    archive = os.path.join(tmp, "archive")
+    for kind, seed, walls, learner in (("A", 0, [30, 30], 60), ("A", 1, [120, 120], 0), ("B", 0, [300, 300], 0),
+                                       ("A", 2, [1000], 0)):
+        live = os.path.join(archive, kind, "seed_%d" % seed, "live")
+        os.makedirs(live)
+        with open(os.path.join(live, "windows.jsonl"), "w") as f:
+            f.writelines('{"window": %d, "wall_s": %d}\n' % (w, x) for w, x in enumerate(walls))
+        with open(os.path.join(live, "tasks.jsonl"), "w") as f:
+            f.write('{"window": 0, "learner_s": %d}\n' % learner)
+    script = 'source "$1/tools/live_runs.sh"; live_eta_archive "$2" 2; live_eta A B'
+    r = subprocess.run(["bash", "-c", script, "bash", ROOT, archive], capture_output=True, text=True)
+    if r.stdout.strip() != "13 min, from 3 finished runs":
+        fail("live_eta_archive: %r %s" % (r.stdout, r.stderr))
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "uabs"), "w") as f:
@@ -65,7 +84,8 @@ def main():
         rc, state, kept = run_kept(tmp, "failed", {"FAIL": "1"})
         if rc == 0 or os.path.exists(kept) or learner_state(state) != list(LEARNER_STATE):
             fail("a failing run: rc %d, kept %s, learner state %s" % (rc, os.path.exists(kept), learner_state(state)))
-    print("PASS: live_run_kept keeps, then prunes, a finished run")
+        eta_archive(tmp)
+    print("PASS: live_run_kept keeps, then prunes, a finished run; live_eta_archive")
     return 0
 
 

@@ -51,11 +51,11 @@ for learner in $LEARNERS; do
 done
 names=(references $LEARNERS)
 is_kept() { live_is_kept "$ARCHIVE/$1/seed_$2" "$WINDOWS"; }
-left=()  # the learners of the runs still to fly, in order; the kept runs' wall times give the ETA
+live_eta_archive "$ARCHIVE" "$WINDOWS"  # every kept run's wall time gives the ETA
+left=()  # the learners of the runs still to fly, in order
 for s in $SEEDS; do
   for name in "${names[@]}"; do
-    if is_kept "$name" "$s"; then live_eta_add "$name" "$(live_wall "$ARCHIVE/$name/seed_$s")"
-    else left+=("$name"); fi
+    is_kept "$name" "$s" || left+=("$name")
   done
 done
 total=$(( ${#names[@]} * $(wc -w <<< "$SEEDS") )) done_runs=$((total - ${#left[@]}))
