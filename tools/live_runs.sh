@@ -43,15 +43,16 @@ live_is_kept() { [ "$(live_lines "$1/live/windows.jsonl")" -ge "$2" ]; }
 live_run_kept() {
   local name=$1 state=$2 kept=$3 log=$4 windows=$5 uabs=$6 seed=$7
   shift 7
-  if live_is_kept "$kept" "$windows"; then live_prune "$state"; return 0; fi
-  local left=$((windows - $(live_lines "$state/live/windows.jsonl")))
-  if [ "$left" -gt 0 ]; then
-    mkdir -p "$(dirname "$log")"
-    "$uabs" live urban-bologna --state "$state" --sumocfg "$(dirname "$(dirname "$state")")/day/day.sumocfg" \
-      --seed "$seed" --windows "$left" --set live.synchronous=true "$@" > "$log" 2>&1 \
-      || { echo "$name seed $seed failed (see $log)" >&2; return 1; }
+  if ! live_is_kept "$kept" "$windows"; then
+    local left=$((windows - $(live_lines "$state/live/windows.jsonl")))
+    if [ "$left" -gt 0 ]; then
+      mkdir -p "$(dirname "$log")"
+      "$uabs" live urban-bologna --state "$state" --sumocfg "$(dirname "$(dirname "$state")")/day/day.sumocfg" \
+        --seed "$seed" --windows "$left" --set live.synchronous=true "$@" > "$log" 2>&1 \
+        || { echo "$name seed $seed failed (see $log)" >&2; return 1; }
+    fi
+    live_keep "$state" "$kept"
   fi
-  live_keep "$state" "$kept"
   if live_is_kept "$kept" "$windows"; then live_prune "$state"; fi
 }
 
