@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "uabs/core/error.hpp"
@@ -15,6 +16,24 @@
 namespace uabs {
 
 namespace fs = std::filesystem;
+
+std::vector<nlohmann::ordered_json> readJsonLines(const fs::path& file, int& unparsable) {
+  std::vector<nlohmann::ordered_json> out;
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string line = text.substr(start, end - start);
+    if (line.empty()) continue;
+    auto j = nlohmann::ordered_json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      ++unparsable;
+      continue;
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
+}
 
 namespace {
 

@@ -3,7 +3,6 @@
 #include "uabs/live/live.hpp"
 
 #include <chrono>
-#include <fstream>
 #include <spdlog/spdlog.h>
 
 #include "learner_set.hpp"
@@ -12,6 +11,7 @@
 #include "live_settings.hpp"
 #include "locked_traffic.hpp"
 #include "uabs/core/error.hpp"
+#include "uabs/core/files.hpp"
 #include "uabs/core/rng.hpp"
 #include "uabs/runner/live_view_observer.hpp"
 #include "uabs/runner/pacer.hpp"
@@ -75,12 +75,9 @@ struct Learners {
 
 /// The windows live/tasks.jsonl records as learned (a skipped window has no learner state).
 int learnedInLog(const fs::path& state) {
-  int n = 0;
-  std::ifstream in(state / "live" / "tasks.jsonl");
-  for (std::string line; std::getline(in, line);) {
-    const Json j = Json::parse(line, nullptr, false);
-    if (j.is_object() && j.contains("window") && !j.value("skipped", false)) ++n;
-  }
+  int unparsable = 0, n = 0;
+  for (const auto& j : readJsonLines(state / "live" / "tasks.jsonl", unparsable))
+    if (j.contains("window") && !j.value("skipped", false)) ++n;
   return n;
 }
 

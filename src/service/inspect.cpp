@@ -38,25 +38,6 @@ double slope(const std::vector<double>& y) {
   return sxx > 0 ? sxy / sxx : 0.0;
 }
 
-/// Complete lines only: a running service may be in the middle of writing the last one.
-std::vector<Json> readJsonLines(const fs::path& file, int& unparsable) {
-  std::vector<Json> out;
-  std::ifstream in(file, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t start = 0;
-  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
-    const std::string line = text.substr(start, end - start);
-    if (line.empty()) continue;
-    Json j = Json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
-      ++unparsable;
-      continue;
-    }
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
 namespace {
 
 /// "12.3" (attempt "<seq>.<n>") -> seq 12, n 3.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "uabs/core/files.hpp"
 #include "uabs/runner/run_logs.hpp"
 
 namespace uabs::service {

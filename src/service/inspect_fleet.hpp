@@ -12,10 +12,6 @@
 
 namespace uabs::service {
 
-/// The complete JSON object lines of a JSON Lines file (a running process may be in the
-/// middle of the last one); `unparsable` counts the others.
-std::vector<config::Json> readJsonLines(const std::filesystem::path& file, int& unparsable);
-
 /// The current checkpoint of a state folder into summary["checkpoint"] (its error, when
 /// it does not read), and that as a text line.
 void describeCheckpoint(const std::filesystem::path& state, config::Json& summary);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "uabs/core/error.hpp"
 #include "uabs/core/files.hpp"
@@ -66,6 +67,21 @@ TEST(Files, ReadMissingFileNamesIt) {
   } catch (const uabs::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/uabs/file.txt"), std::string::npos);
   }
+}
+
+TEST(Files, ReadJsonLinesKeepsCompleteObjectLinesAndCountsTheOthers) {
+  const auto p = scratch("read.jsonl");
+  {
+    std::ofstream out(p);
+    out << "{\"a\": 1}\n\n[1, 2]\nnot json\n{\"a\": 2}\n{\"a\": 3, \"b";  // a torn last line: not yet complete
+  }
+  int unparsable = 0;
+  const auto lines = uabs::readJsonLines(p, unparsable);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].at("a"), 1);
+  EXPECT_EQ(lines[1].at("a"), 2);
+  EXPECT_EQ(unparsable, 2);  // the array and the text; the empty line and the torn tail are not lines
+  EXPECT_TRUE(uabs::readJsonLines(scratch("missing.jsonl"), unparsable).empty());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace uabs {
 
@@ -27,6 +28,10 @@ void syncPath(const std::filesystem::path& path);
 /// Moves a file (rename; across file systems: copy, fsync, rename, unlink); creates the
 /// target's folder. Throws IoError naming the files.
 void moveFile(const std::filesystem::path& from, const std::filesystem::path& to);
+
+/// The complete JSON object lines of a JSON Lines file (a running process may be in the
+/// middle of writing the last one); `unparsable` counts the others. A missing file has none.
+std::vector<nlohmann::ordered_json> readJsonLines(const std::filesystem::path& file, int& unparsable);
 
 /// Appends JSON objects as lines. Each line goes to the kernel in one write(2), so a
 /// killed process never leaves half a line behind its last complete line; on open, a
